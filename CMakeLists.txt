@@ -1,0 +1,103 @@
+cmake_minimum_required(VERSION 3.10)
+project(wheelchair_localization)
+
+if(NOT CMAKE_BUILD_TYPE)
+  # Benchmarks are compared against Release builds of other packages.
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_STANDARD 14)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
+  diagnostic_updater
+  geometry_msgs
+  message_generation
+  nav_msgs
+  roscpp
+  rospy
+  sensor_msgs
+  std_srvs
+  tf2
+  tf2_eigen
+  tf2_geometry_msgs
+  tf2_ros
+)
+find_package(Eigen3 REQUIRED)
+
+catkin_python_setup()
+
+add_service_files(FILES SetPose.srv ToggleFilterProcessing.srv)
+generate_messages(DEPENDENCIES geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_filter
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp rospy
+                 sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
+  DEPENDS EIGEN3
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+# ROS-free filter core: Eigen only, no ROS headers.
+add_library(${PROJECT_NAME}_filter
+  src/filter/covariance_guard.cpp
+  src/filter/ekf.cpp
+  src/filter/fusion_scheduler.cpp
+  src/filter/measurement.cpp
+  src/filter/measurement_update.cpp
+  src/filter/motion_model.cpp
+  src/filter/process_noise.cpp
+)
+target_include_directories(${PROJECT_NAME}_filter PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+
+# ROS wrapper pieces shared by the node and its tests.
+add_library(${PROJECT_NAME}_ros
+  src/ros/ekf_diagnostics.cpp
+  src/ros/ekf_node.cpp
+  src/ros/ekf_parameters.cpp
+  src/ros/filter_output.cpp
+  src/ros/measurement_conversion.cpp
+  src/ros/parameter_reading.cpp
+  src/ros/sensor_subscriber.cpp
+  src/ros/transform_lookup.cpp
+)
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_filter ${catkin_LIBRARIES})
+
+add_executable(ekf_node src/nodes/ekf_node.cpp)
+target_link_libraries(ekf_node ${PROJECT_NAME}_ros)
+
+install(TARGETS ${PROJECT_NAME}_filter ${PROJECT_NAME}_ros ekf_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# Benchmarks: built by `make bench`, not by default.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(ekf_core_bench EXCLUDE_FROM_ALL bench/ekf_core_bench.cpp)
+  target_link_libraries(ekf_core_bench ${PROJECT_NAME}_filter benchmark::benchmark)
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_filter_core
+    test/gtest/test_motion_model.cpp
+    test/gtest/test_measurement_update.cpp
+    test/gtest/test_ekf.cpp
+    test/gtest/test_fusion_scheduler.cpp
+  )
+  target_link_libraries(test_filter_core ${PROJECT_NAME}_filter)
+  catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
+  target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros)
+
+  add_rostest(test/rostest/ekf_node_interfaces.test)
+  add_rostest(test/rostest/ekf_node_jackal_bag.test)
+  add_rostest(test/rostest/ekf_node_bad_parameters.test)
+endif()

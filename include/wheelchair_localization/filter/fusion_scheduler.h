@@ -1,0 +1,111 @@
+// Feeds measurements to the EKF in time order: the queue between sensor
+// callbacks and the filter, robot_localization's sensor_timeout prediction,
+// and the bounded history that lets a late measurement be fused in its place
+// (smooth_lagged_data) instead of being dropped.
+#ifndef WHEELCHAIR_LOCALIZATION_FILTER_FUSION_SCHEDULER_H
+#define WHEELCHAIR_LOCALIZATION_FILTER_FUSION_SCHEDULER_H
+
+#include <cstdint>
+#include <deque>
+#include <queue>
+#include <vector>
+
+#include "wheelchair_localization/filter/ekf.h"
+
+namespace wheelchair_localization
+{
+namespace filter
+{
+
+struct SchedulerOptions
+{
+  // With no measurement for this long, the filter predicts up to "now".
+  double sensor_timeout_s = 0.1;
+  // Late measurements: rewind and re-fuse (true), or reject and count (false).
+  bool smooth_lagged_data = false;
+  double history_length_s = 0.0;
+};
+
+struct SensorCounters
+{
+  std::uint64_t received = 0;
+  std::uint64_t fused = 0;
+  std::uint64_t rejected_invalid = 0;
+  std::uint64_t rejected_by_gate = 0;
+  std::uint64_t rejected_numerical = 0;
+  std::uint64_t rejected_late = 0;
+  // Normalised innovation squared of the last fused or gated measurement,
+  // and its running sum over `nis_count` measurements (for consistency checks).
+  double last_nis = 0.0;
+  double nis_sum = 0.0;
+  std::uint64_t nis_count = 0;
+  int last_nis_dof = 0;
+};
+
+class FusionScheduler
+{
+public:
+  FusionScheduler(const EkfOptions& ekf_options, const SchedulerOptions& options);
+
+  void enqueue(const Measurement& measurement);
+
+  // Fuses every queued measurement stamped at or before now_s, oldest first;
+  // predicts to now_s instead when no sensor has spoken for sensor_timeout_s.
+  // Returns how many measurements were fused.
+  int integrateUpTo(double now_s);
+
+  // Forgets queue and history and restarts the filter (time jumps, reset).
+  void reset();
+  // set_pose: the given state holds from time_s on.
+  void setState(const StateVector& state, const StateMatrix& covariance, double time_s);
+
+  const Ekf& filter() const { return ekf_; }
+  // Time of the filter's state (its last measurement or timeout prediction).
+  double stateTime() const { return state_time_s_; }
+  const std::vector<SensorCounters>& sensorCounters() const { return sensors_; }
+  std::size_t queuedCount() const { return queue_.size(); }
+  std::uint64_t timeoutPredictions() const { return timeout_predictions_; }
+  std::uint64_t rewinds() const { return rewinds_; }
+
+private:
+  struct LaterFirst
+  {
+    bool operator()(const Measurement& a, const Measurement& b) const { return a.time_s > b.time_s; }
+  };
+  // One step of the filter: a measurement, or a timeout prediction to time_s.
+  struct HistoryEntry
+  {
+    double time_s;
+    bool has_measurement;
+    Measurement measurement;
+    UpdateOutcome outcome;
+    StateVector state_before;
+    StateMatrix covariance_before;
+    double state_time_before_s;
+    bool initialized_before;
+  };
+
+  SensorCounters& countersFor(int sensor_id);
+  void count(const Measurement& measurement, const UpdateResult& result);
+  void uncount(const Measurement& measurement, UpdateOutcome outcome);
+  // Returns true when the measurement was fused.
+  bool process(const Measurement& measurement);
+  // Restores the filter to before the oldest history entry later than time_s
+  // and re-queues the measurements recorded after it. False if history is too short.
+  bool rewindTo(double time_s);
+  void trimHistory();
+
+  Ekf ekf_;
+  SchedulerOptions options_;
+  double state_time_s_ = 0.0;
+  std::priority_queue<Measurement, std::vector<Measurement>, LaterFirst> queue_;
+  std::deque<HistoryEntry> history_;
+  std::vector<SensorCounters> sensors_;
+  std::uint64_t timeout_predictions_ = 0;
+  std::uint64_t rewinds_ = 0;
+};
+
+}  // namespace filter
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_FILTER_FUSION_SCHEDULER_H

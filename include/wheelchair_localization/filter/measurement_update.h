@@ -1,0 +1,70 @@
+// The pieces of the EKF correction step, one equation each:
+//   y = z - H x        (angles wrapped)
+//   S = H P H^T + R
+//   d^2 = y^T S^-1 y   (gate: reject when d^2 >= threshold^2)
+//   K = P H^T S^-1
+//   x = x + K y
+//   P = (I - K H) P (I - K H)^T + K R K^T   (Joseph form)
+// H only selects state elements, so H P H^T and P H^T are block reads of P.
+#ifndef WHEELCHAIR_LOCALIZATION_FILTER_MEASUREMENT_UPDATE_H
+#define WHEELCHAIR_LOCALIZATION_FILTER_MEASUREMENT_UPDATE_H
+
+#include <Eigen/Cholesky>
+
+#include "wheelchair_localization/filter/measurement.h"
+
+namespace wheelchair_localization
+{
+namespace filter
+{
+
+enum class MeasurementCheck
+{
+  kValid,
+  kEmpty,
+  kBadStateIndex,
+  kNonFiniteValue,
+  kNonFiniteCovariance,
+  kAsymmetricCovariance,
+  kNotPositiveSemiDefinite,
+};
+
+const char* toString(MeasurementCheck check);
+
+// Smallest variance a measurement may claim; zero covariances (common from
+// drivers that leave them unset) are raised to this so S stays invertible.
+constexpr double kMinMeasurementVariance = 1e-9;
+
+// Validates values and covariance without modifying them.
+MeasurementCheck checkMeasurement(const Measurement& measurement);
+
+// Raises diagonal entries below kMinMeasurementVariance.
+void floorMeasurementVariance(MeasurementMatrix& covariance);
+
+using GainMatrix = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, 0, kStateSize, kStateSize>;
+
+struct Innovation
+{
+  MeasurementVector residual;      // y
+  MeasurementMatrix covariance;    // S
+  GainMatrix state_cross_covariance;  // P H^T
+};
+
+Innovation computeInnovation(const StateVector& state, const StateMatrix& covariance, const Measurement& measurement);
+
+// Squared Mahalanobis distance y^T S^-1 y, from a factorisation of S.
+double squaredMahalanobisDistance(const MeasurementVector& residual,
+                                  const Eigen::LLT<MeasurementMatrix>& innovation_covariance_llt);
+
+bool passesMahalanobisGate(double squared_distance, double threshold);
+
+// K = P H^T S^-1.
+GainMatrix kalmanGain(const Innovation& innovation, const Eigen::LLT<MeasurementMatrix>& innovation_covariance_llt);
+
+// P = (I - K H) P (I - K H)^T + K R K^T, in O(n^2 m) using H's selection structure.
+void josephCovarianceUpdate(StateMatrix& covariance, const GainMatrix& gain, const Measurement& measurement);
+
+}  // namespace filter
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_FILTER_MEASUREMENT_UPDATE_H

@@ -1,0 +1,41 @@
+#ifndef WHEELCHAIR_LOCALIZATION_ROS_EKF_DIAGNOSTICS_H
+#define WHEELCHAIR_LOCALIZATION_ROS_EKF_DIAGNOSTICS_H
+
+#include <memory>
+#include <vector>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+
+#include "wheelchair_localization/filter/fusion_scheduler.h"
+#include "wheelchair_localization/ros/sensor_subscriber.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+// /diagnostics for ekf_node: one status for the filter, one per sensor
+// (messages, fusions, each kind of rejection, last NIS, silence).
+class EkfDiagnostics
+{
+public:
+  EkfDiagnostics(const filter::FusionScheduler& scheduler,
+                 const std::vector<std::unique_ptr<SensorSubscriber>>& sensors, double sensor_timeout_s);
+  // Rate-limited by diagnostic_updater (about 1 Hz); cheap to call every cycle.
+  void update() { updater_.update(); }
+
+private:
+  void filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void sensorStatus(std::size_t index, diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  const filter::FusionScheduler& scheduler_;
+  const std::vector<std::unique_ptr<SensorSubscriber>>& sensors_;
+  double silence_warning_s_;
+  diagnostic_updater::Updater updater_;
+  std::vector<std::uint64_t> rejected_at_last_report_;
+};
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_ROS_EKF_DIAGNOSTICS_H

@@ -1,0 +1,72 @@
+// ekf_node: robot_localization's ekf_localization_node interface around our
+// ROS-free filter. This class only wires: parameters in, sensors to the
+// scheduler, state out as topics and tf, services and diagnostics.
+#ifndef WHEELCHAIR_LOCALIZATION_ROS_EKF_NODE_H
+#define WHEELCHAIR_LOCALIZATION_ROS_EKF_NODE_H
+
+#include <memory>
+#include <vector>
+
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <ros/ros.h>
+#include <std_srvs/Empty.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "wheelchair_localization/SetPose.h"
+#include "wheelchair_localization/ToggleFilterProcessing.h"
+#include "wheelchair_localization/filter/fusion_scheduler.h"
+#include "wheelchair_localization/ros/ekf_diagnostics.h"
+#include "wheelchair_localization/ros/ekf_parameters.h"
+#include "wheelchair_localization/ros/sensor_subscriber.h"
+#include "wheelchair_localization/ros/transform_lookup.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+class EkfNode
+{
+public:
+  EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters);
+
+private:
+  void onTimer(const ros::TimerEvent& event);
+  void enqueue(const filter::Measurement& measurement);
+  void publish(const ros::Time& now);
+  void publishTransform(const filter::StateVector& state, const ros::Time& stamp);
+  void applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose);
+  void onSetPoseTopic(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& pose);
+  bool onSetPose(SetPose::Request& request, SetPose::Response& response);
+  bool onToggle(ToggleFilterProcessing::Request& request, ToggleFilterProcessing::Response& response);
+  bool onEnable(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  void reset();
+
+  EkfNodeParameters parameters_;
+  filter::FusionScheduler scheduler_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  TransformLookup transforms_;
+  std::vector<std::unique_ptr<SensorSubscriber>> sensors_;
+  std::unique_ptr<EkfDiagnostics> diagnostics_;
+  ros::Publisher odometry_publisher_;
+  ros::Publisher acceleration_publisher_;
+  ros::Subscriber set_pose_subscriber_;
+  ros::ServiceServer set_pose_service_;
+  ros::ServiceServer toggle_service_;
+  ros::ServiceServer enable_service_;
+  ros::Timer timer_;
+  bool enabled_ = true;
+  ros::Time last_cycle_time_;
+  double last_published_state_time_s_ = -1.0;
+};
+
+// Loads parameters, reports the ignored ones, runs the node; returns the exit code.
+int runEkfNode(int argc, char** argv);
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_ROS_EKF_NODE_H

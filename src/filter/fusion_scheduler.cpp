@@ -1,0 +1,210 @@
+#include "wheelchair_localization/filter/fusion_scheduler.h"
+
+#include <algorithm>
+
+namespace wheelchair_localization
+{
+namespace filter
+{
+
+FusionScheduler::FusionScheduler(const EkfOptions& ekf_options, const SchedulerOptions& options)
+  : ekf_(ekf_options), options_(options)
+{
+}
+
+SensorCounters& FusionScheduler::countersFor(int sensor_id)
+{
+  if (sensor_id >= static_cast<int>(sensors_.size()))
+  {
+    sensors_.resize(sensor_id + 1);
+  }
+  return sensors_[sensor_id];
+}
+
+void FusionScheduler::enqueue(const Measurement& measurement)
+{
+  ++countersFor(measurement.sensor_id).received;
+  queue_.push(measurement);
+}
+
+int FusionScheduler::integrateUpTo(double now_s)
+{
+  int fused = 0;
+  bool processed_any = false;
+  while (!queue_.empty() && queue_.top().time_s <= now_s)
+  {
+    const Measurement measurement = queue_.top();
+    queue_.pop();
+    processed_any = true;
+    if (ekf_.isInitialized() && measurement.time_s < state_time_s_)
+    {
+      if (!options_.smooth_lagged_data || !rewindTo(measurement.time_s))
+      {
+        ++countersFor(measurement.sensor_id).rejected_late;
+        continue;
+      }
+    }
+    if (process(measurement))
+    {
+      ++fused;
+    }
+  }
+  if (!processed_any && ekf_.isInitialized() && now_s - state_time_s_ >= options_.sensor_timeout_s)
+  {
+    if (options_.smooth_lagged_data)
+    {
+      history_.push_back(
+          HistoryEntry{ now_s, false, Measurement(), UpdateOutcome::kFused, ekf_.state(), ekf_.covariance(),
+                        state_time_s_, true });
+    }
+    ekf_.predict(now_s - state_time_s_);
+    state_time_s_ = now_s;
+    ++timeout_predictions_;
+  }
+  trimHistory();
+  return fused;
+}
+
+bool FusionScheduler::process(const Measurement& measurement)
+{
+  HistoryEntry entry{ measurement.time_s, true, measurement, UpdateOutcome::kFused, ekf_.state(),
+                      ekf_.covariance(), state_time_s_, ekf_.isInitialized() };
+  if (ekf_.isInitialized())
+  {
+    ekf_.predict(measurement.time_s - state_time_s_);
+  }
+  const UpdateResult result = ekf_.correct(measurement);
+  count(measurement, result);
+  // The prediction happened whether or not the measurement was accepted, so the
+  // state now belongs to the measurement's time either way.
+  state_time_s_ = std::max(state_time_s_, measurement.time_s);
+  if (options_.smooth_lagged_data)
+  {
+    entry.outcome = result.outcome;
+    history_.push_back(entry);
+  }
+  return result.outcome == UpdateOutcome::kFused || result.outcome == UpdateOutcome::kInitialized;
+}
+
+void FusionScheduler::count(const Measurement& measurement, const UpdateResult& result)
+{
+  SensorCounters& counters = countersFor(measurement.sensor_id);
+  if (result.outcome == UpdateOutcome::kFused || result.outcome == UpdateOutcome::kRejectedByGate)
+  {
+    counters.last_nis = result.squared_mahalanobis;
+    counters.nis_sum += result.squared_mahalanobis;
+    ++counters.nis_count;
+    counters.last_nis_dof = measurement.size();
+  }
+  switch (result.outcome)
+  {
+    case UpdateOutcome::kFused:
+    case UpdateOutcome::kInitialized:
+      ++counters.fused;
+      break;
+    case UpdateOutcome::kRejectedInvalid:
+      ++counters.rejected_invalid;
+      break;
+    case UpdateOutcome::kRejectedByGate:
+      ++counters.rejected_by_gate;
+      break;
+    case UpdateOutcome::kRejectedNumerical:
+      ++counters.rejected_numerical;
+      break;
+  }
+}
+
+// A rewound measurement is processed again; its first outcome must not count twice.
+void FusionScheduler::uncount(const Measurement& measurement, UpdateOutcome outcome)
+{
+  SensorCounters& counters = countersFor(measurement.sensor_id);
+  switch (outcome)
+  {
+    case UpdateOutcome::kFused:
+    case UpdateOutcome::kInitialized:
+      --counters.fused;
+      break;
+    case UpdateOutcome::kRejectedInvalid:
+      --counters.rejected_invalid;
+      break;
+    case UpdateOutcome::kRejectedByGate:
+      --counters.rejected_by_gate;
+      break;
+    case UpdateOutcome::kRejectedNumerical:
+      --counters.rejected_numerical;
+      break;
+  }
+}
+
+bool FusionScheduler::rewindTo(double time_s)
+{
+  // Everything after time_s is redone, starting from the state before the
+  // oldest step later than time_s; that state must itself be no later than time_s.
+  std::size_t first_later = history_.size();
+  while (first_later > 0 && history_[first_later - 1].time_s > time_s)
+  {
+    --first_later;
+  }
+  if (first_later == history_.size() || history_[first_later].state_time_before_s > time_s)
+  {
+    return false;
+  }
+  const HistoryEntry& restore = history_[first_later];
+  if (restore.initialized_before)
+  {
+    ekf_.setState(restore.state_before, restore.covariance_before);
+  }
+  else
+  {
+    ekf_.reset();
+  }
+  state_time_s_ = restore.state_time_before_s;
+  for (std::size_t i = first_later; i < history_.size(); ++i)
+  {
+    if (history_[i].has_measurement)
+    {
+      uncount(history_[i].measurement, history_[i].outcome);
+      queue_.push(history_[i].measurement);
+    }
+  }
+  history_.erase(history_.begin() + static_cast<std::ptrdiff_t>(first_later), history_.end());
+  ++rewinds_;
+  return true;
+}
+
+void FusionScheduler::trimHistory()
+{
+  while (!history_.empty() && history_.front().time_s < state_time_s_ - options_.history_length_s)
+  {
+    history_.pop_front();
+  }
+}
+
+void FusionScheduler::reset()
+{
+  ekf_.reset();
+  queue_ = decltype(queue_)();
+  history_.clear();
+  state_time_s_ = 0.0;
+}
+
+void FusionScheduler::setState(const StateVector& state, const StateMatrix& covariance, double time_s)
+{
+  ekf_.setState(state, covariance);
+  history_.clear();
+  // Measurements older than the new pose would drag it back; drop them.
+  decltype(queue_) kept;
+  while (!queue_.empty())
+  {
+    if (queue_.top().time_s >= time_s)
+    {
+      kept.push(queue_.top());
+    }
+    queue_.pop();
+  }
+  queue_ = kept;
+  state_time_s_ = time_s;
+}
+
+}  // namespace filter
+}  // namespace wheelchair_localization

@@ -1,0 +1,98 @@
+#include "wheelchair_localization/ros/ekf_diagnostics.h"
+
+#include <algorithm>
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+namespace
+{
+
+// A sensor silent for this long (or for the filter's sensor_timeout, if longer) is reported stale.
+constexpr double kMinSilenceWarning_s = 1.0;
+
+std::uint64_t totalRejected(const filter::SensorCounters& c)
+{
+  return c.rejected_invalid + c.rejected_by_gate + c.rejected_numerical + c.rejected_late;
+}
+
+}  // namespace
+
+EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
+                               const std::vector<std::unique_ptr<SensorSubscriber>>& sensors,
+                               double sensor_timeout_s)
+  : scheduler_(scheduler)
+  , sensors_(sensors)
+  , silence_warning_s_(std::max(kMinSilenceWarning_s, sensor_timeout_s))
+  , rejected_at_last_report_(sensors.size(), 0)
+{
+  updater_.setHardwareID("none");
+  updater_.add("filter", this, &EkfDiagnostics::filterStatus);
+  for (std::size_t i = 0; i < sensors_.size(); ++i)
+  {
+    updater_.add("sensor " + sensors_[i]->parameters().name + " (" + sensors_[i]->parameters().topic + ")",
+                 [this, i](diagnostic_updater::DiagnosticStatusWrapper& status) { sensorStatus(i, status); });
+  }
+}
+
+void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  const filter::Ekf& ekf = scheduler_.filter();
+  if (!ekf.isInitialized())
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for a first measurement");
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "fusing");
+  }
+  status.add("state time (s)", scheduler_.stateTime());
+  status.add("predictions", ekf.counters().predictions);
+  status.add("fused", ekf.counters().fused);
+  status.add("timeout predictions", scheduler_.timeoutPredictions());
+  status.add("rewinds for lagged data", scheduler_.rewinds());
+  status.add("covariance repairs", ekf.counters().covariance_repairs);
+  status.add("queued measurements", scheduler_.queuedCount());
+}
+
+void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  const SensorSubscriber& sensor = *sensors_[index];
+  const auto& all = scheduler_.sensorCounters();
+  const filter::SensorCounters counters =
+      index < all.size() ? all[index] : filter::SensorCounters();
+  const double silence_s = sensor.secondsSinceLastMessage(ros::Time::now());
+  const std::uint64_t rejected = totalRejected(counters) + sensor.dropped_no_transform();
+  if (sensor.messages() == 0)
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no messages yet");
+  }
+  else if (silence_s > silence_warning_s_)
+  {
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "silent for %.1f s (timed out)", silence_s);
+  }
+  else if (rejected > rejected_at_last_report_[index])
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "measurements rejected since last report");
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "fusing");
+  }
+  rejected_at_last_report_[index] = rejected;
+  status.add("messages", sensor.messages());
+  status.add("seconds since last message", silence_s);
+  status.add("measurements queued", counters.received);
+  status.add("fused", counters.fused);
+  status.add("rejected: invalid (NaN/Inf, bad covariance)", counters.rejected_invalid);
+  status.add("rejected: Mahalanobis gate", counters.rejected_by_gate);
+  status.add("rejected: numerical", counters.rejected_numerical);
+  status.add("rejected: older than filter state", counters.rejected_late);
+  status.add("dropped: no transform", sensor.dropped_no_transform());
+  status.add("last NIS", counters.last_nis);
+  status.add("mean NIS", counters.nis_count > 0 ? counters.nis_sum / counters.nis_count : 0.0);
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization

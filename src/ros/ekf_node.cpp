@@ -1,0 +1,227 @@
+#include "wheelchair_localization/ros/ekf_node.h"
+
+#include <tf2_eigen/tf2_eigen.h>
+
+#include "wheelchair_localization/ros/filter_output.h"
+#include "wheelchair_localization/ros/parameter_reading.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters)
+  : parameters_(parameters)
+  , scheduler_(parameters.ekfOptions(), parameters.schedulerOptions())
+  , tf_listener_(tf_buffer_)
+  , transforms_(tf_buffer_, parameters.transform_timeout_s)
+  , enabled_(!parameters.disabled_at_startup)
+{
+  const FrameNames frames{ parameters_.world_frame, parameters_.base_link_frame };
+  for (std::size_t i = 0; i < parameters_.sensors.size(); ++i)
+  {
+    sensors_.emplace_back(new SensorSubscriber(
+        nh, parameters_.sensors[i], static_cast<int>(i), frames, parameters_.gravitational_acceleration_mps2,
+        transforms_, scheduler_.filter(), [this](const filter::Measurement& m) { enqueue(m); }));
+    ROS_INFO_STREAM("ekf_node: " << parameters_.sensors[i].name << " <- " << nh.resolveName(parameters_.sensors[i].topic));
+  }
+  if (parameters_.print_diagnostics)
+  {
+    diagnostics_.reset(new EkfDiagnostics(scheduler_, sensors_, parameters_.sensor_timeout_s));
+  }
+  odometry_publisher_ = nh.advertise<nav_msgs::Odometry>("odometry/filtered", 20);
+  if (parameters_.publish_acceleration)
+  {
+    acceleration_publisher_ = nh.advertise<geometry_msgs::AccelWithCovarianceStamped>("accel/filtered", 20);
+  }
+  set_pose_subscriber_ = nh.subscribe("set_pose", 1, &EkfNode::onSetPoseTopic, this);
+  set_pose_service_ = nh.advertiseService("set_pose", &EkfNode::onSetPose, this);
+  toggle_service_ = nh.advertiseService("toggle", &EkfNode::onToggle, this);
+  enable_service_ = nh.advertiseService("enable", &EkfNode::onEnable, this);
+  timer_ = nh.createTimer(ros::Duration(1.0 / parameters_.frequency_hz), &EkfNode::onTimer, this);
+  (void)private_nh;
+}
+
+void EkfNode::enqueue(const filter::Measurement& measurement)
+{
+  if (enabled_)
+  {
+    scheduler_.enqueue(measurement);
+  }
+}
+
+void EkfNode::onTimer(const ros::TimerEvent&)
+{
+  const ros::Time now = ros::Time::now();
+  if (!last_cycle_time_.isZero() && now < last_cycle_time_)
+  {
+    if (parameters_.reset_on_time_jump)
+    {
+      ROS_WARN_STREAM("ekf_node: time jumped back by " << (last_cycle_time_ - now).toSec() << " s; resetting");
+      reset();
+    }
+  }
+  last_cycle_time_ = now;
+  if (enabled_)
+  {
+    scheduler_.integrateUpTo(now.toSec());
+    publish(now);
+  }
+  if (diagnostics_)
+  {
+    diagnostics_->update();
+  }
+}
+
+void EkfNode::publish(const ros::Time& now)
+{
+  const filter::Ekf& ekf = scheduler_.filter();
+  if (!ekf.isInitialized())
+  {
+    return;
+  }
+  filter::StateVector state = ekf.state();
+  filter::StateMatrix covariance = ekf.covariance();
+  ros::Time stamp(scheduler_.stateTime());
+  if (parameters_.predict_to_current_time && now.toSec() > scheduler_.stateTime())
+  {
+    ekf.extrapolate(now.toSec() - scheduler_.stateTime(), state, covariance);
+    stamp = now;
+  }
+  else if (scheduler_.stateTime() == last_published_state_time_s_)
+  {
+    // Nothing new since the last cycle: do not repeat the same message.
+    return;
+  }
+  last_published_state_time_s_ = scheduler_.stateTime();
+  odometry_publisher_.publish(
+      makeOdometry(state, covariance, stamp, parameters_.world_frame, parameters_.base_link_frame));
+  if (parameters_.publish_acceleration)
+  {
+    acceleration_publisher_.publish(makeAcceleration(state, covariance, stamp, parameters_.base_link_frame));
+  }
+  if (parameters_.publish_tf)
+  {
+    publishTransform(state, stamp);
+  }
+}
+
+void EkfNode::publishTransform(const filter::StateVector& state, const ros::Time& stamp)
+{
+  const ros::Time tf_stamp = stamp + ros::Duration(parameters_.transform_time_offset_s);
+  const Eigen::Isometry3d world_from_base = statePose(state);
+  if (parameters_.world_frame == parameters_.odom_frame)
+  {
+    tf_broadcaster_.sendTransform(
+        makeTransform(world_from_base, tf_stamp, parameters_.odom_frame, parameters_.base_link_frame));
+    return;
+  }
+  // world is map: publish map -> odom so that map -> odom -> base_link equals our estimate.
+  Eigen::Isometry3d odom_from_base;
+  if (!transforms_.lookup(parameters_.odom_frame, parameters_.base_link_frame, stamp, odom_from_base))
+  {
+    return;
+  }
+  tf_broadcaster_.sendTransform(makeTransform(world_from_base * odom_from_base.inverse(), tf_stamp,
+                                              parameters_.map_frame, parameters_.odom_frame));
+}
+
+void EkfNode::applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose)
+{
+  Eigen::Isometry3d pose_frame;
+  tf2::fromMsg(pose.pose.pose, pose_frame);
+  Eigen::Isometry3d world_from_frame;
+  const std::string frame = pose.header.frame_id.empty() ? parameters_.world_frame
+                                                         : stripLeadingSlash(pose.header.frame_id);
+  if (!transforms_.lookup(parameters_.world_frame, frame, pose.header.stamp, world_from_frame))
+  {
+    ROS_ERROR_STREAM("ekf_node: set_pose in frame '" << frame << "' cannot be brought into '"
+                                                      << parameters_.world_frame << "'; ignored");
+    return;
+  }
+  filter::StateVector state = filter::StateVector::Zero();
+  state.head<6>() = poseVector(world_from_frame * pose_frame);
+  filter::StateMatrix covariance = parameters_.initial_estimate_covariance;
+  covariance.topLeftCorner<6, 6>() = rotateCovariance(
+      Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(pose.pose.covariance.data()),
+      world_from_frame.rotation());
+  const double time_s = pose.header.stamp.isZero() ? ros::Time::now().toSec() : pose.header.stamp.toSec();
+  for (auto& sensor : sensors_)
+  {
+    sensor->reset();
+  }
+  scheduler_.setState(state, covariance, time_s);
+  last_published_state_time_s_ = -1.0;
+  ROS_INFO_STREAM("ekf_node: pose set to " << state.head<6>().transpose());
+}
+
+void EkfNode::onSetPoseTopic(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& pose)
+{
+  applyPose(*pose);
+}
+
+bool EkfNode::onSetPose(SetPose::Request& request, SetPose::Response&)
+{
+  applyPose(request.pose);
+  return true;
+}
+
+bool EkfNode::onToggle(ToggleFilterProcessing::Request& request, ToggleFilterProcessing::Response& response)
+{
+  if (request.on != enabled_)
+  {
+    ROS_INFO_STREAM("ekf_node: filter processing " << (request.on ? "resumed" : "paused"));
+  }
+  enabled_ = request.on;
+  response.status = true;
+  return true;
+}
+
+bool EkfNode::onEnable(std_srvs::Empty::Request&, std_srvs::Empty::Response&)
+{
+  enabled_ = true;
+  return true;
+}
+
+void EkfNode::reset()
+{
+  scheduler_.reset();
+  tf_buffer_.clear();
+  for (auto& sensor : sensors_)
+  {
+    sensor->reset();
+  }
+  last_published_state_time_s_ = -1.0;
+}
+
+int runEkfNode(int argc, char** argv)
+{
+  ros::init(argc, argv, "ekf_node");
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
+  EkfNodeParameters parameters;
+  try
+  {
+    std::vector<std::string> ignored;
+    parameters = loadEkfNodeParameters(private_nh, ignored);
+    for (const std::string& message : ignored)
+    {
+      ROS_WARN_STREAM("ekf_node: " << message);
+    }
+  }
+  catch (const ParameterError& error)
+  {
+    ROS_FATAL_STREAM("ekf_node: " << error.what());
+    return 2;
+  }
+  if (parameters.sensors.empty())
+  {
+    ROS_WARN("ekf_node: no sensors configured (odom0, imu0, pose0, twist0, ...): nothing to fuse");
+  }
+  EkfNode node(nh, private_nh, parameters);
+  ros::spin();
+  return 0;
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization

@@ -1,0 +1,295 @@
+#include "wheelchair_localization/ros/ekf_parameters.h"
+
+#include <cmath>
+#include <regex>
+#include <set>
+
+#include <ros/param.h>
+
+#include "wheelchair_localization/ros/parameter_reading.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+namespace
+{
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// robot_localization's defaults (its template YAML) for the two covariances.
+const double kDefaultProcessNoiseDiagonal[filter::kStateSize] = { 0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025,
+                                                                 0.04, 0.01, 0.01, 0.02, 0.01, 0.01, 0.015 };
+constexpr double kDefaultInitialVariance = 1e-9;
+
+// robot_localization parameters we know and deliberately do not implement.
+const std::set<std::string> kUnsupported = {
+  "use_control",        "stamped_control",     "control_timeout",     "control_config",  "acceleration_limits",
+  "deceleration_limits", "acceleration_gains", "deceleration_gains",  "debug",           "debug_out_file",
+  "permit_corrected_publication",
+};
+
+const std::set<std::string> kGlobalNames = {
+  "frequency",          "sensor_timeout",        "two_d_mode",          "transform_time_offset",
+  "transform_timeout",  "print_diagnostics",     "publish_tf",          "publish_acceleration",
+  "map_frame",          "odom_frame",            "base_link_frame",     "world_frame",
+  "process_noise_covariance", "initial_estimate_covariance", "dynamic_process_noise_covariance",
+  "use_dynamic_process_noise", "initial_state",  "reset_on_time_jump",  "smooth_lagged_data",
+  "history_length",     "gravitational_acceleration", "predict_to_current_time", "disabled_at_startup",
+};
+
+const std::set<std::string> kSensorSuffixes = {
+  "",
+  "_config",
+  "_differential",
+  "_relative",
+  "_queue_size",
+  "_nodelay",
+  "_pose_rejection_threshold",
+  "_twist_rejection_threshold",
+  "_linear_acceleration_rejection_threshold",
+  "_remove_gravitational_acceleration",
+};
+
+const std::set<std::string> kUnsupportedSensorSuffixes = { "_pose_use_child_frame" };
+
+// Reads a 15x15 matrix given as 225 numbers (robot_localization's layout) or
+// as 15 numbers (its diagonal); validates symmetry and non-negative variances.
+bool readStateMatrix(const ros::NodeHandle& nh, const std::string& name, filter::StateMatrix& matrix)
+{
+  const std::vector<double> values = readDoubleList(nh, name);
+  constexpr int n = filter::kStateSize;
+  if (values.empty())
+  {
+    return false;
+  }
+  if (values.size() == static_cast<std::size_t>(n))
+  {
+    matrix = filter::StateVector(Eigen::Map<const filter::StateVector>(values.data())).asDiagonal();
+  }
+  else if (values.size() == static_cast<std::size_t>(n * n))
+  {
+    matrix = Eigen::Map<const Eigen::Matrix<double, n, n, Eigen::RowMajor>>(values.data());
+  }
+  else
+  {
+    throw ParameterError(name, "has " + std::to_string(values.size()) +
+                                   " elements, must have 225 (a 15x15 matrix, row-major) or 15 (its diagonal)");
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    if (matrix(i, i) < 0.0)
+    {
+      throw ParameterError(name, "has a negative variance on diagonal element " + std::to_string(i) +
+                                     "; variances must be >= 0");
+    }
+  }
+  if ((matrix - matrix.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, matrix.cwiseAbs().maxCoeff()))
+  {
+    throw ParameterError(name, "is not symmetric");
+  }
+  return true;
+}
+
+void readSensor(const ros::NodeHandle& nh, SensorType type, int index, SensorParameters& sensor)
+{
+  sensor.type = type;
+  sensor.name = std::string(sensorPrefix(type)) + std::to_string(index);
+  const std::string& n = sensor.name;
+  sensor.topic = readString(nh, n, "");
+  if (sensor.topic.empty())
+  {
+    throw ParameterError(n, "must name a topic");
+  }
+  const std::vector<bool> config = readBoolList(nh, n + "_config");
+  if (config.size() != static_cast<std::size_t>(filter::kStateSize))
+  {
+    throw ParameterError(n + "_config", "has " + std::to_string(config.size()) +
+                                            " elements, must have 15 booleans (x y z roll pitch yaw vx vy vz "
+                                            "vroll vpitch vyaw ax ay az)");
+  }
+  for (int i = 0; i < filter::kStateSize; ++i)
+  {
+    sensor.update_vector[i] = config[i];
+  }
+  sensor.differential = readBool(nh, n + "_differential", false);
+  sensor.relative = readBool(nh, n + "_relative", false);
+  sensor.queue_size = readInt(nh, n + "_queue_size", 1, 1, 100000);
+  sensor.nodelay = readBool(nh, n + "_nodelay", false);
+  const double max = std::numeric_limits<double>::max();
+  sensor.pose_rejection_threshold = readDouble(nh, n + "_pose_rejection_threshold", max, 0.0, max);
+  sensor.twist_rejection_threshold = readDouble(nh, n + "_twist_rejection_threshold", max, 0.0, max);
+  sensor.linear_acceleration_rejection_threshold =
+      readDouble(nh, n + "_linear_acceleration_rejection_threshold", max, 0.0, max);
+  sensor.remove_gravitational_acceleration = readBool(nh, n + "_remove_gravitational_acceleration", false);
+  if (sensor.differential && sensor.relative)
+  {
+    throw ParameterError(n + "_differential", "and " + n + "_relative cannot both be true");
+  }
+}
+
+// Reports parameters under our namespace that nothing reads.
+void findIgnored(const ros::NodeHandle& nh, const EkfNodeParameters& params, std::vector<std::string>& ignored)
+{
+  std::set<std::string> sensors_loaded;
+  for (const SensorParameters& s : params.sensors)
+  {
+    sensors_loaded.insert(s.name);
+  }
+  std::vector<std::string> all_names;
+  ros::param::getParamNames(all_names);
+  const std::string prefix = nh.getNamespace() == "/" ? "/" : nh.getNamespace() + "/";
+  const std::regex sensor_pattern("^(odom|imu|pose|twist)([0-9]+)(.*)$");
+  for (const std::string& full : all_names)
+  {
+    if (full.compare(0, prefix.size(), prefix) != 0)
+    {
+      continue;
+    }
+    const std::string name = full.substr(prefix.size());
+    if (name.find('/') != std::string::npos || kGlobalNames.count(name) > 0)
+    {
+      continue;
+    }
+    std::smatch match;
+    if (kUnsupported.count(name) > 0)
+    {
+      ignored.push_back(name + ": a robot_localization parameter ekf_node does not support yet; ignored");
+    }
+    else if (std::regex_match(name, match, sensor_pattern))
+    {
+      const std::string sensor = match[1].str() + match[2].str();
+      const std::string suffix = match[3].str();
+      if (kUnsupportedSensorSuffixes.count(suffix) > 0)
+      {
+        ignored.push_back(name + ": a robot_localization parameter ekf_node does not support yet; ignored");
+      }
+      else if (kSensorSuffixes.count(suffix) == 0)
+      {
+        ignored.push_back(name + ": not a parameter of ekf_node; ignored");
+      }
+      else if (sensors_loaded.count(sensor) == 0)
+      {
+        ignored.push_back(name + ": sensor numbering must be contiguous from 0 (as in robot_localization); " +
+                          sensor + " is not loaded");
+      }
+    }
+    else
+    {
+      ignored.push_back(name + ": not a parameter of ekf_node; ignored");
+    }
+  }
+}
+
+}  // namespace
+
+const char* sensorPrefix(SensorType type)
+{
+  switch (type)
+  {
+    case SensorType::kOdometry:
+      return "odom";
+    case SensorType::kImu:
+      return "imu";
+    case SensorType::kPose:
+      return "pose";
+    case SensorType::kTwist:
+      return "twist";
+  }
+  return "unknown";
+}
+
+filter::EkfOptions EkfNodeParameters::ekfOptions() const
+{
+  filter::EkfOptions options;
+  options.process_noise = process_noise;
+  options.initial_state = initial_state;
+  options.initial_covariance = initial_estimate_covariance;
+  options.two_d_mode = two_d_mode;
+  return options;
+}
+
+filter::SchedulerOptions EkfNodeParameters::schedulerOptions() const
+{
+  filter::SchedulerOptions options;
+  options.sensor_timeout_s = sensor_timeout_s;
+  options.smooth_lagged_data = smooth_lagged_data;
+  options.history_length_s = history_length_s;
+  return options;
+}
+
+EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<std::string>& ignored)
+{
+  EkfNodeParameters p;
+  p.frequency_hz = readDouble(nh, "frequency", 30.0, 1e-3, 10000.0);
+  p.sensor_timeout_s = readDouble(nh, "sensor_timeout", 1.0 / p.frequency_hz, 0.0, kInf);
+  p.two_d_mode = readBool(nh, "two_d_mode", false);
+  p.transform_time_offset_s = readDouble(nh, "transform_time_offset", 0.0, -kInf, kInf);
+  p.transform_timeout_s = readDouble(nh, "transform_timeout", 0.0, 0.0, kInf);
+  p.print_diagnostics = readBool(nh, "print_diagnostics", true);
+  p.publish_tf = readBool(nh, "publish_tf", true);
+  p.publish_acceleration = readBool(nh, "publish_acceleration", false);
+  p.predict_to_current_time = readBool(nh, "predict_to_current_time", false);
+  p.disabled_at_startup = readBool(nh, "disabled_at_startup", false);
+  p.reset_on_time_jump = readBool(nh, "reset_on_time_jump", false);
+  p.smooth_lagged_data = readBool(nh, "smooth_lagged_data", false);
+  p.history_length_s = readDouble(nh, "history_length", 0.0, 0.0, 3600.0);
+  p.gravitational_acceleration_mps2 = readDouble(nh, "gravitational_acceleration", 9.80665, 0.0, 100.0);
+
+  p.map_frame = readString(nh, "map_frame", "map");
+  p.odom_frame = readString(nh, "odom_frame", "odom");
+  p.base_link_frame = readString(nh, "base_link_frame", "base_link");
+  p.world_frame = readString(nh, "world_frame", p.odom_frame);
+  for (const char* name : { "map_frame", "odom_frame", "base_link_frame", "world_frame" })
+  {
+    if (readString(nh, name, "x").empty())
+    {
+      throw ParameterError(name, "must not be empty");
+    }
+  }
+  if (p.map_frame == p.odom_frame || p.odom_frame == p.base_link_frame || p.map_frame == p.base_link_frame)
+  {
+    throw ParameterError("map_frame", "odom_frame and base_link_frame must all differ (REP-105)");
+  }
+  if (p.world_frame != p.map_frame && p.world_frame != p.odom_frame)
+  {
+    throw ParameterError("world_frame", "is '" + p.world_frame + "', must equal map_frame ('" + p.map_frame +
+                                            "') or odom_frame ('" + p.odom_frame + "')");
+  }
+
+  p.process_noise.covariance_per_s =
+      filter::StateVector(Eigen::Map<const filter::StateVector>(kDefaultProcessNoiseDiagonal)).asDiagonal();
+  readStateMatrix(nh, "process_noise_covariance", p.process_noise.covariance_per_s);
+  p.process_noise.use_dynamic = readBool(nh, "use_dynamic_process_noise", false);
+  p.process_noise.dynamic_covariance_per_s = p.process_noise.covariance_per_s;
+  readStateMatrix(nh, "dynamic_process_noise_covariance", p.process_noise.dynamic_covariance_per_s);
+  p.initial_estimate_covariance = filter::StateMatrix::Identity() * kDefaultInitialVariance;
+  readStateMatrix(nh, "initial_estimate_covariance", p.initial_estimate_covariance);
+
+  p.initial_state.setZero();
+  const std::vector<double> initial_state = readDoubleList(nh, "initial_state");
+  if (!initial_state.empty())
+  {
+    if (initial_state.size() != static_cast<std::size_t>(filter::kStateSize))
+    {
+      throw ParameterError("initial_state", "has " + std::to_string(initial_state.size()) +
+                                                " elements, must have 15 (the full state)");
+    }
+    p.initial_state = Eigen::Map<const filter::StateVector>(initial_state.data());
+  }
+
+  for (SensorType type : { SensorType::kOdometry, SensorType::kImu, SensorType::kPose, SensorType::kTwist })
+  {
+    for (int index = 0; nh.hasParam(std::string(sensorPrefix(type)) + std::to_string(index)); ++index)
+    {
+      SensorParameters sensor;
+      readSensor(nh, type, index, sensor);
+      p.sensors.push_back(sensor);
+    }
+  }
+  findIgnored(nh, p, ignored);
+  return p;
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization

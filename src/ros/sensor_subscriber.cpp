@@ -1,0 +1,282 @@
+#include "wheelchair_localization/ros/sensor_subscriber.h"
+
+#include <cmath>
+#include <limits>
+
+#include <tf2_eigen/tf2_eigen.h>
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+namespace
+{
+
+using filter::kAngularVelocityOffset;
+using filter::kLinearAccelerationOffset;
+using filter::kLinearVelocityOffset;
+using filter::kOrientationOffset;
+using filter::kPositionOffset;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// sensor_msgs/Imu marks an absent quantity with -1 in its covariance's first element.
+bool imuQuantityPresent(const boost::array<double, 9>& covariance)
+{
+  return covariance[0] != -1.0;
+}
+
+Eigen::Matrix3d matrix3(const boost::array<double, 9>& values)
+{
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(values.data());
+}
+
+Matrix6d matrix6(const boost::array<double, 36>& values)
+{
+  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(values.data());
+}
+
+// A quaternion that cannot be an orientation becomes NaN, so the filter
+// rejects (and counts) the measurement instead of fusing garbage.
+bool orientationFromMessage(const geometry_msgs::Quaternion& q, Eigen::Quaterniond& out)
+{
+  out = Eigen::Quaterniond(q.w, q.x, q.y, q.z);
+  const double norm = out.norm();
+  if (!std::isfinite(norm) || norm < 1e-6)
+  {
+    return false;
+  }
+  out.normalize();
+  return true;
+}
+
+}  // namespace
+
+SensorSubscriber::SensorSubscriber(ros::NodeHandle& nh, const SensorParameters& sensor, int sensor_id,
+                                   const FrameNames& frames, double gravity_mps2, TransformLookup& transforms,
+                                   const filter::Ekf& ekf, Sink sink)
+  : sensor_(sensor)
+  , sensor_id_(sensor_id)
+  , frames_(frames)
+  , gravity_mps2_(gravity_mps2)
+  , transforms_(transforms)
+  , ekf_(ekf)
+  , sink_(std::move(sink))
+{
+  ros::TransportHints hints;
+  if (sensor_.nodelay)
+  {
+    hints = hints.tcpNoDelay();
+  }
+  const uint32_t queue = static_cast<uint32_t>(sensor_.queue_size);
+  switch (sensor_.type)
+  {
+    case SensorType::kOdometry:
+      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onOdometry, this, hints);
+      break;
+    case SensorType::kImu:
+      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onImu, this, hints);
+      break;
+    case SensorType::kPose:
+      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onPose, this, hints);
+      break;
+    case SensorType::kTwist:
+      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onTwist, this, hints);
+      break;
+  }
+}
+
+double SensorSubscriber::secondsSinceLastMessage(const ros::Time& now) const
+{
+  return last_message_time_.isZero() ? std::numeric_limits<double>::infinity() : (now - last_message_time_).toSec();
+}
+
+bool SensorSubscriber::wantsAny(int first, int count) const
+{
+  for (int i = first; i < first + count; ++i)
+  {
+    if (sensor_.update_vector[i])
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+double SensorSubscriber::stampSeconds(const ros::Time& stamp)
+{
+  ++messages_;
+  last_message_time_ = ros::Time::now();
+  // An unstamped message is taken as "now", as robot_localization does.
+  return stamp.isZero() ? last_message_time_.toSec() : stamp.toSec();
+}
+
+void SensorSubscriber::onOdometry(const nav_msgs::Odometry::ConstPtr& message)
+{
+  const double time_s = stampSeconds(message->header.stamp);
+  handlePose(time_s, message->header.stamp, message->header.frame_id, message->pose);
+  handleTwist(time_s, message->header.stamp, message->child_frame_id, message->twist);
+}
+
+void SensorSubscriber::onPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& message)
+{
+  const double time_s = stampSeconds(message->header.stamp);
+  handlePose(time_s, message->header.stamp, message->header.frame_id, message->pose);
+}
+
+void SensorSubscriber::onTwist(const geometry_msgs::TwistWithCovarianceStamped::ConstPtr& message)
+{
+  const double time_s = stampSeconds(message->header.stamp);
+  handleTwist(time_s, message->header.stamp, message->header.frame_id, message->twist);
+}
+
+void SensorSubscriber::handlePose(double time_s, const ros::Time& stamp, const std::string& frame_id,
+                                  const geometry_msgs::PoseWithCovariance& pose)
+{
+  if (!wantsAny(kPositionOffset, 6))
+  {
+    return;
+  }
+  Eigen::Isometry3d world_from_frame;
+  if (!transforms_.lookup(frames_.world, stripLeadingSlash(frame_id), stamp, world_from_frame))
+  {
+    ++dropped_no_transform_;
+    return;
+  }
+  Eigen::Quaterniond orientation;
+  Eigen::Isometry3d pose_world = Eigen::Isometry3d::Identity();
+  Matrix6d covariance = rotateCovariance(matrix6(pose.covariance), world_from_frame.rotation());
+  if (orientationFromMessage(pose.pose.orientation, orientation))
+  {
+    Eigen::Isometry3d pose_frame;
+    tf2::fromMsg(pose.pose, pose_frame);
+    pose_world = world_from_frame * pose_frame;
+  }
+  else
+  {
+    covariance.setConstant(kNaN);
+  }
+  if (sensor_.differential)
+  {
+    Vector6d twist;
+    Matrix6d twist_covariance;
+    if (pose_state_.differentiate(time_s, pose_world, covariance, twist, twist_covariance))
+    {
+      // The pose flags select which twist elements the differences measure.
+      filter::UpdateVector shifted{};
+      for (int i = 0; i < 6; ++i)
+      {
+        shifted[kLinearVelocityOffset + i] = sensor_.update_vector[kPositionOffset + i];
+      }
+      sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, twist_covariance, shifted,
+                             sensor_.pose_rejection_threshold));
+    }
+    return;
+  }
+  if (sensor_.relative)
+  {
+    pose_world = pose_state_.makeRelative(pose_world);
+  }
+  sink_(blockMeasurement(time_s, sensor_id_, kPositionOffset, poseVector(pose_world), covariance,
+                         sensor_.update_vector, sensor_.pose_rejection_threshold));
+}
+
+void SensorSubscriber::handleTwist(double time_s, const ros::Time& stamp, const std::string& frame_id,
+                                   const geometry_msgs::TwistWithCovariance& twist)
+{
+  if (!wantsAny(kLinearVelocityOffset, 6))
+  {
+    return;
+  }
+  Eigen::Isometry3d base_from_sensor;
+  if (!transforms_.lookup(frames_.base_link, stripLeadingSlash(frame_id), stamp, base_from_sensor))
+  {
+    ++dropped_no_transform_;
+    return;
+  }
+  Vector6d twist_sensor;
+  twist_sensor << twist.twist.linear.x, twist.twist.linear.y, twist.twist.linear.z, twist.twist.angular.x,
+      twist.twist.angular.y, twist.twist.angular.z;
+  Vector6d twist_base;
+  Matrix6d covariance_base;
+  twistInBaseFrame(base_from_sensor, twist_sensor, matrix6(twist.covariance), twist_base, covariance_base);
+  sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist_base, covariance_base,
+                         sensor_.update_vector, sensor_.twist_rejection_threshold));
+}
+
+void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
+{
+  const double time_s = stampSeconds(message->header.stamp);
+  Eigen::Isometry3d base_from_imu;
+  if (!transforms_.lookup(frames_.base_link, stripLeadingSlash(message->header.frame_id), message->header.stamp,
+                          base_from_imu))
+  {
+    ++dropped_no_transform_;
+    return;
+  }
+  const Eigen::Matrix3d r = base_from_imu.rotation();
+  const Eigen::Quaterniond base_from_imu_q(r);
+  Eigen::Quaterniond world_from_imu;
+  const bool orientation_valid = imuQuantityPresent(message->orientation_covariance) &&
+                                 orientationFromMessage(message->orientation, world_from_imu);
+
+  if (wantsAny(kOrientationOffset, 3) && imuQuantityPresent(message->orientation_covariance))
+  {
+    Vector6d pose = Vector6d::Constant(kNaN);
+    Matrix6d covariance = Matrix6d::Zero();
+    if (orientation_valid)
+    {
+      // The sensor's world orientation, carried to base_link through the mount (REP-145).
+      const Eigen::Quaterniond world_from_base = world_from_imu * base_from_imu_q.conjugate();
+      pose = poseVector(Eigen::Isometry3d(world_from_base));
+    }
+    covariance.bottomRightCorner<3, 3>() = r * matrix3(message->orientation_covariance) * r.transpose();
+    filter::UpdateVector orientation_only{};
+    for (int i = kOrientationOffset; i < kOrientationOffset + 3; ++i)
+    {
+      orientation_only[i] = sensor_.update_vector[i];
+    }
+    sink_(blockMeasurement(time_s, sensor_id_, kPositionOffset, pose, covariance, orientation_only,
+                           sensor_.pose_rejection_threshold));
+  }
+
+  if (wantsAny(kAngularVelocityOffset, 3) && imuQuantityPresent(message->angular_velocity_covariance))
+  {
+    Vector6d twist = Vector6d::Zero();
+    Matrix6d covariance = Matrix6d::Zero();
+    twist.tail<3>() = r * Eigen::Vector3d(message->angular_velocity.x, message->angular_velocity.y,
+                                          message->angular_velocity.z);
+    covariance.bottomRightCorner<3, 3>() = r * matrix3(message->angular_velocity_covariance) * r.transpose();
+    filter::UpdateVector rates_only{};
+    for (int i = kAngularVelocityOffset; i < kAngularVelocityOffset + 3; ++i)
+    {
+      rates_only[i] = sensor_.update_vector[i];
+    }
+    sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, covariance, rates_only,
+                           sensor_.twist_rejection_threshold));
+  }
+
+  if (wantsAny(kLinearAccelerationOffset, 3) && imuQuantityPresent(message->linear_acceleration_covariance))
+  {
+    Eigen::Vector3d acceleration(message->linear_acceleration.x, message->linear_acceleration.y,
+                                 message->linear_acceleration.z);
+    if (sensor_.remove_gravitational_acceleration)
+    {
+      // Without a usable orientation in the message, the filter's own attitude
+      // (carried through the mount) says where "down" is.
+      const Eigen::Quaterniond attitude =
+          orientation_valid ? world_from_imu
+                            : quaternionFromRpy(ekf_.state()(filter::kRoll), ekf_.state()(filter::kPitch),
+                                                ekf_.state()(filter::kYaw)) *
+                                  base_from_imu_q;
+      acceleration = removeGravity(acceleration, attitude, gravity_mps2_);
+    }
+    const Eigen::Vector3d acceleration_base = r * acceleration;
+    const Eigen::Matrix3d covariance = r * matrix3(message->linear_acceleration_covariance) * r.transpose();
+    sink_(blockMeasurement(time_s, sensor_id_, kLinearAccelerationOffset, acceleration_base, covariance,
+                           sensor_.update_vector, sensor_.linear_acceleration_rejection_threshold));
+  }
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization

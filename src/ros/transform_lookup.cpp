@@ -1,0 +1,47 @@
+#include "wheelchair_localization/ros/transform_lookup.h"
+
+#include <ros/console.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+std::string stripLeadingSlash(const std::string& frame_id)
+{
+  return !frame_id.empty() && frame_id[0] == '/' ? frame_id.substr(1) : frame_id;
+}
+
+bool TransformLookup::lookup(const std::string& target, const std::string& source, const ros::Time& time,
+                             Eigen::Isometry3d& target_from_source)
+{
+  if (target == source)
+  {
+    target_from_source.setIdentity();
+    return true;
+  }
+  try
+  {
+    target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, time, timeout_));
+    return true;
+  }
+  catch (const tf2::TransformException&)
+  {
+  }
+  try
+  {
+    target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, ros::Time(0)));
+    return true;
+  }
+  catch (const tf2::TransformException& error)
+  {
+    ++failures_;
+    ROS_WARN_STREAM_THROTTLE(5.0, "no transform " << source << " -> " << target << ": " << error.what()
+                                                  << " (measurement dropped and counted)");
+    return false;
+  }
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization

@@ -1,0 +1,1 @@
+"""wheelchair_localization: drivers, kinematics, calibration and evaluation tools (ROS-free cores)."""
