@@ -93,9 +93,9 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_ekf.cpp
     test/gtest/test_fusion_scheduler.cpp
   )
-  target_link_libraries(test_filter_core ${PROJECT_NAME}_filter)
+  target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
   catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
-  target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros)
+  target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
 
   add_rostest(test/rostest/ekf_node_interfaces.test)
   add_rostest(test/rostest/ekf_node_jackal_bag.test)

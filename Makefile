@@ -14,11 +14,8 @@ CATKIN_ARGS := -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 deps:
 	@$(ROOT)/tools/install-deps
 
-$(WS)/src/wheelchair_localization:
-	mkdir -p $(WS)/src
-	ln -sfn ../.. $(WS)/src/wheelchair_localization
-
-build: deps $(WS)/src/wheelchair_localization
+build: deps
+	@$(ROOT)/tools/link-workspace
 	cd $(WS) && catkin_make $(CATKIN_ARGS)
 
 test: build

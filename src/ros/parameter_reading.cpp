@@ -1,6 +1,7 @@
 #include "wheelchair_localization/ros/parameter_reading.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include <XmlRpcValue.h>
@@ -32,6 +33,19 @@ double toDouble(const std::string& name, XmlRpc::XmlRpcValue& value)
       return static_cast<double>(value);
     case XmlRpc::XmlRpcValue::TypeInt:
       return static_cast<int>(value);
+    case XmlRpc::XmlRpcValue::TypeString:
+    {
+      // YAML 1.1 reads "1e-9" (no dot) as a string; robot_localization accepts
+      // such numbers, so existing configurations must keep working.
+      const std::string text = static_cast<std::string>(value);
+      char* end = nullptr;
+      const double parsed = std::strtod(text.c_str(), &end);
+      if (!text.empty() && end != nullptr && *end == '\0')
+      {
+        return parsed;
+      }
+      throw ParameterError(name, "is the string '" + text + "', must be a number");
+    }
     default:
       throw ParameterError(name, "must be a number");
   }

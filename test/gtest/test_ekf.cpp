@@ -78,9 +78,10 @@ TEST(Ekf, PredictionMovesStateAndGrowsCovarianceByQdt)
   ekf.setState(x, p);
   ekf.predict(0.5);
   EXPECT_NEAR(ekf.state()(kX), 1.0, 1e-12);
-  // P_xx = 0.1 + dt^2 * P_vxvx + q dt = 0.1 + 0.025 + 0.005
-  EXPECT_NEAR(ekf.covariance()(kX, kX), 0.13, 1e-12);
-  EXPECT_NEAR(ekf.covariance()(kX, kVx), 0.05, 1e-12);
+  // P_xx = P_xx + dt^2 P_vxvx + (dt^2/2)^2 P_axax + q dt = 0.1 + 0.025 + 0.0015625 + 0.005
+  EXPECT_NEAR(ekf.covariance()(kX, kX), 0.1315625, 1e-12);
+  // P_x,vx = dt P_vxvx + (dt^2/2) dt P_axax = 0.05 + 0.00625
+  EXPECT_NEAR(ekf.covariance()(kX, kVx), 0.05625, 1e-12);
 }
 
 TEST(Ekf, MahalanobisGateRejectsOutlierAndKeepsState)

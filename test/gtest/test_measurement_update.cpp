@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include <Eigen/LU>
+
 #include "wheelchair_localization/filter/measurement_update.h"
 
 using namespace wheelchair_localization::filter;

@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Replays the real Jackal bag into ekf_node and checks robot_localization's expected end point."""
+import math
+import subprocess
+import time
+import unittest
+
+import rosgraph
+import rospy
+import rostest
+from nav_msgs.msg import Odometry
+
+from wheelchair_localization.shared_data import shared_data_file
+
+INPUT_TOPICS = ('/jackal_velocity_controller/odom', '/imu/data')
+
+
+def wait_for_subscriptions(node_name, topics, timeout_s=30.0):
+    master = rosgraph.Master('/jackal_bag_regression')
+    deadline = time.time() + timeout_s
+    while time.time() < deadline:
+        _, subscribers, _ = master.getSystemState()
+        subscribed = {topic for topic, nodes in subscribers if node_name in nodes}
+        if all(topic in subscribed for topic in topics):
+            return True
+        time.sleep(0.1)
+    return False
+
+
+class JackalBagRegression(unittest.TestCase):
+    def test_final_position_matches_robot_localization(self):
+        bag, reason = shared_data_file('bags', 'jackal_odom_imu.bag')
+        if bag is None:
+            self.skipTest(reason)
+        outputs = []
+        rospy.Subscriber('/odometry/filtered', Odometry, outputs.append, queue_size=1000)
+        self.assertTrue(wait_for_subscriptions('/ekf_node', INPUT_TOPICS), 'ekf_node never subscribed to the bag topics')
+        rate = rospy.get_param('~rate', 1.0)
+        subprocess.run(['rosbag', 'play', '--clock', '-q', '-r', str(rate), bag], check=True, timeout=600)
+        time.sleep(1.0)  # wall time: the simulated clock stopped with the bag
+        self.assertGreater(len(outputs), 1000, 'too few filtered outputs')
+        final = outputs[-1].pose.pose.position
+        expected = (rospy.get_param('~final_x'), rospy.get_param('~final_y'), rospy.get_param('~final_z'))
+        error = math.sqrt((final.x - expected[0]) ** 2 + (final.y - expected[1]) ** 2 + (final.z - expected[2]) ** 2)
+        rospy.loginfo('final position (%.4f, %.4f, %.4f), %.4f m from robot_localization\'s', final.x, final.y,
+                      final.z, error)
+        print('final position (%.4f, %.4f, %.4f), %.4f m from expected' % (final.x, final.y, final.z, error))
+        self.assertLessEqual(error, rospy.get_param('~tolerance'))
+        for value in outputs[-1].pose.covariance:
+            self.assertTrue(math.isfinite(value))
+
+
+if __name__ == '__main__':
+    rospy.init_node('jackal_bag_regression')
+    rostest.rosrun('wheelchair_localization', 'jackal_bag_regression', JackalBagRegression)
