@@ -51,7 +51,6 @@ add_library(${PROJECT_NAME}_filter
   src/filter/motion_model.cpp
   src/filter/process_noise.cpp
 )
-target_include_directories(${PROJECT_NAME}_filter PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 
 # ROS wrapper pieces shared by the node and its tests.
 add_library(${PROJECT_NAME}_ros
@@ -70,13 +69,14 @@ target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_filter ${catkin_LIBRAR
 add_executable(ekf_node src/nodes/ekf_node.cpp)
 target_link_libraries(ekf_node ${PROJECT_NAME}_ros)
 
-install(TARGETS ${PROJECT_NAME}_filter ${PROJECT_NAME}_ros ekf_node
+install(TARGETS ekf_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/replay_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks: built by `make bench`, not by default.
 find_package(benchmark QUIET)

@@ -1,0 +1,185 @@
+"""Replays a bag through ekf_node on a private roscore and measures it.
+
+Used by `make demo` (final pose, CPU time) and by bench/replay (CPU per input
+message). The node runs as a separate process, exactly as on the robot; its CPU
+time is read from /proc, so the figure is the node's own cost, not the player's.
+"""
+import collections
+import os
+import re
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+import yaml
+
+ReplayResult = collections.namedtuple('ReplayResult', [
+    'bag', 'input_messages', 'output_messages', 'cpu_s', 'wall_s', 'final_odometry'])
+
+SENSOR_PARAMETER = re.compile(r'^(odom|imu|pose|twist)[0-9]+$')
+
+
+def clock_ticks_per_s():
+    return os.sysconf(os.sysconf_names['SC_CLK_TCK'])
+
+
+def parse_proc_stat_cpu_s(stat_line, ticks_per_s):
+    """User + system CPU seconds from the text of /proc/<pid>/stat."""
+    # The command name (field 2) may hold spaces and parentheses: split after its last ')'.
+    fields = stat_line[stat_line.rindex(')') + 2:].split()
+    user_ticks, system_ticks = int(fields[11]), int(fields[12])
+    return (user_ticks + system_ticks) / float(ticks_per_s)
+
+
+def process_cpu_s(pid):
+    with open('/proc/%d/stat' % pid) as stat:
+        return parse_proc_stat_cpu_s(stat.read(), clock_ticks_per_s())
+
+
+def input_topics(config):
+    """Absolute names of the topics an ekf_node configuration subscribes to."""
+    topics = []
+    for key, value in sorted(config.items()):
+        if SENSOR_PARAMETER.match(key):
+            topics.append(value if value.startswith('/') else '/' + value)
+    return topics
+
+
+def free_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        probe.bind(('127.0.0.1', 0))
+        return probe.getsockname()[1]
+
+
+def count_bag_messages(bag_path, topics):
+    import rosbag
+    with rosbag.Bag(bag_path) as bag:
+        return bag.get_message_count(topic_filters=topics)
+
+
+class PrivateRosMaster(object):
+    """A roscore of our own on a free port, so a replay never disturbs a running system."""
+
+    def __init__(self):
+        self.port = free_port()
+        self.uri = 'http://127.0.0.1:%d' % self.port
+        self.env = dict(os.environ, ROS_MASTER_URI=self.uri, ROS_HOSTNAME='127.0.0.1')
+        self.env.pop('ROS_IP', None)
+        self.log_dir = tempfile.mkdtemp(prefix='wheelchair_replay_')
+        self.env['ROS_LOG_DIR'] = self.log_dir
+        self.process = subprocess.Popen(['roscore', '-p', str(self.port)], env=self.env,
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.time() + 30.0
+        while time.time() < deadline:
+            if subprocess.call(['rosparam', 'list'], env=self.env, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL) == 0:
+                return
+            time.sleep(0.2)
+        self.close()
+        raise RuntimeError('roscore did not come up on port %d' % self.port)
+
+    def close(self):
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+
+
+def wait_for_subscriptions(master_uri, node_name, topics, timeout_s=30.0):
+    import rosgraph
+    master = rosgraph.Master('/replay_probe', master_uri=master_uri)
+    deadline = time.time() + timeout_s
+    while time.time() < deadline:
+        _, subscribers, _ = master.getSystemState()
+        subscribed = {topic for topic, nodes in subscribers if node_name in nodes}
+        if all(topic in subscribed for topic in topics):
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def replay_bag(bag_path, config_path, rate=2.0, progress=None):
+    """Plays `bag_path` (with its clock) into ekf_node configured by `config_path`."""
+    with open(config_path) as config_file:
+        config = yaml.safe_load(config_file)
+    topics = input_topics(config)
+    master = PrivateRosMaster()
+    node = None
+    try:
+        os.environ.update(ROS_MASTER_URI=master.uri, ROS_HOSTNAME='127.0.0.1')
+        subprocess.check_call(['rosparam', 'set', '/use_sim_time', 'true'], env=master.env)
+        subprocess.check_call(['rosparam', 'load', config_path, '/ekf_node'], env=master.env)
+        node = subprocess.Popen(['rosrun', 'wheelchair_localization', 'ekf_node', '__name:=ekf_node'],
+                                env=master.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                universal_newlines=True)
+        import rospy
+        from nav_msgs.msg import Odometry
+        rospy.init_node('replay_observer', anonymous=True, disable_signals=True)
+        outputs = {'count': 0, 'last': None}
+
+        def on_output(message):
+            outputs['count'] += 1
+            outputs['last'] = message
+        rospy.Subscriber('/odometry/filtered', Odometry, on_output, queue_size=1000)
+        if not wait_for_subscriptions(master.uri, '/ekf_node', topics):
+            raise RuntimeError('ekf_node did not subscribe to %s' % ', '.join(topics))
+        cpu_before = process_cpu_s(node.pid)
+        wall_before = time.time()
+        player = subprocess.Popen(['rosbag', 'play', '--clock', '-q', '-r', str(rate), bag_path],
+                                  env=master.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                  universal_newlines=True)
+        while player.poll() is None:
+            if progress:
+                progress(outputs['count'])
+            time.sleep(0.5)
+        if player.returncode != 0:
+            raise RuntimeError('rosbag play failed: %s' % player.stderr.read())
+        time.sleep(0.5)  # let the last outputs arrive
+        cpu_s = process_cpu_s(node.pid) - cpu_before
+        wall_s = time.time() - wall_before
+        if node.poll() is not None:
+            raise RuntimeError('ekf_node exited: %s' % node.stderr.read())
+        return ReplayResult(bag_path, count_bag_messages(bag_path, topics), outputs['count'], cpu_s, wall_s,
+                            outputs['last'])
+    finally:
+        if node is not None and node.poll() is None:
+            node.terminate()
+            node.wait(10)
+        master.close()
+
+
+def format_result(result):
+    per_kmsg = 1000.0 * result.cpu_s / max(1, result.input_messages)
+    rate = result.input_messages / result.cpu_s if result.cpu_s > 0 else float('inf')
+    lines = ['bag: %s' % result.bag,
+             'input messages: %d, filtered outputs: %d, wall time: %.1f s' % (
+                 result.input_messages, result.output_messages, result.wall_s),
+             'ekf_node CPU: %.3f s = %.4f CPU s per 1000 input messages (%.3f ms each) = %.0f messages per CPU s' % (
+                 result.cpu_s, per_kmsg, per_kmsg, rate)]
+    if result.final_odometry is not None:
+        p = result.final_odometry.pose.pose.position
+        lines.append('final filtered position: (%.4f, %.4f, %.4f) m in %s' % (
+            p.x, p.y, p.z, result.final_odometry.header.frame_id))
+    return '\n'.join(lines)
+
+
+def main(argv=None):
+    import argparse
+    parser = argparse.ArgumentParser(description='Replay a bag through ekf_node and measure its CPU time.')
+    parser.add_argument('bag')
+    parser.add_argument('config', help='ekf_node parameters (robot_localization YAML)')
+    parser.add_argument('--rate', type=float, default=2.0, help='playback rate (default 2x)')
+    args = parser.parse_args(argv)
+
+    def progress(count):
+        sys.stdout.write('\r  %d filtered outputs so far' % count)
+        sys.stdout.flush()
+    result = replay_bag(args.bag, args.config, args.rate, progress if sys.stdout.isatty() else None)
+    if sys.stdout.isatty():
+        sys.stdout.write('\n')
+    print(format_result(result))
+    return result

@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+"""Adds up the JUnit XML files of one `make test` run (gtest, rosunit inside
+rostest, pytest) and prints one line per file and the closing
+`N passed, N failed, N skipped` line. Exit status 1 if anything failed.
+
+rostest writes two files per launch file: rosunit-*.xml with the test node's
+own cases, and rostest-*.xml with one wrapper case. The wrapper only adds
+information when the test node died before writing its own results, so it
+counts (as one failure) only then.
+"""
+import glob
+import os
+import sys
+import xml.etree.ElementTree as ElementTree
+
+
+def count_cases(path):
+    """Returns (passed, failed, skipped) for one JUnit file."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except ElementTree.ParseError:
+        return 0, 1, 0
+    passed = failed = skipped = 0
+    for case in root.iter('testcase'):
+        if case.find('failure') is not None or case.find('error') is not None:
+            failed += 1
+        elif case.find('skipped') is not None or case.get('result') == 'skipped' or \
+                case.get('status') == 'notrun':
+            skipped += 1
+        else:
+            passed += 1
+    return passed, failed, skipped
+
+
+def summarize(results_dir, extra_failures=()):
+    files = sorted(glob.glob(os.path.join(results_dir, '**', '*.xml'), recursive=True))
+    inner = {os.path.basename(f)[len('rosunit-'):] for f in files if os.path.basename(f).startswith('rosunit-')}
+    totals = [0, 0, 0]
+    lines = []
+    for path in files:
+        name = os.path.basename(path)
+        passed, failed, skipped = count_cases(path)
+        if name.startswith('rostest-'):
+            launch = name[len('rostest-test_rostest_'):] if name.startswith('rostest-test_rostest_') else name
+            if failed == 0 or launch in inner and count_cases(
+                    os.path.join(os.path.dirname(path), 'rosunit-' + launch))[1] > 0:
+                continue
+            passed, failed, skipped = 0, 1, 0
+        lines.append('%-60s %3d passed, %d failed, %d skipped' % (name, passed, failed, skipped))
+        totals = [totals[0] + passed, totals[1] + failed, totals[2] + skipped]
+    for failure in extra_failures:
+        lines.append('%-60s   0 passed, 1 failed, 0 skipped' % failure)
+        totals[1] += 1
+    return lines, totals
+
+
+def main(argv):
+    if len(argv) < 2:
+        sys.stderr.write('usage: summarize_test_results.py RESULTS_DIR [FAILED_CHECK ...]\n')
+        return 2
+    lines, (passed, failed, skipped) = summarize(argv[1], argv[2:])
+    for line in lines:
+        print(line)
+    if passed + failed == 0:
+        print('no test results found in %s' % argv[1])
+        failed = 1
+    print('%d passed, %d failed, %d skipped' % (passed, failed, skipped))
+    return 1 if failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv))
