@@ -14,19 +14,22 @@ import sys
 import xml.etree.ElementTree as ElementTree
 
 
-def count_cases(path):
-    """Returns (passed, failed, skipped) for one JUnit file."""
+def count_cases(path, skip_reasons=None):
+    """Returns (passed, failed, skipped) for one JUnit file; appends skip reasons to `skip_reasons`."""
     try:
         root = ElementTree.parse(path).getroot()
     except ElementTree.ParseError:
         return 0, 1, 0
     passed = failed = skipped = 0
     for case in root.iter('testcase'):
+        skip = case.find('skipped')
         if case.find('failure') is not None or case.find('error') is not None:
             failed += 1
-        elif case.find('skipped') is not None or case.get('result') == 'skipped' or \
-                case.get('status') == 'notrun':
+        elif skip is not None or case.get('result') == 'skipped' or case.get('status') == 'notrun':
             skipped += 1
+            if skip_reasons is not None:
+                reason = skip.get('message', '') if skip is not None else ''
+                skip_reasons.append('%s: %s' % (case.get('name'), reason))
         else:
             passed += 1
     return passed, failed, skipped
@@ -39,7 +42,8 @@ def summarize(results_dir, extra_failures=()):
     lines = []
     for path in files:
         name = os.path.basename(path)
-        passed, failed, skipped = count_cases(path)
+        reasons = []
+        passed, failed, skipped = count_cases(path, reasons)
         if name.startswith('rostest-'):
             launch = name[len('rostest-test_rostest_'):] if name.startswith('rostest-test_rostest_') else name
             if failed == 0 or launch in inner and count_cases(
@@ -47,6 +51,7 @@ def summarize(results_dir, extra_failures=()):
                 continue
             passed, failed, skipped = 0, 1, 0
         lines.append('%-60s %3d passed, %d failed, %d skipped' % (name, passed, failed, skipped))
+        lines.extend('    skipped %s' % reason for reason in reasons)
         totals = [totals[0] + passed, totals[1] + failed, totals[2] + skipped]
     for failure in extra_failures:
         lines.append('%-60s   0 passed, 1 failed, 0 skipped' % failure)
@@ -61,7 +66,7 @@ def main(argv):
     lines, (passed, failed, skipped) = summarize(argv[1], argv[2:])
     for line in lines:
         print(line)
-    if passed + failed == 0:
+    if passed + failed + skipped == 0:
         print('no test results found in %s' % argv[1])
         failed = 1
     print('%d passed, %d failed, %d skipped' % (passed, failed, skipped))

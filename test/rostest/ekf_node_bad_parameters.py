@@ -6,7 +6,8 @@ import time
 import unittest
 
 import rospy
-import rostest
+
+import junit_runner
 
 VALID = {
     'odom0': 'wheel/odom',
@@ -67,4 +68,4 @@ class EkfNodeBadParameters(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('ekf_node_bad_parameters')
-    rostest.rosrun('wheelchair_localization', 'ekf_node_bad_parameters', EkfNodeBadParameters)
+    junit_runner.run(EkfNodeBadParameters, 'ekf_node_bad_parameters')

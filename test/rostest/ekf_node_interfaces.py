@@ -7,7 +7,8 @@ import time
 import unittest
 
 import rospy
-import rostest
+
+import junit_runner
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped
@@ -244,4 +245,4 @@ class EkfNodeInterfaces(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('ekf_node_interfaces')
-    rostest.rosrun('wheelchair_localization', 'ekf_node_interfaces', EkfNodeInterfaces)
+    junit_runner.run(EkfNodeInterfaces, 'ekf_node_interfaces')

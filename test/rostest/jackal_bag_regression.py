@@ -7,7 +7,8 @@ import unittest
 
 import rosgraph
 import rospy
-import rostest
+
+import junit_runner
 from nav_msgs.msg import Odometry
 
 from wheelchair_localization.shared_data import shared_data_file
@@ -52,4 +53,4 @@ class JackalBagRegression(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('jackal_bag_regression')
-    rostest.rosrun('wheelchair_localization', 'jackal_bag_regression', JackalBagRegression)
+    junit_runner.run(JackalBagRegression, 'jackal_bag_regression')
