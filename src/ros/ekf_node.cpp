@@ -1,5 +1,8 @@
 #include "wheelchair_localization/ros/ekf_node.h"
 
+#include <algorithm>
+
+#include <ros/callback_queue.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "wheelchair_localization/ros/filter_output.h"
@@ -10,11 +13,10 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
-EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters)
+EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   : parameters_(parameters)
   , scheduler_(parameters.ekfOptions(), parameters.schedulerOptions())
-  , tf_listener_(tf_buffer_)
-  , transforms_(tf_buffer_, parameters.transform_timeout_s)
+  , transforms_(parameters.transform_timeout_s)
   , enabled_(!parameters.disabled_at_startup)
 {
   const FrameNames frames{ parameters_.world_frame, parameters_.base_link_frame };
@@ -38,8 +40,10 @@ EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNode
   set_pose_service_ = nh.advertiseService("set_pose", &EkfNode::onSetPose, this);
   toggle_service_ = nh.advertiseService("toggle", &EkfNode::onToggle, this);
   enable_service_ = nh.advertiseService("enable", &EkfNode::onEnable, this);
-  timer_ = nh.createTimer(ros::Duration(1.0 / parameters_.frequency_hz), &EkfNode::onTimer, this);
-  (void)private_nh;
+  if (parameters_.world_frame == parameters_.map_frame)
+  {
+    transforms_.listen();  // map -> odom needs odom -> base_link from the start
+  }
 }
 
 void EkfNode::enqueue(const filter::Measurement& measurement)
@@ -50,9 +54,30 @@ void EkfNode::enqueue(const filter::Measurement& measurement)
   }
 }
 
-void EkfNode::onTimer(const ros::TimerEvent&)
+void EkfNode::spin()
 {
-  const ros::Time now = ros::Time::now();
+  ros::CallbackQueue& queue = *ros::getGlobalCallbackQueue();
+  const ros::Duration period(1.0 / parameters_.frequency_hz);
+  ros::Time next_cycle;
+  while (ros::ok())
+  {
+    const ros::Time now = ros::Time::now();
+    const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
+    if (!now.isZero() && (next_cycle.isZero() || now >= next_cycle || time_jumped_back))
+    {
+      cycle(now);
+      // Keep the phase, but never try to catch up on missed cycles.
+      const bool behind = next_cycle.isZero() || time_jumped_back || now - next_cycle > period;
+      next_cycle = behind ? now + period : next_cycle + period;
+    }
+    // Under simulated time the wait is only a bound: /clock messages wake the loop too.
+    const double wait_s = next_cycle.isZero() ? 0.01 : std::min(0.1, std::max(0.0, (next_cycle - now).toSec()));
+    queue.callAvailable(ros::WallDuration(wait_s));
+  }
+}
+
+void EkfNode::cycle(const ros::Time& now)
+{
   if (!last_cycle_time_.isZero() && now < last_cycle_time_)
   {
     if (parameters_.reset_on_time_jump)
@@ -186,7 +211,7 @@ bool EkfNode::onEnable(std_srvs::Empty::Request&, std_srvs::Empty::Response&)
 void EkfNode::reset()
 {
   scheduler_.reset();
-  tf_buffer_.clear();
+  transforms_.clear();
   for (auto& sensor : sensors_)
   {
     sensor->reset();
@@ -218,8 +243,8 @@ int runEkfNode(int argc, char** argv)
   {
     ROS_WARN("ekf_node: no sensors configured (odom0, imu0, pose0, twist0, ...): nothing to fuse");
   }
-  EkfNode node(nh, private_nh, parameters);
-  ros::spin();
+  EkfNode node(nh, parameters);
+  node.spin();
   return 0;
 }
 

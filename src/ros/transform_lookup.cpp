@@ -13,6 +13,14 @@ std::string stripLeadingSlash(const std::string& frame_id)
   return !frame_id.empty() && frame_id[0] == '/' ? frame_id.substr(1) : frame_id;
 }
 
+void TransformLookup::listen()
+{
+  if (!listener_)
+  {
+    listener_.reset(new tf2_ros::TransformListener(buffer_, ros::NodeHandle(), false));
+  }
+}
+
 bool TransformLookup::lookup(const std::string& target, const std::string& source, const ros::Time& time,
                              Eigen::Isometry3d& target_from_source)
 {
@@ -21,6 +29,7 @@ bool TransformLookup::lookup(const std::string& target, const std::string& sourc
     target_from_source.setIdentity();
     return true;
   }
+  listen();
   try
   {
     target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, time, timeout_));

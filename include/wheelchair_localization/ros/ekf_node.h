@@ -11,7 +11,6 @@
 #include <ros/ros.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <tf2_ros/transform_listener.h>
 
 #include "wheelchair_localization/SetPose.h"
 #include "wheelchair_localization/ToggleFilterProcessing.h"
@@ -29,10 +28,16 @@ namespace ros_interface
 class EkfNode
 {
 public:
-  EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters);
+  EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters);
+
+  // Serves callbacks and runs a filter cycle every 1/frequency seconds of ROS
+  // time until shutdown. Replaces ros::Timer, whose manager thread polls at
+  // 1 kHz under simulated time; here the loop sleeps until a message arrives
+  // or the next cycle is due.
+  void spin();
 
 private:
-  void onTimer(const ros::TimerEvent& event);
+  void cycle(const ros::Time& now);
   void enqueue(const filter::Measurement& measurement);
   void publish(const ros::Time& now);
   void publishTransform(const filter::StateVector& state, const ros::Time& stamp);
@@ -45,8 +50,6 @@ private:
 
   EkfNodeParameters parameters_;
   filter::FusionScheduler scheduler_;
-  tf2_ros::Buffer tf_buffer_;
-  tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   TransformLookup transforms_;
   std::vector<std::unique_ptr<SensorSubscriber>> sensors_;
@@ -57,7 +60,6 @@ private:
   ros::ServiceServer set_pose_service_;
   ros::ServiceServer toggle_service_;
   ros::ServiceServer enable_service_;
-  ros::Timer timer_;
   bool enabled_ = true;
   ros::Time last_cycle_time_;
   double last_published_state_time_s_ = -1.0;

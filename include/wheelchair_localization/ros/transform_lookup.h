@@ -2,25 +2,33 @@
 #define WHEELCHAIR_LOCALIZATION_ROS_TRANSFORM_LOOKUP_H
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <Eigen/Geometry>
 #include <ros/time.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 namespace wheelchair_localization
 {
 namespace ros_interface
 {
 
-// tf2 lookups as Eigen transforms. Equal frames short-circuit (the common
-// case of sensors that report in base_link costs no lookup at all). A lookup
-// at the message's time that fails falls back to the latest transform, as
+// tf2 lookups as Eigen transforms. Equal frames short-circuit, and /tf is
+// only subscribed to once a lookup between different frames is first needed
+// (or listen() is called): a node whose sensors all report in base_link never
+// deserialises the tf traffic, its own broadcasts included. The listener runs
+// on the global callback queue, not a thread of its own. A lookup at the
+// message's time that fails falls back to the latest transform, as
 // robot_localization does, so a static mount published once still works.
 class TransformLookup
 {
 public:
-  TransformLookup(const tf2_ros::Buffer& buffer, double timeout_s) : buffer_(buffer), timeout_(timeout_s) {}
+  explicit TransformLookup(double timeout_s) : timeout_(timeout_s) {}
+
+  void listen();
+  void clear() { buffer_.clear(); }
 
   // target_from_source: maps coordinates in `source` into `target`.
   bool lookup(const std::string& target, const std::string& source, const ros::Time& time,
@@ -29,7 +37,8 @@ public:
   std::uint64_t failures() const { return failures_; }
 
 private:
-  const tf2_ros::Buffer& buffer_;
+  tf2_ros::Buffer buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> listener_;
   ros::Duration timeout_;
   std::uint64_t failures_ = 0;
 };
