@@ -8,6 +8,13 @@ namespace wheelchair_localization
 namespace filter
 {
 
+bool symmetrizeAndCheckDiagonal(StateMatrix& covariance)
+{
+  const StateMatrix symmetric = 0.5 * (covariance + covariance.transpose());
+  covariance = symmetric;
+  return (covariance.diagonal().array() > 0.0).all();
+}
+
 bool enforceSymmetricPositiveDefinite(StateMatrix& covariance, double min_eigenvalue)
 {
   const StateMatrix symmetric = 0.5 * (covariance + covariance.transpose());

@@ -17,6 +17,8 @@ namespace
 // covariances; tiny but keeps P invertible.
 constexpr double kPinnedVariance = 1e-9;
 constexpr double kMinCovarianceEigenvalue = 1e-12;
+// Steps between full positive-definiteness checks (a 15x15 Cholesky each).
+constexpr int kFullCheckInterval = 16;
 
 }  // namespace
 
@@ -35,9 +37,8 @@ void Ekf::reset()
 
 void Ekf::extrapolate(double dt_s, StateVector& state, StateMatrix& covariance) const
 {
-  const StateMatrix jacobian = transitionJacobian(state_, dt_s);
   state = predictState(state_, dt_s);
-  covariance.noalias() = jacobian * covariance_ * jacobian.transpose();
+  covariance = propagateCovariance(transitionBlocks(state_, dt_s), covariance_);
   covariance += discreteProcessNoise(options_.process_noise, state_, dt_s);
   applyPlanarConstraint(state, covariance);
 }
@@ -210,6 +211,11 @@ void Ekf::applyPlanarConstraint(StateVector& state, StateMatrix& covariance) con
 
 void Ekf::guardCovariance()
 {
+  if (symmetrizeAndCheckDiagonal(covariance_) && ++steps_since_full_check_ < kFullCheckInterval)
+  {
+    return;
+  }
+  steps_since_full_check_ = 0;
   if (enforceSymmetricPositiveDefinite(covariance_, kMinCovarianceEigenvalue))
   {
     ++counters_.covariance_repairs;

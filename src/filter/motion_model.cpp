@@ -88,7 +88,7 @@ StateVector predictState(const StateVector& state, double dt_s)
   return next;
 }
 
-StateMatrix transitionJacobian(const StateVector& state, double dt_s)
+TransitionBlocks transitionBlocks(const StateVector& state, double dt_s)
 {
   const Trig t(state);
   const Eigen::Matrix3d rx = rotX(t.sr, t.cr);
@@ -100,29 +100,64 @@ StateMatrix transitionJacobian(const StateVector& state, double dt_s)
   const double wy = state(kVpitch);
   const double wz = state(kVyaw);
 
-  StateMatrix jacobian = StateMatrix::Identity();
+  TransitionBlocks f;
+  f.position_by_orientation.col(0) = rz * ry * dRotX(t.sr, t.cr) * displacement_body;
+  f.position_by_orientation.col(1) = rz * dRotY(t.sp, t.cp) * rx * displacement_body;
+  f.position_by_orientation.col(2) = dRotZ(t.sy, t.cy) * ry * rx * displacement_body;
+  f.position_by_velocity = rotation * dt_s;
+  f.position_by_acceleration = rotation * (0.5 * dt_s * dt_s);
 
-  // Position rows.
-  jacobian.block<3, 1>(kX, kRoll) = rz * ry * dRotX(t.sr, t.cr) * displacement_body;
-  jacobian.block<3, 1>(kX, kPitch) = rz * dRotY(t.sp, t.cp) * rx * displacement_body;
-  jacobian.block<3, 1>(kX, kYaw) = dRotZ(t.sy, t.cy) * ry * rx * displacement_body;
-  jacobian.block<3, 3>(kX, kVx) = rotation * dt_s;
-  jacobian.block<3, 3>(kX, kAx) = rotation * (0.5 * dt_s * dt_s);
-
-  // Orientation rows: d(E omega)/d(roll, pitch) and E itself.
+  // d(E omega)/d(roll, pitch); E does not depend on yaw.
   const double tp = t.sp / t.cp;
   const double sec_p = 1.0 / t.cp;
   const double rate_sum = t.sr * wy + t.cr * wz;  // appears in every pitch derivative
-  jacobian(kRoll, kRoll) += (t.cr * tp * wy - t.sr * tp * wz) * dt_s;
-  jacobian(kRoll, kPitch) += rate_sum * sec_p * sec_p * dt_s;
-  jacobian(kPitch, kRoll) += (-t.sr * wy - t.cr * wz) * dt_s;
-  jacobian(kYaw, kRoll) += (t.cr * wy - t.sr * wz) * sec_p * dt_s;
-  jacobian(kYaw, kPitch) += rate_sum * tp * sec_p * dt_s;
-  jacobian.block<3, 3>(kRoll, kVroll) = eulerRateMap(t) * dt_s;
+  f.orientation_by_orientation.setIdentity();
+  f.orientation_by_orientation(0, 0) += (t.cr * tp * wy - t.sr * tp * wz) * dt_s;
+  f.orientation_by_orientation(0, 1) += rate_sum * sec_p * sec_p * dt_s;
+  f.orientation_by_orientation(1, 0) += (-t.sr * wy - t.cr * wz) * dt_s;
+  f.orientation_by_orientation(2, 0) += (t.cr * wy - t.sr * wz) * sec_p * dt_s;
+  f.orientation_by_orientation(2, 1) += rate_sum * tp * sec_p * dt_s;
+  f.orientation_by_rates = eulerRateMap(t) * dt_s;
+  f.velocity_by_acceleration = dt_s;
+  return f;
+}
 
-  // Velocity rows.
-  jacobian.block<3, 3>(kVx, kAx) = Eigen::Matrix3d::Identity() * dt_s;
+StateMatrix transitionJacobian(const StateVector& state, double dt_s)
+{
+  const TransitionBlocks f = transitionBlocks(state, dt_s);
+  StateMatrix jacobian = StateMatrix::Identity();
+  jacobian.block<3, 3>(kX, kRoll) = f.position_by_orientation;
+  jacobian.block<3, 3>(kX, kVx) = f.position_by_velocity;
+  jacobian.block<3, 3>(kX, kAx) = f.position_by_acceleration;
+  jacobian.block<3, 3>(kRoll, kRoll) = f.orientation_by_orientation;
+  jacobian.block<3, 3>(kRoll, kVroll) = f.orientation_by_rates;
+  jacobian.block<3, 3>(kVx, kAx) = Eigen::Matrix3d::Identity() * f.velocity_by_acceleration;
   return jacobian;
+}
+
+namespace
+{
+
+// F M for any M, touching only the rows F changes (position, orientation, velocity).
+StateMatrix leftMultiply(const TransitionBlocks& f, const StateMatrix& m)
+{
+  StateMatrix result = m;
+  result.middleRows<3>(kX).noalias() += f.position_by_orientation * m.middleRows<3>(kRoll);
+  result.middleRows<3>(kX).noalias() += f.position_by_velocity * m.middleRows<3>(kVx);
+  result.middleRows<3>(kX).noalias() += f.position_by_acceleration * m.middleRows<3>(kAx);
+  result.middleRows<3>(kRoll).noalias() = f.orientation_by_orientation * m.middleRows<3>(kRoll);
+  result.middleRows<3>(kRoll).noalias() += f.orientation_by_rates * m.middleRows<3>(kVroll);
+  result.middleRows<3>(kVx) += f.velocity_by_acceleration * m.middleRows<3>(kAx);
+  return result;
+}
+
+}  // namespace
+
+StateMatrix propagateCovariance(const TransitionBlocks& f, const StateMatrix& covariance)
+{
+  // F P F^T = F (F P)^T for symmetric P.
+  const StateMatrix fp = leftMultiply(f, covariance);
+  return leftMultiply(f, fp.transpose());
 }
 
 }  // namespace filter

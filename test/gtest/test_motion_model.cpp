@@ -90,6 +90,29 @@ TEST(MotionModel, JacobianMatchesFiniteDifferences)
   }
 }
 
+TEST(MotionModel, StructuredPropagationEqualsDenseProduct)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    StateVector x;
+    StateMatrix a;
+    for (int i = 0; i < kStateSize; ++i)
+    {
+      x(i) = value(rng);
+      for (int j = 0; j < kStateSize; ++j)
+      {
+        a(i, j) = value(rng);
+      }
+    }
+    const StateMatrix p = a * a.transpose();
+    const StateMatrix f = transitionJacobian(x, 0.05);
+    const StateMatrix dense = f * p * f.transpose();
+    EXPECT_LT((propagateCovariance(transitionBlocks(x, 0.05), p) - dense).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
 TEST(Angles, WrapsIntoHalfOpenRange)
 {
   EXPECT_NEAR(wrapAngle(3.0 * M_PI), -M_PI, 1e-12);

@@ -16,6 +16,12 @@ namespace filter
 // must be finite: non-finite results are the caller's to reject.
 bool enforceSymmetricPositiveDefinite(StateMatrix& covariance, double min_eigenvalue);
 
+// The cheap part alone: symmetrises P and reports whether its diagonal is
+// positive. Predictions (F P F^T + Q) and Joseph updates keep P positive
+// definite up to rounding, so the filter runs this every step and the full
+// factorisation check only every few steps or when this fails.
+bool symmetrizeAndCheckDiagonal(StateMatrix& covariance);
+
 }  // namespace filter
 }  // namespace wheelchair_localization
 

@@ -89,6 +89,7 @@ private:
   StateVector state_;
   StateMatrix covariance_;
   bool initialized_ = false;
+  int steps_since_full_check_ = 0;
   EkfCounters counters_;
 };
 

@@ -18,9 +18,26 @@ namespace filter
 // Angular velocity and acceleration are held constant. Angles are wrapped.
 StateVector predictState(const StateVector& state, double dt_s);
 
-// F = df/dx at `state`, analytic (including the derivatives of R and E with
-// respect to the angles), for P = F P F^T + Q.
+// The non-trivial 3x3 blocks of F = df/dx over the state's five 3-blocks
+// (position, orientation, velocity, angular velocity, acceleration); every
+// other block is 0 or I. Analytic, including dR/d(angles) and dE/d(angles).
+struct TransitionBlocks
+{
+  Eigen::Matrix3d position_by_orientation;    // d position / d rpy
+  Eigen::Matrix3d position_by_velocity;       // R dt
+  Eigen::Matrix3d position_by_acceleration;   // R dt^2 / 2
+  Eigen::Matrix3d orientation_by_orientation; // I + d(E omega)/d rpy dt
+  Eigen::Matrix3d orientation_by_rates;       // E dt
+  double velocity_by_acceleration;            // dt (times I)
+};
+
+TransitionBlocks transitionBlocks(const StateVector& state, double dt_s);
+
+// F as a dense matrix (for tests and readers); the filter uses the blocks.
 StateMatrix transitionJacobian(const StateVector& state, double dt_s);
+
+// F P F^T using F's block structure: about a fifth of the dense product's work.
+StateMatrix propagateCovariance(const TransitionBlocks& f, const StateMatrix& covariance);
 
 }  // namespace filter
 }  // namespace wheelchair_localization
