@@ -7,6 +7,31 @@ namespace wheelchair_localization
 namespace filter
 {
 
+namespace
+{
+
+void adjustOutcomeCount(SensorCounters& counters, UpdateOutcome outcome, int delta)
+{
+  switch (outcome)
+  {
+    case UpdateOutcome::kFused:
+    case UpdateOutcome::kInitialized:
+      counters.fused += delta;
+      break;
+    case UpdateOutcome::kRejectedInvalid:
+      counters.rejected_invalid += delta;
+      break;
+    case UpdateOutcome::kRejectedByGate:
+      counters.rejected_by_gate += delta;
+      break;
+    case UpdateOutcome::kRejectedNumerical:
+      counters.rejected_numerical += delta;
+      break;
+  }
+}
+
+}  // namespace
+
 FusionScheduler::FusionScheduler(const EkfOptions& ekf_options, const SchedulerOptions& options)
   : ekf_(ekf_options), options_(options)
 {
@@ -96,44 +121,13 @@ void FusionScheduler::count(const Measurement& measurement, const UpdateResult& 
     ++counters.nis_count;
     counters.last_nis_dof = measurement.size();
   }
-  switch (result.outcome)
-  {
-    case UpdateOutcome::kFused:
-    case UpdateOutcome::kInitialized:
-      ++counters.fused;
-      break;
-    case UpdateOutcome::kRejectedInvalid:
-      ++counters.rejected_invalid;
-      break;
-    case UpdateOutcome::kRejectedByGate:
-      ++counters.rejected_by_gate;
-      break;
-    case UpdateOutcome::kRejectedNumerical:
-      ++counters.rejected_numerical;
-      break;
-  }
+  adjustOutcomeCount(counters, result.outcome, +1);
 }
 
 // A rewound measurement is processed again; its first outcome must not count twice.
 void FusionScheduler::uncount(const Measurement& measurement, UpdateOutcome outcome)
 {
-  SensorCounters& counters = countersFor(measurement.sensor_id);
-  switch (outcome)
-  {
-    case UpdateOutcome::kFused:
-    case UpdateOutcome::kInitialized:
-      --counters.fused;
-      break;
-    case UpdateOutcome::kRejectedInvalid:
-      --counters.rejected_invalid;
-      break;
-    case UpdateOutcome::kRejectedByGate:
-      --counters.rejected_by_gate;
-      break;
-    case UpdateOutcome::kRejectedNumerical:
-      --counters.rejected_numerical;
-      break;
-  }
+  adjustOutcomeCount(countersFor(measurement.sensor_id), outcome, -1);
 }
 
 bool FusionScheduler::rewindTo(double time_s)

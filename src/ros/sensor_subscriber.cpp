@@ -50,6 +50,17 @@ bool orientationFromMessage(const geometry_msgs::Quaternion& q, Eigen::Quaternio
   return true;
 }
 
+// The update vector restricted to state elements [first, first + count).
+filter::UpdateVector maskRange(const filter::UpdateVector& update_vector, int first, int count)
+{
+  filter::UpdateVector mask{};
+  for (int i = first; i < first + count; ++i)
+  {
+    mask[i] = update_vector[i];
+  }
+  return mask;
+}
+
 }  // namespace
 
 SensorSubscriber::SensorSubscriber(ros::NodeHandle& nh, const SensorParameters& sensor, int sensor_id,
@@ -231,13 +242,8 @@ void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
       pose = poseVector(Eigen::Isometry3d(world_from_base));
     }
     covariance.bottomRightCorner<3, 3>() = r * matrix3(message->orientation_covariance) * r.transpose();
-    filter::UpdateVector orientation_only{};
-    for (int i = kOrientationOffset; i < kOrientationOffset + 3; ++i)
-    {
-      orientation_only[i] = sensor_.update_vector[i];
-    }
-    sink_(blockMeasurement(time_s, sensor_id_, kPositionOffset, pose, covariance, orientation_only,
-                           sensor_.pose_rejection_threshold));
+    sink_(blockMeasurement(time_s, sensor_id_, kPositionOffset, pose, covariance,
+                           maskRange(sensor_.update_vector, kOrientationOffset, 3), sensor_.pose_rejection_threshold));
   }
 
   if (wantsAny(kAngularVelocityOffset, 3) && imuQuantityPresent(message->angular_velocity_covariance))
@@ -247,12 +253,8 @@ void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
     twist.tail<3>() = r * Eigen::Vector3d(message->angular_velocity.x, message->angular_velocity.y,
                                           message->angular_velocity.z);
     covariance.bottomRightCorner<3, 3>() = r * matrix3(message->angular_velocity_covariance) * r.transpose();
-    filter::UpdateVector rates_only{};
-    for (int i = kAngularVelocityOffset; i < kAngularVelocityOffset + 3; ++i)
-    {
-      rates_only[i] = sensor_.update_vector[i];
-    }
-    sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, covariance, rates_only,
+    sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, covariance,
+                           maskRange(sensor_.update_vector, kAngularVelocityOffset, 3),
                            sensor_.twist_rejection_threshold));
   }
 

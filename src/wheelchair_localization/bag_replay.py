@@ -89,7 +89,8 @@ class PrivateRosMaster(object):
                 self.process.kill()
 
 
-def wait_for_subscriptions(master_uri, node_name, topics, timeout_s=30.0):
+def wait_for_subscriptions(node_name, topics, master_uri=None, timeout_s=30.0):
+    """True once `node_name` subscribes to every topic (master_uri: None = ROS_MASTER_URI)."""
     import rosgraph
     master = rosgraph.Master('/replay_probe', master_uri=master_uri)
     deadline = time.time() + timeout_s
@@ -125,7 +126,7 @@ def replay_bag(bag_path, config_path, rate=2.0, progress=None):
             outputs['count'] += 1
             outputs['last'] = message
         rospy.Subscriber('/odometry/filtered', Odometry, on_output, queue_size=1000)
-        if not wait_for_subscriptions(master.uri, '/ekf_node', topics):
+        if not wait_for_subscriptions('/ekf_node', topics, master.uri):
             raise RuntimeError('ekf_node did not subscribe to %s' % ', '.join(topics))
         cpu_before = process_cpu_s(node.pid)
         wall_before = time.time()

@@ -6,6 +6,7 @@
 
 #include "wheelchair_localization/filter/ekf.h"
 #include "wheelchair_localization/filter/process_noise.h"
+#include "scalar_measurement.h"
 
 using namespace wheelchair_localization::filter;
 
@@ -14,14 +15,7 @@ namespace
 
 Measurement scalar(int index, double value, double variance, double threshold = std::numeric_limits<double>::max())
 {
-  Measurement m;
-  m.state_indices[0] = index;
-  m.values.resize(1);
-  m.values(0) = value;
-  m.covariance.resize(1, 1);
-  m.covariance(0, 0) = variance;
-  m.mahalanobis_threshold = threshold;
-  return m;
+  return scalarMeasurement(index, value, variance, 0.0, 0, threshold);
 }
 
 Ekf initializedFilter(bool two_d_mode = false)

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "wheelchair_localization/filter/fusion_scheduler.h"
+#include "scalar_measurement.h"
 
 using namespace wheelchair_localization::filter;
 
@@ -9,15 +10,7 @@ namespace
 
 Measurement scalar(double time_s, int sensor, int index, double value, double variance)
 {
-  Measurement m;
-  m.time_s = time_s;
-  m.sensor_id = sensor;
-  m.state_indices[0] = index;
-  m.values.resize(1);
-  m.values(0) = value;
-  m.covariance.resize(1, 1);
-  m.covariance(0, 0) = variance;
-  return m;
+  return scalarMeasurement(index, value, variance, time_s, sensor);
 }
 
 EkfOptions options()

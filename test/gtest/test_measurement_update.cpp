@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 
 #include "wheelchair_localization/filter/measurement_update.h"
+#include "scalar_measurement.h"
 
 using namespace wheelchair_localization::filter;
 
@@ -13,13 +14,7 @@ namespace
 
 Measurement scalar(int index, double value, double variance)
 {
-  Measurement m;
-  m.state_indices[0] = index;
-  m.values.resize(1);
-  m.values(0) = value;
-  m.covariance.resize(1, 1);
-  m.covariance(0, 0) = variance;
-  return m;
+  return scalarMeasurement(index, value, variance);
 }
 
 Measurement pair(double c01)

@@ -5,27 +5,15 @@ import subprocess
 import time
 import unittest
 
-import rosgraph
 import rospy
 
 import junit_runner
 from nav_msgs.msg import Odometry
 
+from wheelchair_localization.bag_replay import wait_for_subscriptions
 from wheelchair_localization.shared_data import shared_data_file
 
 INPUT_TOPICS = ('/jackal_velocity_controller/odom', '/imu/data')
-
-
-def wait_for_subscriptions(node_name, topics, timeout_s=30.0):
-    master = rosgraph.Master('/jackal_bag_regression')
-    deadline = time.time() + timeout_s
-    while time.time() < deadline:
-        _, subscribers, _ = master.getSystemState()
-        subscribed = {topic for topic, nodes in subscribers if node_name in nodes}
-        if all(topic in subscribed for topic in topics):
-            return True
-        time.sleep(0.1)
-    return False
 
 
 class JackalBagRegression(unittest.TestCase):
