@@ -47,6 +47,12 @@ def input_topics(config):
     return topics
 
 
+def clock_hz(rate):
+    """rosbag publishes /clock at a wall-clock rate: scale it with the playback rate so
+    simulated time keeps 10 ms steps and filter cycles (50 Hz, say) are not skipped."""
+    return max(100.0, 100.0 * rate)
+
+
 def free_port():
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.bind(('127.0.0.1', 0))
@@ -130,7 +136,8 @@ def replay_bag(bag_path, config_path, rate=2.0, progress=None):
             raise RuntimeError('ekf_node did not subscribe to %s' % ', '.join(topics))
         cpu_before = process_cpu_s(node.pid)
         wall_before = time.time()
-        player = subprocess.Popen(['rosbag', 'play', '--clock', '-q', '-r', str(rate), bag_path],
+        player = subprocess.Popen(['rosbag', 'play', '--clock', '--hz', str(clock_hz(rate)), '-q', '-r', str(rate),
+                                   bag_path],
                                   env=master.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                   universal_newlines=True)
         while player.poll() is None:

@@ -28,3 +28,8 @@ def test_free_port_is_bindable():
     port = bag_replay.free_port()
     with socket.socket() as s:
         s.bind(('127.0.0.1', port))
+
+
+def test_clock_rate_keeps_ten_millisecond_steps_of_simulated_time():
+    assert bag_replay.clock_hz(0.5) == 100.0
+    assert bag_replay.clock_hz(8.0) == 800.0

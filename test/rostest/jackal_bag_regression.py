@@ -10,7 +10,7 @@ import rospy
 import junit_runner
 from nav_msgs.msg import Odometry
 
-from wheelchair_localization.bag_replay import wait_for_subscriptions
+from wheelchair_localization.bag_replay import clock_hz, wait_for_subscriptions
 from wheelchair_localization.shared_data import shared_data_file
 
 INPUT_TOPICS = ('/jackal_velocity_controller/odom', '/imu/data')
@@ -25,7 +25,8 @@ class JackalBagRegression(unittest.TestCase):
         rospy.Subscriber('/odometry/filtered', Odometry, outputs.append, queue_size=1000)
         self.assertTrue(wait_for_subscriptions('/ekf_node', INPUT_TOPICS), 'ekf_node never subscribed to the bag topics')
         rate = rospy.get_param('~rate', 1.0)
-        subprocess.run(['rosbag', 'play', '--clock', '-q', '-r', str(rate), bag], check=True, timeout=600)
+        subprocess.run(['rosbag', 'play', '--clock', '--hz', str(clock_hz(rate)), '-q', '-r', str(rate), bag],
+                       check=True, timeout=600)
         time.sleep(1.0)  # wall time: the simulated clock stopped with the bag
         self.assertGreater(len(outputs), 1000, 'too few filtered outputs')
         final = outputs[-1].pose.pose.position
