@@ -119,7 +119,6 @@ void FusionScheduler::count(const Measurement& measurement, const UpdateResult& 
     counters.last_nis = result.squared_mahalanobis;
     counters.nis_sum += result.squared_mahalanobis;
     ++counters.nis_count;
-    counters.last_nis_dof = measurement.size();
   }
   adjustOutcomeCount(counters, result.outcome, +1);
 }

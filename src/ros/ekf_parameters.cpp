@@ -3,6 +3,7 @@
 #include <cmath>
 #include <regex>
 #include <set>
+#include <utility>
 
 #include <ros/param.h>
 
@@ -240,11 +241,14 @@ EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<s
   p.odom_frame = readString(nh, "odom_frame", "odom");
   p.base_link_frame = readString(nh, "base_link_frame", "base_link");
   p.world_frame = readString(nh, "world_frame", p.odom_frame);
-  for (const char* name : { "map_frame", "odom_frame", "base_link_frame", "world_frame" })
+  const std::pair<const char*, const std::string*> frames[] = {
+    { "map_frame", &p.map_frame }, { "odom_frame", &p.odom_frame },
+    { "base_link_frame", &p.base_link_frame }, { "world_frame", &p.world_frame } };
+  for (const auto& frame : frames)
   {
-    if (readString(nh, name, "x").empty())
+    if (frame.second->empty())
     {
-      throw ParameterError(name, "must not be empty");
+      throw ParameterError(frame.first, "must not be empty");
     }
   }
   if (p.map_frame == p.odom_frame || p.odom_frame == p.base_link_frame || p.map_frame == p.base_link_frame)

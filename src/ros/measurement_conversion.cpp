@@ -33,24 +33,6 @@ Matrix6d rotateCovariance(const Matrix6d& covariance, const Eigen::Matrix3d& rot
   return b * covariance * b.transpose();
 }
 
-filter::Measurement blockMeasurement(double time_s, int sensor_id, int state_offset,
-                                     const Eigen::Ref<const Eigen::VectorXd>& values,
-                                     const Eigen::Ref<const Eigen::MatrixXd>& covariance,
-                                     const filter::UpdateVector& update_vector, double threshold)
-{
-  const int n = static_cast<int>(values.size());
-  filter::StateVector full_values = filter::StateVector::Zero();
-  filter::StateMatrix full_covariance = filter::StateMatrix::Zero();
-  filter::UpdateVector mask{};
-  full_values.segment(state_offset, n) = values;
-  full_covariance.block(state_offset, state_offset, n, n) = covariance;
-  for (int i = state_offset; i < state_offset + n; ++i)
-  {
-    mask[i] = update_vector[i];
-  }
-  return filter::selectMeasurement(time_s, sensor_id, full_values, full_covariance, mask, threshold);
-}
-
 void twistInBaseFrame(const Eigen::Isometry3d& base_from_sensor, const Vector6d& twist_sensor,
                       const Matrix6d& covariance_sensor, Vector6d& twist_base, Matrix6d& covariance_base)
 {

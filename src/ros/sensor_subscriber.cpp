@@ -179,7 +179,7 @@ void SensorSubscriber::handlePose(double time_s, const ros::Time& stamp, const s
       {
         shifted[kLinearVelocityOffset + i] = sensor_.update_vector[kPositionOffset + i];
       }
-      sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, twist_covariance, shifted,
+      sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, twist_covariance, shifted,
                              sensor_.pose_rejection_threshold));
     }
     return;
@@ -188,7 +188,7 @@ void SensorSubscriber::handlePose(double time_s, const ros::Time& stamp, const s
   {
     pose_world = pose_state_.makeRelative(pose_world);
   }
-  sink_(blockMeasurement(time_s, sensor_id_, kPositionOffset, poseVector(pose_world), covariance,
+  sink_(filter::selectMeasurement(time_s, sensor_id_, kPositionOffset, poseVector(pose_world), covariance,
                          sensor_.update_vector, sensor_.pose_rejection_threshold));
 }
 
@@ -211,7 +211,7 @@ void SensorSubscriber::handleTwist(double time_s, const ros::Time& stamp, const 
   Vector6d twist_base;
   Matrix6d covariance_base;
   twistInBaseFrame(base_from_sensor, twist_sensor, matrix6(twist.covariance), twist_base, covariance_base);
-  sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist_base, covariance_base,
+  sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist_base, covariance_base,
                          sensor_.update_vector, sensor_.twist_rejection_threshold));
 }
 
@@ -242,7 +242,7 @@ void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
       pose = poseVector(Eigen::Isometry3d(world_from_base));
     }
     covariance.bottomRightCorner<3, 3>() = r * matrix3(message->orientation_covariance) * r.transpose();
-    sink_(blockMeasurement(time_s, sensor_id_, kPositionOffset, pose, covariance,
+    sink_(filter::selectMeasurement(time_s, sensor_id_, kPositionOffset, pose, covariance,
                            maskRange(sensor_.update_vector, kOrientationOffset, 3), sensor_.pose_rejection_threshold));
   }
 
@@ -253,7 +253,7 @@ void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
     twist.tail<3>() = r * Eigen::Vector3d(message->angular_velocity.x, message->angular_velocity.y,
                                           message->angular_velocity.z);
     covariance.bottomRightCorner<3, 3>() = r * matrix3(message->angular_velocity_covariance) * r.transpose();
-    sink_(blockMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, covariance,
+    sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, covariance,
                            maskRange(sensor_.update_vector, kAngularVelocityOffset, 3),
                            sensor_.twist_rejection_threshold));
   }
@@ -275,7 +275,7 @@ void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
     }
     const Eigen::Vector3d acceleration_base = r * acceleration;
     const Eigen::Matrix3d covariance = r * matrix3(message->linear_acceleration_covariance) * r.transpose();
-    sink_(blockMeasurement(time_s, sensor_id_, kLinearAccelerationOffset, acceleration_base, covariance,
+    sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearAccelerationOffset, acceleration_base, covariance,
                            sensor_.update_vector, sensor_.linear_acceleration_rejection_threshold));
   }
 }

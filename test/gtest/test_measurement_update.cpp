@@ -118,7 +118,7 @@ TEST(MeasurementUpdate, SelectMeasurementKeepsChosenRowsAndCovariance)
   covariance(kVx, kVyaw) = covariance(kVyaw, kVx) = 0.25;
   UpdateVector mask{};
   mask[kVx] = mask[kVyaw] = true;
-  const Measurement m = selectMeasurement(1.5, 3, values, covariance, mask, 5.0);
+  const Measurement m = selectMeasurement(1.5, 3, 0, values, covariance, mask, 5.0);
   ASSERT_EQ(m.size(), 2);
   EXPECT_EQ(m.state_indices[0], kVx);
   EXPECT_EQ(m.state_indices[1], kVyaw);

@@ -73,7 +73,6 @@ public:
   const StateMatrix& covariance() const { return covariance_; }
   bool isInitialized() const { return initialized_; }
   const EkfCounters& counters() const { return counters_; }
-  const EkfOptions& options() const { return options_; }
 
   // The state and covariance dt_s ahead, without changing the filter.
   void extrapolate(double dt_s, StateVector& state, StateMatrix& covariance) const;

@@ -39,7 +39,6 @@ struct SensorCounters
   double last_nis = 0.0;
   double nis_sum = 0.0;
   std::uint64_t nis_count = 0;
-  int last_nis_dof = 0;
 };
 
 class FusionScheduler

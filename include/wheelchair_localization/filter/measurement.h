@@ -37,11 +37,13 @@ struct Measurement
 
 using UpdateVector = std::array<bool, kStateSize>;
 
-// Picks the elements an update vector selects out of a full-state-sized
-// measurement (a robot_localization `*_config`), keeping their covariance block.
-Measurement selectMeasurement(double time_s, int sensor_id, const StateVector& values,
-                              const StateMatrix& covariance, const UpdateVector& update_vector,
-                              double mahalanobis_threshold);
+// Builds the measurement of the state elements [state_offset, state_offset + n)
+// that the update vector (a robot_localization `*_config`) selects, from n
+// values and their n x n covariance (a pose block, a twist block, ...).
+Measurement selectMeasurement(double time_s, int sensor_id, int state_offset,
+                              const Eigen::Ref<const Eigen::VectorXd>& values,
+                              const Eigen::Ref<const Eigen::MatrixXd>& covariance,
+                              const UpdateVector& update_vector, double mahalanobis_threshold);
 
 }  // namespace filter
 }  // namespace wheelchair_localization

@@ -27,13 +27,6 @@ Eigen::Quaterniond quaternionFromRpy(double roll_rad, double pitch_rad, double y
 // Sigma -> B Sigma B^T with B = diag(R, R): a pose or twist covariance seen from a rotated frame.
 Matrix6d rotateCovariance(const Matrix6d& covariance, const Eigen::Matrix3d& rotation);
 
-// Measurement over a 6-block of the state (pose: offset 0, twist: offset 6) or
-// the 3-block of acceleration (offset 12), keeping the rows the update vector selects.
-filter::Measurement blockMeasurement(double time_s, int sensor_id, int state_offset,
-                                     const Eigen::Ref<const Eigen::VectorXd>& values,
-                                     const Eigen::Ref<const Eigen::MatrixXd>& covariance,
-                                     const filter::UpdateVector& update_vector, double threshold);
-
 // Twist of base_link in base_link from the twist of a sensor frame rigidly
 // mounted at `base_from_sensor`: omega_b = R omega_s, v_b = R v_s - omega_b x t.
 void twistInBaseFrame(const Eigen::Isometry3d& base_from_sensor, const Vector6d& twist_sensor,
