@@ -54,6 +54,7 @@ add_library(${PROJECT_NAME}_filter
 
 # ROS wrapper pieces shared by the node and its tests.
 add_library(${PROJECT_NAME}_ros
+  src/ros/cycle_pacer.cpp
   src/ros/ekf_diagnostics.cpp
   src/ros/ekf_node.cpp
   src/ros/ekf_parameters.cpp
@@ -94,7 +95,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_fusion_scheduler.cpp
   )
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
-  catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
+  catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp test/gtest/test_cycle_pacer.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
 
   add_rostest(test/rostest/ekf_node_interfaces.test)

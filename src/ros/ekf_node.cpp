@@ -5,6 +5,7 @@
 #include <ros/callback_queue.h>
 #include <tf2_eigen/tf2_eigen.h>
 
+#include "wheelchair_localization/ros/cycle_pacer.h"
 #include "wheelchair_localization/ros/filter_output.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 
@@ -20,10 +21,12 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   , enabled_(!parameters.disabled_at_startup)
 {
   const FrameNames frames{ parameters_.world_frame, parameters_.base_link_frame };
+  ros::NodeHandle sensor_nh(nh);  // sensor callbacks wait for the cycle (see spin())
+  sensor_nh.setCallbackQueue(&sensor_queue_);
   for (std::size_t i = 0; i < parameters_.sensors.size(); ++i)
   {
     sensors_.emplace_back(new SensorSubscriber(
-        nh, parameters_.sensors[i], static_cast<int>(i), frames, parameters_.gravitational_acceleration_mps2,
+        sensor_nh, parameters_.sensors[i], static_cast<int>(i), frames, parameters_.gravitational_acceleration_mps2,
         transforms_, scheduler_.filter(), [this](const filter::Measurement& m) { enqueue(m); }));
     ROS_INFO_STREAM("ekf_node: " << parameters_.sensors[i].name << " <- " << nh.resolveName(parameters_.sensors[i].topic));
   }
@@ -59,19 +62,24 @@ void EkfNode::spin()
   ros::CallbackQueue& queue = *ros::getGlobalCallbackQueue();
   const ros::Duration period(1.0 / parameters_.frequency_hz);
   ros::Time next_cycle;
+  CyclePacer pacer;
   while (ros::ok())
   {
     const ros::Time now = ros::Time::now();
+    const ros::WallTime wall_now = ros::WallTime::now();
     const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
     if (!now.isZero() && (next_cycle.isZero() || now >= next_cycle || time_jumped_back))
     {
+      sensor_queue_.callAvailable();
       cycle(now);
       // Keep the phase, but never try to catch up on missed cycles.
       const bool behind = next_cycle.isZero() || time_jumped_back || now - next_cycle > period;
       next_cycle = behind ? now + period : next_cycle + period;
     }
-    // Under simulated time the wait is only a bound: /clock messages wake the loop too.
-    const double wait_s = next_cycle.isZero() ? 0.01 : std::min(0.1, std::max(0.0, (next_cycle - now).toSec()));
+    const double wait_s = next_cycle.isZero() ?
+                              CyclePacer::kMinimumWaitS :
+                              pacer.wallWaitS(wall_now.toSec(), now.toSec(), (next_cycle - now).toSec(),
+                                              ros::Time::isSimTime());
     queue.callAvailable(ros::WallDuration(wait_s));
   }
 }

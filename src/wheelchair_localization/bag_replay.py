@@ -47,10 +47,12 @@ def input_topics(config):
     return topics
 
 
-def clock_hz(rate):
-    """rosbag publishes /clock at a wall-clock rate: scale it with the playback rate so
-    simulated time keeps 10 ms steps and filter cycles (50 Hz, say) are not skipped."""
-    return max(100.0, 100.0 * rate)
+def clock_hz(rate, filter_frequency_hz):
+    """rosbag publishes /clock at a wall-clock rate (100 Hz unless told): scale it with the
+    playback rate so that simulated time advances in half filter periods. Steps of a
+    whole period would skip a cycle whenever a tick comes a little early; shorter steps
+    cost CPU, since every /clock message wakes every node."""
+    return max(100.0, 2.0 * rate * filter_frequency_hz)
 
 
 def free_port():
@@ -136,7 +138,7 @@ def replay_bag(bag_path, config_path, rate=2.0, progress=None):
             raise RuntimeError('ekf_node did not subscribe to %s' % ', '.join(topics))
         cpu_before = process_cpu_s(node.pid)
         wall_before = time.time()
-        player = subprocess.Popen(['rosbag', 'play', '--clock', '--hz', str(clock_hz(rate)), '-q', '-r', str(rate),
+        player = subprocess.Popen(['rosbag', 'play', '--clock', '--hz', str(clock_hz(rate, float(config.get('frequency', 30.0)))), '-q', '-r', str(rate),
                                    bag_path],
                                   env=master.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                   universal_newlines=True)

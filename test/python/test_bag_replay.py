@@ -30,6 +30,7 @@ def test_free_port_is_bindable():
         s.bind(('127.0.0.1', port))
 
 
-def test_clock_rate_keeps_ten_millisecond_steps_of_simulated_time():
-    assert bag_replay.clock_hz(0.5) == 100.0
-    assert bag_replay.clock_hz(8.0) == 800.0
+def test_clock_steps_are_half_a_filter_period_of_simulated_time():
+    assert bag_replay.clock_hz(0.5, 50.0) == 100.0  # never below rosbag's own default
+    assert bag_replay.clock_hz(2.0, 50.0) == 200.0
+    assert bag_replay.clock_hz(8.0, 30.0) == 480.0

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -32,8 +33,10 @@ public:
 
   // Serves callbacks and runs a filter cycle every 1/frequency seconds of ROS
   // time until shutdown. Replaces ros::Timer, whose manager thread polls at
-  // 1 kHz under simulated time; here the loop sleeps until a message arrives
-  // or the next cycle is due.
+  // 1 kHz under simulated time. Sensor messages wait in their own queue and are
+  // taken in a batch just before each cycle: the filter only fuses at cycle
+  // times anyway, and one wakeup per cycle instead of one per message is most
+  // of the CPU a message costs.
   void spin();
 
 private:
@@ -49,6 +52,7 @@ private:
   void reset();
 
   EkfNodeParameters parameters_;
+  ros::CallbackQueue sensor_queue_;
   filter::FusionScheduler scheduler_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   TransformLookup transforms_;
