@@ -77,7 +77,8 @@ install(TARGETS ekf_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_ros
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/replay_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/replay_bag scripts/encoder_odometry scripts/orientus_driver
+  scripts/nmea_gps_driver DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks: built by `make bench`, not by default.
 find_package(benchmark QUIET)
@@ -97,6 +98,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
   catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp test/gtest/test_cycle_pacer.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
+
+  catkin_add_gtest(test_encoder_protocol test/gtest/test_encoder_protocol.cpp)
+  target_include_directories(test_encoder_protocol PRIVATE firmware/galileo_encoders)
+  target_compile_definitions(test_encoder_protocol PRIVATE
+    GOLDEN_FRAMES_PATH="${CMAKE_CURRENT_SOURCE_DIR}/test/data/galileo_golden_frames.txt")
+  target_link_libraries(test_encoder_protocol gtest_main)
 
   add_rostest(test/rostest/ekf_node_interfaces.test)
   add_rostest(test/rostest/ekf_node_jackal_bag.test)

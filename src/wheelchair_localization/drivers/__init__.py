@@ -1,0 +1,1 @@
+"""Thin rospy nodes around the protocol cores, and the serial link they share."""

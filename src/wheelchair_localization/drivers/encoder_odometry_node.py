@@ -1,0 +1,176 @@
+"""Node encoder_odometry: the Galileo encoder board's counts to nav_msgs/Odometry
+on `wheel/odom` (and odom -> base_link when ~publish_tf)."""
+import math
+from collections import namedtuple
+
+import diagnostic_updater
+import rospy
+import tf2_ros
+import yaml
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import TransformStamped
+from nav_msgs.msg import Odometry
+
+from wheelchair_localization.drivers import node_support
+from wheelchair_localization.drivers.parameters import ParameterError
+from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
+from wheelchair_localization.protocols.encoder_counts import EncoderCountTracker
+from wheelchair_localization.protocols.galileo import GalileoDecoder
+
+# Odometry says nothing about height, roll and pitch: "unknown", not "zero".
+UNOBSERVED_VARIANCE = 1e6
+# The chair cannot move sideways or vertically, nor roll or pitch on its wheels' rotation.
+CONSTRAINED_VARIANCE = 1e-6
+
+EncoderOdometryParameters = namedtuple('EncoderOdometryParameters', [
+    'port', 'baud', 'frame_id', 'child_frame_id', 'publish_tf', 'counts_per_revolution',
+    'encoder_wheel_diameter_m', 'wheel_base_m', 'left_diameter_factor', 'right_diameter_factor',
+    'wheel_base_factor', 'left_variance_per_m', 'right_variance_per_m', 'max_wheel_speed_mps',
+    'max_frame_gap_s'])
+
+
+def load_calibration(path):
+    """UMBmark results (umbmark tool's YAML): c_L, c_R, E_b and optional variance coefficients."""
+    if not path:
+        return {}
+    try:
+        with open(path) as calibration_file:
+            calibration = yaml.safe_load(calibration_file) or {}
+    except (OSError, yaml.YAMLError) as error:
+        raise ParameterError('parameter ~calibration_file: cannot read %s (%s)' % (path, error))
+    if not isinstance(calibration, dict):
+        raise ParameterError('parameter ~calibration_file: %s holds no mapping' % path)
+    names = {'c_L': 'left_diameter_factor', 'c_R': 'right_diameter_factor', 'E_b': 'wheel_base_factor',
+             'left_variance_per_m': 'left_variance_per_m', 'right_variance_per_m': 'right_variance_per_m'}
+    return {names[key]: value for key, value in calibration.items() if key in names}
+
+
+def load_parameters(reader):
+    calibration = load_calibration(reader.text('calibration_file', '', allow_empty=True))
+
+    def factor(name):
+        return reader.number(name, calibration.get(name, 1.0), minimum=0.5, maximum=2.0)
+
+    def variance(name):
+        return reader.number(name, calibration.get(name, 1e-4), minimum=0.0, maximum=1.0)
+
+    return EncoderOdometryParameters(
+        port=reader.text('port', '/dev/ttyACM0'),
+        baud=reader.baud('baud', 115200),
+        frame_id=reader.frame_id('frame_id', 'odom'),
+        child_frame_id=reader.frame_id('child_frame_id', 'base_link'),
+        publish_tf=reader.boolean('publish_tf', False),
+        counts_per_revolution=reader.number('counts_per_revolution', 128, minimum=1, maximum=1 << 20, integer=True),
+        encoder_wheel_diameter_m=reader.number('encoder_wheel_diameter_m', 0.12446, minimum=0.0,
+                                               exclusive_minimum=True, maximum=2.0),
+        wheel_base_m=reader.number('wheel_base_m', 0.56, minimum=0.0, exclusive_minimum=True, maximum=5.0),
+        left_diameter_factor=factor('left_diameter_factor'),
+        right_diameter_factor=factor('right_diameter_factor'),
+        wheel_base_factor=factor('wheel_base_factor'),
+        left_variance_per_m=variance('left_variance_per_m'),
+        right_variance_per_m=variance('right_variance_per_m'),
+        max_wheel_speed_mps=reader.number('max_wheel_speed_mps', 4.0, minimum=0.0, exclusive_minimum=True,
+                                          maximum=50.0),
+        max_frame_gap_s=reader.number('max_frame_gap_s', 1.0, minimum=0.0, exclusive_minimum=True, maximum=60.0))
+
+
+class EncoderOdometryDriver(object):
+    def __init__(self, parameters):
+        self.parameters = parameters
+        geometry = DiffDriveGeometry(parameters.counts_per_revolution, parameters.encoder_wheel_diameter_m,
+                                     parameters.wheel_base_m, parameters.left_diameter_factor,
+                                     parameters.right_diameter_factor, parameters.wheel_base_factor)
+        self.odometry = DiffDriveOdometry(geometry, parameters.left_variance_per_m, parameters.right_variance_per_m)
+        max_counts_per_s = parameters.max_wheel_speed_mps / min(geometry.left_metres_per_count,
+                                                                geometry.right_metres_per_count)
+        self.tracker = EncoderCountTracker(max_counts_per_s, parameters.max_frame_gap_s)
+        self.decoder = GalileoDecoder()
+        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
+        self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=50)
+        self.tf_broadcaster = tf2_ros.TransformBroadcaster() if parameters.publish_tf else None
+        self.updater = diagnostic_updater.Updater()
+        self.updater.setHardwareID('galileo_encoders@%s' % parameters.port)
+        self.updater.add('encoder board', self._diagnose)
+        self.published = 0
+
+    def _on_connect(self, link):
+        # Bytes of a frame cut by the disconnection must not join the next frame.
+        self.decoder.discard_partial()
+
+    def on_bytes(self, data):
+        stamp = rospy.Time.now()
+        for frame in self.decoder.feed(data):
+            if hasattr(frame, 'counts_per_revolution'):
+                self._check_boot(frame)
+            delta = self.tracker.update(frame)
+            if delta is not None:
+                self.odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
+                self.publish(stamp)
+
+    def _check_boot(self, boot):
+        rospy.loginfo('encoder board booted: protocol %d, %d counts/rev, %d us period', boot.protocol_version,
+                      boot.counts_per_revolution, boot.period_us)
+        if boot.counts_per_revolution != self.parameters.counts_per_revolution:
+            rospy.logwarn('encoder board counts %d per revolution but ~counts_per_revolution is %d',
+                          boot.counts_per_revolution, self.parameters.counts_per_revolution)
+
+    def publish(self, stamp):
+        odometry = self.odometry
+        message = Odometry()
+        message.header.stamp = stamp
+        message.header.frame_id = self.parameters.frame_id
+        message.child_frame_id = self.parameters.child_frame_id
+        message.pose.pose.position.x = odometry.x_m
+        message.pose.pose.position.y = odometry.y_m
+        message.pose.pose.orientation.z = math.sin(0.5 * odometry.heading_rad)
+        message.pose.pose.orientation.w = math.cos(0.5 * odometry.heading_rad)
+        pose_covariance = [0.0] * 36
+        planar = (0, 1, 5)  # x, y, yaw in the 6x6 (x y z roll pitch yaw)
+        for row, i in enumerate(planar):
+            for column, j in enumerate(planar):
+                pose_covariance[6 * i + j] = float(odometry.covariance[row, column])
+        for i in (2, 3, 4):
+            pose_covariance[7 * i] = UNOBSERVED_VARIANCE
+        message.pose.covariance = pose_covariance
+        message.twist.twist.linear.x = odometry.linear_velocity_mps
+        message.twist.twist.angular.z = odometry.angular_velocity_radps
+        twist_covariance = [0.0] * 36
+        velocity = (0, 5)  # vx, vyaw
+        for row, i in enumerate(velocity):
+            for column, j in enumerate(velocity):
+                twist_covariance[6 * i + j] = float(odometry.velocity_covariance[row, column])
+        for i in (1, 2, 3, 4):
+            twist_covariance[7 * i] = CONSTRAINED_VARIANCE
+        message.twist.covariance = twist_covariance
+        self.publisher.publish(message)
+        self.published += 1
+        if self.tf_broadcaster is not None:
+            transform = TransformStamped()
+            transform.header = message.header
+            transform.child_frame_id = message.child_frame_id
+            transform.transform.translation.x = odometry.x_m
+            transform.transform.translation.y = odometry.y_m
+            transform.transform.rotation = message.pose.pose.orientation
+            self.tf_broadcaster.sendTransform(transform)
+
+    def _diagnose(self, stat):
+        stat.summary(DiagnosticStatus.OK, 'counting')
+        if node_support.report_link(stat, self.link):
+            if self.tracker.implausible or self.decoder.crc_errors:
+                stat.summary(DiagnosticStatus.WARN, 'rejected frames or deltas (see counts)')
+        tracker, decoder = self.tracker, self.decoder
+        for name, value in (('frames decoded', decoder.frames_decoded), ('crc errors', decoder.crc_errors),
+                            ('bytes skipped', decoder.bytes_skipped), ('missed frames', tracker.missed_frames),
+                            ('duplicate frames', tracker.duplicates), ('board resets', tracker.resets),
+                            ('implausible deltas', tracker.implausible), ('long gaps', tracker.long_gaps),
+                            ('odometry published', self.published),
+                            ('distance travelled (m)', '%.3f' % self.odometry.distance_m)):
+            stat.add(name, value)
+        return stat
+
+    def spin(self):
+        node_support.read_loop(self.link, self.on_bytes, self.updater.update)
+
+
+def main():
+    node_support.run_driver('encoder_odometry', load_parameters, EncoderOdometryDriver)

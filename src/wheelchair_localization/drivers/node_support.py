@@ -1,0 +1,56 @@
+"""What every driver node shares: start-up with validated parameters, the serial
+link's diagnostics, and the read loop."""
+import sys
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticStatus
+
+from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.drivers.serial_link import SerialLink
+
+
+def run_driver(node_name, load_parameters, driver_class):
+    """init_node, load and validate the parameters (a bad one stops the node with
+    its name and accepted range), then run the driver until shutdown."""
+    rospy.init_node(node_name)
+    try:
+        parameters = load_parameters(ParameterReader(rospy.get_param))
+    except ParameterError as error:
+        rospy.logfatal('%s: %s', rospy.get_name(), error)
+        sys.exit(2)
+    driver = driver_class(parameters)
+    driver.spin()
+
+
+def open_link(port, baud, on_connect=None, read_timeout_s=0.05):
+    return SerialLink(port, baud, read_timeout_s=read_timeout_s, on_connect=on_connect,
+                      log_info=rospy.loginfo, log_warn=rospy.logwarn)
+
+
+def report_link(stat, link):
+    """Adds the serial link's state to a diagnostic status; an absent device is an error."""
+    stat.add('port', link.port)
+    stat.add('baud', link.baud)
+    stat.add('connected', link.connected)
+    stat.add('connects', link.connects)
+    stat.add('disconnects', link.disconnects)
+    stat.add('open failures', link.open_failures)
+    stat.add('bytes read', link.bytes_read)
+    if link.last_error:
+        stat.add('last error', link.last_error)
+    if not link.connected:
+        stat.summary(DiagnosticStatus.ERROR, 'device not connected: %s' % (link.last_error or link.port))
+        return False
+    return True
+
+
+def read_loop(link, on_bytes, on_idle):
+    """Feeds the link's bytes to on_bytes until shutdown; on_idle runs every turn
+    (diagnostics, timeouts). The link waits up to its read timeout, so this loop
+    never spins when the device is quiet."""
+    while not rospy.is_shutdown():
+        data = link.read()
+        if data:
+            on_bytes(data)
+        on_idle()
+    link.close()

@@ -1,0 +1,164 @@
+"""Node orientus_driver: Advanced Navigation Orientus (ANPP over serial) to
+sensor_msgs/Imu on `imu/data` and sensor_msgs/MagneticField on `imu/mag`,
+in ENU/FLU (REP-103, REP-145)."""
+import math
+from collections import namedtuple
+
+import diagnostic_updater
+import rospy
+from diagnostic_msgs.msg import DiagnosticStatus
+from sensor_msgs.msg import Imu, MagneticField
+
+from wheelchair_localization.drivers import node_support
+from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
+from wheelchair_localization.protocols import anpp
+
+OrientusParameters = namedtuple('OrientusParameters', [
+    'port', 'baud', 'frame_id', 'rate_hz', 'packet_timer_period_us', 'configure_device', 'roll_pitch_std_dev_deg',
+    'heading_std_dev_deg', 'angular_velocity_std_dev_radps', 'linear_acceleration_std_dev_mps2',
+    'magnetic_field_std_dev_tesla', 'use_device_std_dev'])
+
+# The orientation standard deviations change slowly: a tenth of the IMU rate is plenty.
+STD_DEV_RATE_DIVISOR = 10
+
+
+def load_parameters(reader):
+    return OrientusParameters(
+        port=reader.text('port', '/dev/ttyUSB0'),
+        baud=reader.baud('baud', 115200),
+        frame_id=reader.frame_id('frame_id', 'imu_link'),
+        rate_hz=reader.number('rate_hz', 100.0, minimum=1.0, maximum=1000.0),
+        packet_timer_period_us=reader.number('packet_timer_period_us', 1000, minimum=100, maximum=65535,
+                                             integer=True),
+        configure_device=reader.boolean('configure_device', True),
+        roll_pitch_std_dev_deg=reader.number('roll_pitch_std_dev_deg', 0.6, minimum=0.0, exclusive_minimum=True,
+                                             maximum=180.0),
+        heading_std_dev_deg=reader.number('heading_std_dev_deg', 1.0, minimum=0.0, exclusive_minimum=True,
+                                          maximum=180.0),
+        angular_velocity_std_dev_radps=reader.number('angular_velocity_std_dev_radps', 0.0035, minimum=0.0,
+                                                     exclusive_minimum=True, maximum=10.0),
+        linear_acceleration_std_dev_mps2=reader.number('linear_acceleration_std_dev_mps2', 0.05, minimum=0.0,
+                                                       exclusive_minimum=True, maximum=100.0),
+        magnetic_field_std_dev_tesla=reader.number('magnetic_field_std_dev_tesla', 5e-7, minimum=0.0,
+                                                   exclusive_minimum=True, maximum=1e-3),
+        use_device_std_dev=reader.boolean('use_device_std_dev', True))
+
+
+def configuration_packets(rate_hz, packet_timer_period_us):
+    """What the driver sends on every (re)connect: the timer, the periods, and a request."""
+    ticks = max(1, int(round(1e6 / (packet_timer_period_us * rate_hz))))
+    periods = {anpp.ID_SYSTEM_STATE: ticks, anpp.ID_RAW_SENSORS: ticks,
+               anpp.ID_EULER_STD_DEV: ticks * STD_DEV_RATE_DIVISOR}
+    return [anpp.encode_packet_timer_period(packet_timer_period_us), anpp.encode_packet_periods(periods),
+            anpp.encode_request([anpp.ID_DEVICE_INFORMATION, anpp.ID_STATUS])]
+
+
+class OrientusDriver(object):
+    def __init__(self, parameters):
+        self.parameters = parameters
+        self.decoder = anpp.AnppDecoder()
+        self.interpreter = anpp.PacketInterpreter()
+        self.assembler = OrientusSampleAssembler(
+            math.radians(parameters.roll_pitch_std_dev_deg), math.radians(parameters.heading_std_dev_deg),
+            parameters.angular_velocity_std_dev_radps, parameters.linear_acceleration_std_dev_mps2,
+            parameters.magnetic_field_std_dev_tesla, parameters.use_device_std_dev)
+        self.imu_publisher = rospy.Publisher('imu/data', Imu, queue_size=100)
+        self.mag_publisher = rospy.Publisher('imu/mag', MagneticField, queue_size=100)
+        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
+        self.device_information = None
+        self.published = 0
+        self.updater = diagnostic_updater.Updater()
+        self.updater.setHardwareID('orientus@%s' % parameters.port)
+        self.updater.add('orientus', self._diagnose)
+
+    def _on_connect(self, link):
+        self.decoder.discard_partial()
+        if self.parameters.configure_device:
+            for packet in configuration_packets(self.parameters.rate_hz, self.parameters.packet_timer_period_us):
+                link.write(packet)
+
+    def on_bytes(self, data):
+        stamp = rospy.Time.now()
+        for packet in self.decoder.feed(data):
+            record = self.interpreter.interpret(packet)
+            if record is None:
+                continue
+            if isinstance(record, anpp.DeviceInformation):
+                self.device_information = record
+                continue
+            if isinstance(record, anpp.Acknowledge) and record.result != 0:
+                rospy.logwarn('orientus refused packet %d (result %d)', record.packet_id, record.result)
+                continue
+            sample, magnetic = self.assembler.feed(record)
+            if sample is not None:
+                self._publish_imu(sample, stamp)
+            if magnetic is not None:
+                self._publish_magnetic(magnetic, stamp)
+
+    def _publish_imu(self, sample, stamp):
+        message = Imu()
+        message.header.stamp = stamp
+        message.header.frame_id = self.parameters.frame_id
+        w, x, y, z = sample.orientation_enu_flu
+        message.orientation.w, message.orientation.x, message.orientation.y, message.orientation.z = w, x, y, z
+        message.orientation_covariance = _diagonal(sample.orientation_variance_rad2)
+        (message.angular_velocity.x, message.angular_velocity.y,
+         message.angular_velocity.z) = sample.angular_velocity_flu_radps
+        message.angular_velocity_covariance = _diagonal((sample.angular_velocity_variance,) * 3)
+        (message.linear_acceleration.x, message.linear_acceleration.y,
+         message.linear_acceleration.z) = sample.linear_acceleration_flu_mps2
+        message.linear_acceleration_covariance = _diagonal((sample.linear_acceleration_variance,) * 3)
+        self.imu_publisher.publish(message)
+        self.published += 1
+
+    def _publish_magnetic(self, magnetic, stamp):
+        message = MagneticField()
+        message.header.stamp = stamp
+        message.header.frame_id = self.parameters.frame_id
+        message.magnetic_field.x, message.magnetic_field.y, message.magnetic_field.z = magnetic.field_flu_tesla
+        message.magnetic_field_covariance = _diagonal((magnetic.variance_tesla2,) * 3)
+        self.mag_publisher.publish(message)
+
+    def _diagnose(self, stat):
+        assembler, decoder, interpreter = self.assembler, self.decoder, self.interpreter
+        flags = anpp.active_status_flags(assembler.system_status)
+        serious = [f for f in flags if 'failure' in f or 'over range' in f]
+        if serious:
+            stat.summary(DiagnosticStatus.ERROR, ', '.join(serious))
+        elif flags:
+            stat.summary(DiagnosticStatus.WARN, ', '.join(flags))
+        else:
+            stat.summary(DiagnosticStatus.OK, 'streaming')
+        node_support.report_link(stat, self.link)
+        stat.add('system status', '0x%04x' % assembler.system_status)
+        stat.add('filter status', '0x%04x' % assembler.filter_status)
+        stat.add('orientation initialised', bool(assembler.filter_status & anpp.FILTER_STATUS_ORIENTATION_INITIALISED))
+        stat.add('heading initialised', bool(assembler.filter_status & anpp.FILTER_STATUS_HEADING_INITIALISED))
+        if self.device_information is not None:
+            stat.add('device id', self.device_information.device_id)
+            stat.add('serial number', self.device_information.serial_number.hex())
+        for name, value in (('packets', decoder.packets), ('crc errors', decoder.crc_errors),
+                            ('header lrc errors', decoder.lrc_errors), ('bytes skipped', decoder.bytes_skipped),
+                            ('unknown packet ids', interpreter.unknown_ids), ('bad packet lengths', interpreter.bad_lengths),
+                            ('imu published', self.published),
+                            ('dropped: sensor failure', assembler.dropped_failure),
+                            ('dropped: over range', assembler.dropped_over_range),
+                            ('dropped: orientation not initialised', assembler.dropped_not_initialised),
+                            ('dropped: not finite', assembler.dropped_not_finite),
+                            ('magnetometer samples dropped', assembler.magnetic_dropped)):
+            stat.add(name, value)
+        return stat
+
+    def spin(self):
+        node_support.read_loop(self.link, self.on_bytes, self.updater.update)
+
+
+def _diagonal(variances):
+    matrix = [0.0] * 9
+    for i, variance in enumerate(variances):
+        matrix[4 * i] = variance
+    return matrix
+
+
+def main():
+    node_support.run_driver('orientus_driver', load_parameters, OrientusDriver)

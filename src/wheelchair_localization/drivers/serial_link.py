@@ -1,0 +1,100 @@
+"""A serial port that survives the device going away.
+
+USB serial devices vanish (cable, vibration, a board reset re-enumerating) and
+come back, often under the same name. `SerialLink.read()` never raises for that:
+it closes the port, counts the loss, and reopens it with exponential backoff, so
+a driver's loop just keeps calling read(). `on_connect` runs after every open,
+for drivers that must (re)configure the device. ROS-free (logging via callables).
+"""
+import time
+
+import serial
+
+
+class SerialLink(object):
+    def __init__(self, port, baud, read_timeout_s=0.1, backoff_initial_s=0.1, backoff_max_s=5.0,
+                 on_connect=None, log_info=None, log_warn=None, clock=time.monotonic):
+        self.port = port
+        self.baud = baud
+        self.read_timeout_s = read_timeout_s
+        self.backoff_initial_s = backoff_initial_s
+        self.backoff_max_s = backoff_max_s
+        self.on_connect = on_connect
+        self._log_info = log_info or (lambda message: None)
+        self._log_warn = log_warn or (lambda message: None)
+        self._clock = clock
+        self._serial = None
+        self._backoff_s = backoff_initial_s
+        self._next_attempt_s = 0.0
+        self.connects = 0
+        self.disconnects = 0
+        self.open_failures = 0
+        self.bytes_read = 0
+        self.last_error = ''
+
+    @property
+    def connected(self):
+        return self._serial is not None
+
+    def _try_open(self):
+        now = self._clock()
+        if now < self._next_attempt_s:
+            time.sleep(min(self.read_timeout_s, self._next_attempt_s - now))
+            return False
+        try:
+            self._serial = serial.Serial(self.port, self.baud, timeout=self.read_timeout_s)
+        except (serial.SerialException, OSError, ValueError) as error:
+            self.open_failures += 1
+            self.last_error = str(error)
+            if self.open_failures == 1 or self._backoff_s >= self.backoff_max_s:
+                self._log_warn('%s: cannot open (%s); retrying every %.1f s at most' %
+                               (self.port, error, self.backoff_max_s))
+            self._next_attempt_s = self._clock() + self._backoff_s
+            self._backoff_s = min(self.backoff_max_s, 2.0 * self._backoff_s)
+            return False
+        self.connects += 1
+        self._backoff_s = self.backoff_initial_s
+        self._log_info('%s: open at %d baud' % (self.port, self.baud))
+        if self.on_connect is not None:
+            self.on_connect(self)
+        return True
+
+    def _lost(self, error):
+        self.disconnects += 1
+        self.last_error = str(error)
+        self._log_warn('%s: lost (%s); reconnecting' % (self.port, error))
+        self.close()
+        self._next_attempt_s = self._clock() + self._backoff_s
+
+    def read(self, max_bytes=4096):
+        """Bytes available now (waiting up to read_timeout_s); b'' when none or disconnected."""
+        if self._serial is None and not self._try_open():
+            return b''
+        try:
+            waiting = self._serial.in_waiting
+            data = self._serial.read(min(max_bytes, max(1, waiting)))
+        except (serial.SerialException, OSError) as error:
+            self._lost(error)
+            return b''
+        self.bytes_read += len(data)
+        return data
+
+    def write(self, data):
+        """Sends data; returns False (and schedules a reconnect) when the port is gone."""
+        if self._serial is None:
+            return False
+        try:
+            self._serial.write(data)
+            self._serial.flush()
+        except (serial.SerialException, OSError) as error:
+            self._lost(error)
+            return False
+        return True
+
+    def close(self):
+        if self._serial is not None:
+            try:
+                self._serial.close()
+            except (serial.SerialException, OSError):
+                pass
+            self._serial = None

@@ -1,0 +1,1 @@
+"""GPS fixes with honest uncertainty. No rospy here."""

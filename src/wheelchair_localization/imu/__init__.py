@@ -1,0 +1,1 @@
+"""IMU samples in ROS conventions (ENU world, FLU body). No rospy here."""

@@ -1,0 +1,1 @@
+"""Motion from wheel counts. No rospy here."""

@@ -1,0 +1,138 @@
+"""Differential-drive odometry from wheel-on-wheel encoder counts.
+
+The encoders ride on skate wheels pressed against the chair's tyres, so a count
+is a fixed length of tyre surface: the skate wheel's circumference over the
+counts per revolution, whatever the tyre's own size. UMBmark (Borenstein & Feng)
+corrections scale each side's distance (c_L, c_R) and the wheelbase (E_b).
+
+Pose integration follows the exact arc of constant curvature over each step, with
+the midpoint rule when the heading change is too small to divide by. The pose
+covariance grows with the distance each wheel rolled: a wheel that rolled |ds|
+metres adds variance k * |ds| to its own travel (Chong & Kleeman's model), plus the
+quantisation of the two count readings that bound the step. ROS-free.
+"""
+import math
+from collections import namedtuple
+
+import numpy as np
+
+# Below this heading change (rad) the exact-arc formula loses precision; the
+# midpoint rule is then exact to well below a micrometre per step.
+_SMALL_TURN_RAD = 1e-6
+
+MotionStep = namedtuple('MotionStep', 'left_m right_m distance_m heading_change_rad')
+
+
+class DiffDriveGeometry(object):
+    """Wheel geometry with units; validated on construction."""
+
+    def __init__(self, counts_per_revolution, encoder_wheel_diameter_m, wheel_base_m,
+                 left_diameter_factor=1.0, right_diameter_factor=1.0, wheel_base_factor=1.0):
+        for name, value in (('counts_per_revolution', counts_per_revolution),
+                            ('encoder_wheel_diameter_m', encoder_wheel_diameter_m),
+                            ('wheel_base_m', wheel_base_m),
+                            ('left_diameter_factor', left_diameter_factor),
+                            ('right_diameter_factor', right_diameter_factor),
+                            ('wheel_base_factor', wheel_base_factor)):
+            if not (value > 0 and math.isfinite(value)):
+                raise ValueError('%s must be a positive number, got %r' % (name, value))
+        self.counts_per_revolution = counts_per_revolution
+        self.encoder_wheel_diameter_m = encoder_wheel_diameter_m
+        self.wheel_base_m = wheel_base_m
+        self.left_diameter_factor = left_diameter_factor
+        self.right_diameter_factor = right_diameter_factor
+        self.wheel_base_factor = wheel_base_factor
+
+    @property
+    def metres_per_count(self):
+        return math.pi * self.encoder_wheel_diameter_m / self.counts_per_revolution
+
+    @property
+    def left_metres_per_count(self):
+        return self.metres_per_count * self.left_diameter_factor
+
+    @property
+    def right_metres_per_count(self):
+        return self.metres_per_count * self.right_diameter_factor
+
+    @property
+    def effective_wheel_base_m(self):
+        return self.wheel_base_m * self.wheel_base_factor
+
+    def step(self, left_counts, right_counts):
+        left_m = left_counts * self.left_metres_per_count
+        right_m = right_counts * self.right_metres_per_count
+        return MotionStep(left_m, right_m, 0.5 * (left_m + right_m),
+                          (right_m - left_m) / self.effective_wheel_base_m)
+
+
+class DiffDriveOdometry(object):
+    """Dead-reckoned planar pose (x_m, y_m, heading_rad) with its 3x3 covariance.
+
+    `left_variance_per_m`, `right_variance_per_m`: k of each wheel, the variance
+    (m^2) of its travel per metre rolled.
+    """
+
+    def __init__(self, geometry, left_variance_per_m=1e-4, right_variance_per_m=1e-4):
+        if left_variance_per_m < 0 or right_variance_per_m < 0:
+            raise ValueError('variance coefficients must not be negative')
+        self.geometry = geometry
+        self.left_variance_per_m = left_variance_per_m
+        self.right_variance_per_m = right_variance_per_m
+        self.reset()
+
+    def reset(self, x_m=0.0, y_m=0.0, heading_rad=0.0):
+        self.x_m = x_m
+        self.y_m = y_m
+        self.heading_rad = heading_rad
+        self.covariance = np.zeros((3, 3))
+        self.distance_m = 0.0
+        self.linear_velocity_mps = 0.0
+        self.angular_velocity_radps = 0.0
+        self.velocity_covariance = np.diag([self.quantisation_variance_m2(), self.quantisation_variance_m2()])
+
+    def quantisation_variance_m2(self):
+        # Each step is the difference of two readings, each uniform within one count.
+        return self.geometry.metres_per_count ** 2 / 6.0
+
+    def wheel_step_covariance(self, step):
+        quantisation = self.quantisation_variance_m2()
+        return np.diag([self.left_variance_per_m * abs(step.left_m) + quantisation,
+                        self.right_variance_per_m * abs(step.right_m) + quantisation])
+
+    def update(self, left_counts, right_counts, dt_s):
+        """Integrates one step of counts over dt_s seconds; returns the MotionStep."""
+        step = self.geometry.step(left_counts, right_counts)
+        base_m = self.geometry.effective_wheel_base_m
+        heading = self.heading_rad
+        ds, dtheta = step.distance_m, step.heading_change_rad
+        mid = heading + 0.5 * dtheta
+        if abs(dtheta) < _SMALL_TURN_RAD:
+            dx, dy = ds * math.cos(mid), ds * math.sin(mid)
+        else:
+            radius_m = ds / dtheta
+            dx = radius_m * (math.sin(heading + dtheta) - math.sin(heading))
+            dy = -radius_m * (math.cos(heading + dtheta) - math.cos(heading))
+        # Jacobians of the midpoint form, accurate to first order for either branch.
+        cos_mid, sin_mid = math.cos(mid), math.sin(mid)
+        pose_jacobian = np.array([[1.0, 0.0, -ds * sin_mid],
+                                  [0.0, 1.0, ds * cos_mid],
+                                  [0.0, 0.0, 1.0]])
+        d_ds = np.array([0.5, 0.5])
+        d_dtheta = np.array([-1.0 / base_m, 1.0 / base_m])
+        wheel_jacobian = np.vstack([cos_mid * d_ds - 0.5 * ds * sin_mid * d_dtheta,
+                                    sin_mid * d_ds + 0.5 * ds * cos_mid * d_dtheta,
+                                    d_dtheta])
+        wheel_covariance = self.wheel_step_covariance(step)
+        self.covariance = (pose_jacobian.dot(self.covariance).dot(pose_jacobian.T)
+                           + wheel_jacobian.dot(wheel_covariance).dot(wheel_jacobian.T))
+        self.x_m += dx
+        self.y_m += dy
+        self.heading_rad = math.atan2(math.sin(heading + dtheta), math.cos(heading + dtheta))
+        self.distance_m += abs(ds)
+        if dt_s > 0:
+            self.linear_velocity_mps = ds / dt_s
+            self.angular_velocity_radps = dtheta / dt_s
+            velocity_jacobian = np.vstack([d_ds, d_dtheta]) / dt_s
+            self.velocity_covariance = velocity_jacobian.dot(wheel_covariance).dot(velocity_jacobian.T)
+        return step

@@ -1,0 +1,1 @@
+"""Device protocols: bytes in, records out. No rospy here."""

@@ -1,0 +1,1 @@
+"""The chair without the chair: device emulators and (later) the simulator."""

@@ -1,0 +1,115 @@
+"""An emulated serial device: a pseudo-terminal whose slave side appears at a
+fixed path (a symlink, as udev gives /dev/ttyUSB0 a stable name), so a driver
+opens it exactly as it opens the real device. `unplug()` closes the terminal
+and removes the path, as pulling the USB cable does; `plug()` brings it back.
+`write(..., baud=)` paces bytes at the line rate of a real UART.
+"""
+import os
+import select
+import termios
+import time
+import tty
+
+
+class PtyDevice(object):
+    def __init__(self, link_path, plugged=True):
+        self.link_path = link_path
+        self._master_fd = None
+        self.slave_name = None
+        if plugged:
+            self.plug()
+
+    @property
+    def plugged(self):
+        return self._master_fd is not None
+
+    def plug(self):
+        if self.plugged:
+            return
+        master_fd, slave_fd = os.openpty()
+        tty.setraw(slave_fd)  # no echo, no line editing: bytes pass unchanged
+        attributes = termios.tcgetattr(slave_fd)
+        attributes[3] &= ~termios.ECHO
+        termios.tcsetattr(slave_fd, termios.TCSANOW, attributes)
+        self.slave_name = os.ttyname(slave_fd)
+        os.close(slave_fd)
+        self._master_fd = master_fd
+        temporary = '%s.%d.tmp' % (self.link_path, os.getpid())
+        if os.path.lexists(temporary):
+            os.unlink(temporary)
+        os.symlink(self.slave_name, temporary)
+        os.replace(temporary, self.link_path)
+
+    def unplug(self):
+        if not self.plugged:
+            return
+        if os.path.lexists(self.link_path):
+            os.unlink(self.link_path)
+        os.close(self._master_fd)
+        self._master_fd = None
+        self.slave_name = None
+
+    def opened_by_driver(self):
+        """True when some process holds the terminal open. Like a real port, the
+        driver discards what arrived before it opened (pyserial flushes on open),
+        so an emulator that must not lose its first bytes waits for this."""
+        if not self.plugged:
+            return False
+        for pid in os.listdir('/proc'):
+            if not pid.isdigit():
+                continue
+            fd_dir = '/proc/%s/fd' % pid
+            try:
+                for fd in os.listdir(fd_dir):
+                    if os.readlink(os.path.join(fd_dir, fd)) == self.slave_name:
+                        return True
+            except OSError:
+                continue  # process gone, or not ours to look at
+        return False
+
+    def wait_until_opened(self, timeout_s=10.0):
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if self.opened_by_driver():
+                return True
+            time.sleep(0.02)
+        return False
+
+    def write(self, data, baud=None):
+        """Writes bytes to the driver's side; with `baud`, at 10 bits per byte (8N1).
+        Returns False when unplugged."""
+        if not self.plugged:
+            return False
+        chunk = len(data) if baud is None else max(1, baud // 100)  # ~10 ms of line time per chunk
+        for start in range(0, len(data), chunk):
+            piece = data[start:start + chunk]
+            view = memoryview(piece)
+            while view:
+                _, writable, _ = select.select([], [self._master_fd], [], 1.0)
+                if not writable:
+                    return False  # nobody reads: the driver's buffer is full
+                view = view[os.write(self._master_fd, view):]
+            if baud is not None:
+                time.sleep(len(piece) * 10.0 / baud)
+        return True
+
+    def read(self, timeout_s=0.0):
+        """Bytes the driver wrote to the device (commands), b'' when none."""
+        if not self.plugged:
+            return b''
+        readable, _, _ = select.select([self._master_fd], [], [], timeout_s)
+        if not readable:
+            return b''
+        try:
+            return os.read(self._master_fd, 65536)
+        except OSError:
+            return b''
+
+    def close(self):
+        self.unplug()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
