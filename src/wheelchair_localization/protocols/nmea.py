@@ -12,6 +12,7 @@ import pynmea2
 # The standard's limit is 82 characters; allow some slack for receivers that exceed it.
 MAX_LINE_BYTES = 120
 SIRF_BINARY_START = b'\xa0\xa2'
+SIRF_BINARY_END = b'\xb0\xb3'
 USED_SENTENCE_TYPES = ('GGA', 'RMC', 'GSA', 'VTG', 'GST')
 
 
@@ -29,7 +30,7 @@ def sirf_switch_to_nmea_command(baud=4800):
     payload += baud.to_bytes(2, 'big')
     checksum = sum(payload) & 0x7FFF
     return (SIRF_BINARY_START + len(payload).to_bytes(2, 'big') + bytes(payload) + checksum.to_bytes(2, 'big')
-            + b'\xb0\xb3')
+            + SIRF_BINARY_END)
 
 
 class NmeaStreamParser(object):
@@ -57,11 +58,12 @@ class NmeaStreamParser(object):
     def feed(self, data):
         """Returns the pynmea2 sentences of GGA, RMC, GSA, VTG and GST type completed by `data`."""
         self._partial += data
+        self._remove_sirf_binary()
         *lines, rest = self._partial.split(b'\n')
         if len(rest) > MAX_LINE_BYTES:
             self.overlong_lines += 1
-            self._scan_binary(rest)
-            rest = b''
+            start = rest.rfind(b'$')  # a sentence may still be starting at the end
+            rest = rest[start:] if 0 <= start and len(rest) - start <= MAX_LINE_BYTES else b''
         self._partial = bytearray(rest)
         sentences = []
         for line in lines:
@@ -70,29 +72,38 @@ class NmeaStreamParser(object):
                 sentences.append(sentence)
         return sentences
 
-    def _scan_binary(self, raw):
-        if SIRF_BINARY_START in raw:
-            self.sirf_binary += raw.count(SIRF_BINARY_START)
-            return True
-        return False
+    def _remove_sirf_binary(self):
+        """Cuts complete SiRF binary messages (start 0xA0 0xA2, end 0xB0 0xB3) out of
+        the buffer and counts them; binary carries no line ends, so it must not wait
+        for one."""
+        buffer = self._partial
+        while True:
+            start = buffer.find(SIRF_BINARY_START)
+            if start < 0:
+                return
+            end = buffer.find(SIRF_BINARY_END, start + 2)
+            if end < 0:
+                return  # wait for the rest of the message
+            self.sirf_binary += 1
+            del buffer[start:end + len(SIRF_BINARY_END)]
 
     def _parse_line(self, raw):
-        if self._scan_binary(raw):
-            # A SiRF binary message may share the line with NMEA after the switch back.
-            raw = raw[raw.rfind(b'\xb0\xb3') + 2:] if b'\xb0\xb3' in raw else b''
         raw = raw.strip(b'\r\n\x00 ')
         if not raw:
             return None
+        start = raw.rfind(b'$')
+        if start < 0:
+            if len(raw) > MAX_LINE_BYTES:
+                self.overlong_lines += 1
+            else:
+                self.garbage_lines += 1
+            return None
+        if start > 0:
+            self.spliced_lines += 1
+        raw = raw[start:]
         if len(raw) > MAX_LINE_BYTES:
             self.overlong_lines += 1
             return None
-        start = raw.rfind(b'$')
-        if start < 0:
-            self.garbage_lines += 1
-            return None
-        if start > 0 or raw.count(b'$') > 1:
-            self.spliced_lines += 1
-        raw = raw[start:]
         try:
             line = raw.decode('ascii')
         except UnicodeDecodeError:

@@ -1,0 +1,75 @@
+"""What the driver rostests share: waiting, collecting a topic, reading a node's
+diagnostics."""
+import threading
+import time
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray
+
+
+def wait_for(condition, timeout_s=10.0, step_s=0.02):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(step_s)
+    return condition()
+
+
+class TopicCollector(object):
+    def __init__(self, topic, message_type):
+        self.messages = []
+        self._lock = threading.Lock()
+        self._subscriber = rospy.Subscriber(topic, message_type, self._on_message, queue_size=10000)
+
+    def _on_message(self, message):
+        with self._lock:
+            self.messages.append(message)
+
+    def count(self):
+        with self._lock:
+            return len(self.messages)
+
+    def last(self):
+        with self._lock:
+            return self.messages[-1] if self.messages else None
+
+    def wait_for_count(self, count, timeout_s=10.0):
+        return wait_for(lambda: self.count() >= count, timeout_s)
+
+    def wait_until_quiet(self, quiet_s=0.5, timeout_s=10.0):
+        """Waits until no message arrived for quiet_s (the driver caught up)."""
+        previous = [-1, time.monotonic()]
+
+        def quiet():
+            count = self.count()
+            if count != previous[0]:
+                previous[0], previous[1] = count, time.monotonic()
+            return time.monotonic() - previous[1] >= quiet_s
+        return wait_for(quiet, timeout_s)
+
+
+class DiagnosticsWatcher(object):
+    """The latest values of each diagnostic status, by status name."""
+
+    def __init__(self):
+        self.latest = {}
+        self._subscriber = rospy.Subscriber('/diagnostics', DiagnosticArray, self._on_array, queue_size=100)
+
+    def _on_array(self, array):
+        for status in array.status:
+            self.latest[status.name] = status
+
+    def value(self, status_suffix, key):
+        for name, status in list(self.latest.items()):
+            if name.endswith(status_suffix):
+                for entry in status.values:
+                    if entry.key == key:
+                        return entry.value
+        return None
+
+    def wait_for_value(self, status_suffix, key, predicate, timeout_s=10.0):
+        def matches():
+            value = self.value(status_suffix, key)
+            return value is not None and predicate(value)
+        return wait_for(matches, timeout_s)

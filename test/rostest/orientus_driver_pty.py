@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""orientus_driver end to end over a pseudo-terminal: the driver configures the
+device, the real ANPP capture and synthetic packets become imu/data in ENU/FLU,
+flagged samples are dropped, and an unplugged device is recovered."""
+import math
+import struct
+import unittest
+
+import rospy
+from sensor_msgs.msg import Imu, MagneticField
+
+import junit_runner
+from driver_test_support import DiagnosticsWatcher, TopicCollector, wait_for
+from wheelchair_localization.protocols import anpp
+from wheelchair_localization.sim.pty_device import PtyDevice
+from wheelchair_localization.shared_data import shared_data_file
+
+
+def system_state(system_status=0, filter_status=0x5, roll=0.0, pitch=0.0, heading=0.0):
+    return anpp.encode_packet(anpp.ID_SYSTEM_STATE, struct.pack(
+        '<HHIIddd16f', system_status, filter_status, 0, 0, 0.0, 0.0, 0.0, *([0.0] * 7 + [roll, pitch, heading]
+                                                                            + [0.0] * 6)))
+
+
+def raw_sensors(gyro_frd=(0.0, 0.0, 0.1), accel_frd=(0.0, 0.0, -9.81), mag_mgauss=(200.0, 0.0, 400.0)):
+    return anpp.encode_packet(anpp.ID_RAW_SENSORS, struct.pack('<12f', *(accel_frd + gyro_frd + mag_mgauss
+                                                                         + (30.0, 101325.0, 30.0))))
+
+
+class OrientusOverPty(unittest.TestCase):
+    def read_configuration(self, device):
+        decoder, interpreter = anpp.AnppDecoder(), anpp.PacketInterpreter()
+        packets = []
+        wait_for(lambda: packets.extend(decoder.feed(device.read(0.05))) or len(packets) >= 3, 5.0)
+        return {p.packet_id: p.data for p in packets}
+
+    def test_configuration_capture_conversion_dropouts_and_replug(self):
+        port = rospy.get_param('~port')
+        imu = TopicCollector('/imu/data', Imu)
+        mag = TopicCollector('/imu/mag', MagneticField)
+        diagnostics = DiagnosticsWatcher()
+        device = PtyDevice(port)
+        self.assertTrue(device.wait_until_opened(10.0))
+        configuration = self.read_configuration(device)
+        self.assertEqual(configuration.get(anpp.ID_PACKET_TIMER_PERIOD), struct.pack('<BBH', 0, 1, 1000))
+        periods = configuration.get(anpp.ID_PACKET_PERIODS, b'')
+        self.assertIn(struct.pack('<BI', anpp.ID_SYSTEM_STATE, 5), periods)  # 200 Hz of 1 ms ticks
+        self.assertIn(struct.pack('<BI', anpp.ID_RAW_SENSORS, 5), periods)
+
+        capture_path, reason = shared_data_file('anpp', 'boreas_d90.anpp')
+        if capture_path is not None:
+            with open(capture_path, 'rb') as capture:
+                device.write(capture.read())
+            self.assertTrue(imu.wait_for_count(282, 10.0), "got %d of 282 samples" % imu.count())  # the first raw packet precedes any state
+            resting = imu.last()
+            self.assertAlmostEqual(resting.linear_acceleration.z, 9.79, delta=0.05)  # FLU: up is +
+            self.assertEqual(mag.count(), 0)  # the capture's magnetometers are NaN
+            self.assertTrue(diagnostics.wait_for_value('orientus', 'crc errors', lambda v: v == '0', 5.0))
+        else:
+            rospy.logwarn('real ANPP capture skipped: %s', reason)
+        before = imu.count()
+
+        # Facing east (heading 90 deg) is ENU yaw 0; a yaw rate clockwise seen from above (FRD +z) is -z in FLU.
+        device.write(system_state(heading=math.pi / 2) + raw_sensors())
+        self.assertTrue(imu.wait_for_count(before + 1))
+        east = imu.last()
+        self.assertAlmostEqual(2 * math.atan2(east.orientation.z, east.orientation.w), 0.0, places=5)
+        self.assertAlmostEqual(east.angular_velocity.z, -0.1, places=6)
+        self.assertTrue(mag.wait_for_count(1))
+        self.assertAlmostEqual(mag.last().magnetic_field.z, -4e-5, places=9)
+
+        # Gyroscope over range (vibration on brick paving): not published as good data.
+        device.write(system_state(system_status=1 << 7) + raw_sensors())
+        self.assertTrue(diagnostics.wait_for_value('orientus', 'dropped: over range', lambda v: v == '1', 5.0))
+        self.assertEqual(imu.count(), before + 1)
+
+        device.unplug()
+        self.assertTrue(diagnostics.wait_for_value('orientus', 'disconnects', lambda v: int(v) >= 1, 10.0))
+        device.plug()
+        self.assertTrue(device.wait_until_opened(10.0))
+        self.assertIn(anpp.ID_PACKET_PERIODS, self.read_configuration(device), 'not reconfigured after replug')
+        device.write(system_state() + raw_sensors())
+        self.assertTrue(imu.wait_for_count(before + 2))
+        device.close()
+
+
+if __name__ == '__main__':
+    rospy.init_node('orientus_driver_pty')
+    junit_runner.run(OrientusOverPty, 'orientus_driver_pty')
