@@ -50,8 +50,9 @@ class OrientusOverPty(unittest.TestCase):
         capture_path, reason = shared_data_file('anpp', 'boreas_d90.anpp')
         if capture_path is not None:
             with open(capture_path, 'rb') as capture:
-                device.write(capture.read())
-            self.assertTrue(imu.wait_for_count(282, 10.0), "got %d of 282 samples" % imu.count())  # the first raw packet precedes any state
+                device.write(capture.read(), baud=115200)  # as the device sends it, not in one burst
+            imu.wait_for_count(282, 10.0)
+            self.assertEqual(imu.count(), 282)  # the first raw packet precedes any state
             resting = imu.last()
             self.assertAlmostEqual(resting.linear_acceleration.z, 9.79, delta=0.05)  # FLU: up is +
             self.assertEqual(mag.count(), 0)  # the capture's magnetometers are NaN

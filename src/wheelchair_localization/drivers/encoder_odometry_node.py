@@ -3,7 +3,6 @@ on `wheel/odom` (and odom -> base_link when ~publish_tf)."""
 import math
 from collections import namedtuple
 
-import diagnostic_updater
 import rospy
 import tf2_ros
 import yaml
@@ -88,9 +87,7 @@ class EncoderOdometryDriver(object):
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
         self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=50)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster() if parameters.publish_tf else None
-        self.updater = diagnostic_updater.Updater()
-        self.updater.setHardwareID('galileo_encoders@%s' % parameters.port)
-        self.updater.add('encoder board', self._diagnose)
+        self.updater = node_support.diagnostics_updater('galileo_encoders@%s' % parameters.port, 'encoder board', self._diagnose)
         self.published = 0
 
     def _on_connect(self, link):
@@ -159,13 +156,12 @@ class EncoderOdometryDriver(object):
             if self.tracker.implausible or self.decoder.crc_errors:
                 stat.summary(DiagnosticStatus.WARN, 'rejected frames or deltas (see counts)')
         tracker, decoder = self.tracker, self.decoder
-        for name, value in (('frames decoded', decoder.frames_decoded), ('crc errors', decoder.crc_errors),
+        node_support.add_counts(stat, (('frames decoded', decoder.frames_decoded), ('crc errors', decoder.crc_errors),
                             ('bytes skipped', decoder.bytes_skipped), ('missed frames', tracker.missed_frames),
                             ('duplicate frames', tracker.duplicates), ('board resets', tracker.resets),
                             ('implausible deltas', tracker.implausible), ('long gaps', tracker.long_gaps),
                             ('odometry published', self.published),
-                            ('distance travelled (m)', '%.3f' % self.odometry.distance_m)):
-            stat.add(name, value)
+                            ('distance travelled (m)', '%.3f' % self.odometry.distance_m)))
         return stat
 
     def spin(self):

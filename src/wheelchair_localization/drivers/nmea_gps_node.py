@@ -4,7 +4,6 @@ on `vel` and sensor_msgs/TimeReference on `time_reference`: nmea_navsat_driver's
 names, so launch files written for it work."""
 from collections import namedtuple
 
-import diagnostic_updater
 import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import TwistWithCovarianceStamped
@@ -58,9 +57,7 @@ class NmeaGpsDriver(object):
         self.sirf_switch_commands = 0
         self._last_switch_s = -SIRF_SWITCH_INTERVAL_S
         self._sirf_seen = 0
-        self.updater = diagnostic_updater.Updater()
-        self.updater.setHardwareID('nmea_gps@%s' % parameters.port)
-        self.updater.add('gps', self._diagnose)
+        self.updater = node_support.diagnostics_updater('nmea_gps@%s' % parameters.port, 'gps', self._diagnose)
 
     def _on_connect(self, link):
         self.parser.discard_partial()
@@ -133,7 +130,7 @@ class NmeaGpsDriver(object):
         else:
             stat.summary(DiagnosticStatus.OK, 'fix')
         node_support.report_link(stat, self.link)
-        for name, value in (('sentences', parser.sentences), ('bad checksums', parser.bad_checksums),
+        node_support.add_counts(stat, (('sentences', parser.sentences), ('bad checksums', parser.bad_checksums),
                             ('parse errors', parser.parse_errors), ('garbage lines', parser.garbage_lines),
                             ('non-ASCII lines', parser.non_ascii_lines), ('spliced lines', parser.spliced_lines),
                             ('overlong lines', parser.overlong_lines), ('proprietary sentences', parser.proprietary),
@@ -141,8 +138,7 @@ class NmeaGpsDriver(object):
                             ('SiRF binary messages', parser.sirf_binary),
                             ('switch-to-NMEA commands sent', self.sirf_switch_commands),
                             ('fixes', assembler.fixes), ('no-fix epochs', assembler.no_fixes),
-                            ('invalid fixes', assembler.invalid_fixes), ('fix messages', self.published_fixes)):
-            stat.add(name, value)
+                            ('invalid fixes', assembler.invalid_fixes), ('fix messages', self.published_fixes)))
         return stat
 
     def spin(self):

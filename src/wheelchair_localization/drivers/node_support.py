@@ -2,6 +2,7 @@
 link's diagnostics, and the read loop."""
 import sys
 
+import diagnostic_updater
 import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
 
@@ -25,6 +26,19 @@ def run_driver(node_name, load_parameters, driver_class):
 def open_link(port, baud, on_connect=None, read_timeout_s=0.05):
     return SerialLink(port, baud, read_timeout_s=read_timeout_s, on_connect=on_connect,
                       log_info=rospy.loginfo, log_warn=rospy.logwarn)
+
+
+def diagnostics_updater(hardware_id, task_name, task):
+    updater = diagnostic_updater.Updater()
+    updater.setHardwareID(hardware_id)
+    updater.add(task_name, task)
+    return updater
+
+
+def add_counts(stat, counts):
+    """Adds (name, value) pairs to a diagnostic status."""
+    for name, value in counts:
+        stat.add(name, value)
 
 
 def report_link(stat, link):

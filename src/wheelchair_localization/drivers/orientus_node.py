@@ -4,7 +4,6 @@ in ENU/FLU (REP-103, REP-145)."""
 import math
 from collections import namedtuple
 
-import diagnostic_updater
 import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import Imu, MagneticField
@@ -67,9 +66,7 @@ class OrientusDriver(object):
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
         self.device_information = None
         self.published = 0
-        self.updater = diagnostic_updater.Updater()
-        self.updater.setHardwareID('orientus@%s' % parameters.port)
-        self.updater.add('orientus', self._diagnose)
+        self.updater = node_support.diagnostics_updater('orientus@%s' % parameters.port, 'orientus', self._diagnose)
 
     def _on_connect(self, link):
         self.decoder.discard_partial()
@@ -137,7 +134,7 @@ class OrientusDriver(object):
         if self.device_information is not None:
             stat.add('device id', self.device_information.device_id)
             stat.add('serial number', self.device_information.serial_number.hex())
-        for name, value in (('packets', decoder.packets), ('crc errors', decoder.crc_errors),
+        node_support.add_counts(stat, (('packets', decoder.packets), ('crc errors', decoder.crc_errors),
                             ('header lrc errors', decoder.lrc_errors), ('bytes skipped', decoder.bytes_skipped),
                             ('unknown packet ids', interpreter.unknown_ids), ('bad packet lengths', interpreter.bad_lengths),
                             ('imu published', self.published),
@@ -145,8 +142,7 @@ class OrientusDriver(object):
                             ('dropped: over range', assembler.dropped_over_range),
                             ('dropped: orientation not initialised', assembler.dropped_not_initialised),
                             ('dropped: not finite', assembler.dropped_not_finite),
-                            ('magnetometer samples dropped', assembler.magnetic_dropped)):
-            stat.add(name, value)
+                            ('magnetometer samples dropped', assembler.magnetic_dropped)))
         return stat
 
     def spin(self):
