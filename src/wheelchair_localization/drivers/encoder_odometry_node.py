@@ -14,7 +14,7 @@ from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.parameters import ParameterError
 from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
 from wheelchair_localization.protocols.encoder_counts import EncoderCountTracker
-from wheelchair_localization.protocols.galileo import GalileoDecoder
+from wheelchair_localization.protocols.galileo import BootFrame, GalileoDecoder
 
 # Odometry says nothing about height, roll and pitch: "unknown", not "zero".
 UNOBSERVED_VARIANCE = 1e6
@@ -97,7 +97,7 @@ class EncoderOdometryDriver(object):
     def on_bytes(self, data):
         stamp = rospy.Time.now()
         for frame in self.decoder.feed(data):
-            if hasattr(frame, 'counts_per_revolution'):
+            if isinstance(frame, BootFrame):
                 self._check_boot(frame)
             delta = self.tracker.update(frame)
             if delta is not None:

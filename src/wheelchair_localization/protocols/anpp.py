@@ -63,10 +63,6 @@ FILTER_STATUS_HEADING_INITIALISED = 1 << 2
 FILTER_STATUS_MAGNETIC_HEADING_ACTIVE = 1 << 10
 
 
-def _vector(values):
-    return tuple(values)
-
-
 def _decode_system_state(data):
     v = struct.unpack('<HHIIddd16f', data)
     return SystemState(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7:10], v[10:13], v[13], v[14], v[15], v[16],
@@ -159,7 +155,7 @@ class AnppDecoder(object):
         crc = crc16_ccitt_false
         while size - position >= HEADER_SIZE:
             lrc, packet_id, length, crc_lo, crc_hi = buffer[position:position + HEADER_SIZE]
-            if (((packet_id + length + crc_lo + crc_hi) ^ 0xFF) + 1) & 0xFF != lrc:
+            if header_lrc(packet_id, length, crc_lo | (crc_hi << 8)) != lrc:
                 self.lrc_errors += 1
                 position += 1
                 self.bytes_skipped += 1

@@ -44,7 +44,6 @@ class EncoderCountTracker(object):
         self.resets = 0
         self.implausible = 0
         self.long_gaps = 0
-        self.last_boot = None
 
     def reset(self):
         self._last = None
@@ -52,7 +51,6 @@ class EncoderCountTracker(object):
     def update(self, frame):
         """Returns a WheelDelta, or None when the frame only (re)sets the baseline."""
         if isinstance(frame, BootFrame):
-            self.last_boot = frame
             if self._last is not None:
                 self.resets += 1
             self._last = None

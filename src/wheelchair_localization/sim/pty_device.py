@@ -6,7 +6,6 @@ and removes the path, as pulling the USB cable does; `plug()` brings it back.
 """
 import os
 import select
-import termios
 import time
 import tty
 
@@ -28,9 +27,6 @@ class PtyDevice(object):
             return
         master_fd, slave_fd = os.openpty()
         tty.setraw(slave_fd)  # no echo, no line editing: bytes pass unchanged
-        attributes = termios.tcgetattr(slave_fd)
-        attributes[3] &= ~termios.ECHO
-        termios.tcsetattr(slave_fd, termios.TCSANOW, attributes)
         self.slave_name = os.ttyname(slave_fd)
         os.close(slave_fd)
         self._master_fd = master_fd
