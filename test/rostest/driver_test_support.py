@@ -26,6 +26,10 @@ class TopicCollector(object):
         with self._lock:
             self.messages.append(message)
 
+    def wait_for_publisher(self, timeout_s=10.0):
+        """Messages published before the connection is made are lost: wait for it."""
+        return wait_for(lambda: self._subscriber.get_num_connections() > 0, timeout_s)
+
     def count(self):
         with self._lock:
             return len(self.messages)

@@ -51,6 +51,7 @@ class EncoderOdometryOverPty(unittest.TestCase):
         rospy.sleep(1.0)
         device = PtyDevice(port)
         self.assertTrue(device.wait_until_opened(10.0), 'encoder_odometry never opened %s' % port)
+        self.assertTrue(odometry.wait_for_publisher(), 'no connection to wheel/odom')
         board = Board(device)
         board.boot()
         board.drive(100, 2, 2)

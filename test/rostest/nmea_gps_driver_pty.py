@@ -37,6 +37,7 @@ class NmeaGpsOverPty(unittest.TestCase):
         device = PtyDevice(port)
         self.assertTrue(device.wait_until_opened(10.0))
 
+        self.assertTrue(all(c.wait_for_publisher() for c in (fixes, velocities, times)), 'no connection to the driver')
         log_path, reason = shared_data_file('nmea', 'bu353s4.log')
         if log_path is not None:
             with open(log_path, 'rb') as log:

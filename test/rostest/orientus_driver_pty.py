@@ -47,6 +47,7 @@ class OrientusOverPty(unittest.TestCase):
         self.assertIn(struct.pack('<BI', anpp.ID_SYSTEM_STATE, 5), periods)  # 200 Hz of 1 ms ticks
         self.assertIn(struct.pack('<BI', anpp.ID_RAW_SENSORS, 5), periods)
 
+        self.assertTrue(imu.wait_for_publisher() and mag.wait_for_publisher(), 'no connection to the driver')
         capture_path, reason = shared_data_file('anpp', 'boreas_d90.anpp')
         if capture_path is not None:
             with open(capture_path, 'rb') as capture:
