@@ -25,21 +25,24 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
 )
 find_package(Eigen3 REQUIRED)
+# Debian's libgeographiclib-dev ships its find module outside CMake's default path.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 
 catkin_python_setup()
 
-add_service_files(FILES SetPose.srv ToggleFilterProcessing.srv)
+add_service_files(FILES FromLL.srv SetDatum.srv SetPose.srv ToLL.srv ToggleFilterProcessing.srv)
 generate_messages(DEPENDENCIES geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_filter
+  LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_navsat
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp rospy
                  sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
-  DEPENDS EIGEN3
+  DEPENDS EIGEN3 GeographicLib
 )
 
-include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${GeographicLib_INCLUDE_DIRS})
 
 # ROS-free filter core: Eigen only, no ROS headers.
 add_library(${PROJECT_NAME}_filter
@@ -70,15 +73,25 @@ target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_filter ${catkin_LIBRAR
 add_executable(ekf_node src/nodes/ekf_node.cpp)
 target_link_libraries(ekf_node ${PROJECT_NAME}_ros)
 
-install(TARGETS ekf_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_ros
+# ROS-free geodesy: GeographicLib only.
+add_library(${PROJECT_NAME}_navsat src/navsat/geodetic_conversions.cpp src/navsat/navsat_transform.cpp)
+target_link_libraries(${PROJECT_NAME}_navsat ${GeographicLib_LIBRARIES})
+
+add_executable(navsat_transform_node src/nodes/navsat_transform_node.cpp src/ros/navsat_parameters.cpp
+  src/ros/navsat_transform_node.cpp)
+add_dependencies(navsat_transform_node ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+target_link_libraries(navsat_transform_node ${PROJECT_NAME}_navsat ${PROJECT_NAME}_ros)
+
+install(TARGETS ekf_node navsat_transform_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/replay_bag scripts/encoder_odometry scripts/orientus_driver
-  scripts/nmea_gps_driver DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  scripts/nmea_gps_driver scripts/wheelchair_simulator scripts/trajectory_paths scripts/run_experiments
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks: built by `make bench`, not by default.
 find_package(benchmark QUIET)
@@ -99,6 +112,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp test/gtest/test_cycle_pacer.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
 
+  catkin_add_gtest(test_navsat_transform test/gtest/test_navsat_transform.cpp)
+  target_link_libraries(test_navsat_transform ${PROJECT_NAME}_navsat gtest_main)
   catkin_add_gtest(test_encoder_protocol test/gtest/test_encoder_protocol.cpp)
   target_include_directories(test_encoder_protocol PRIVATE firmware/galileo_encoders)
   target_compile_definitions(test_encoder_protocol PRIVATE

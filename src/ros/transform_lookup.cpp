@@ -32,7 +32,9 @@ bool TransformLookup::lookup(const std::string& target, const std::string& sourc
   listen();
   try
   {
-    target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, time, timeout_));
+    // tf2 logs an error for any non-zero timeout without a dedicated tf thread; zero means "no wait".
+    target_from_source = tf2::transformToEigen(timeout_.isZero() ? buffer_.lookupTransform(target, source, time)
+                                                                 : buffer_.lookupTransform(target, source, time, timeout_));
     return true;
   }
   catch (const tf2::TransformException&)

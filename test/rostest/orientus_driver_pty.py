@@ -44,8 +44,8 @@ class OrientusOverPty(unittest.TestCase):
         configuration = self.read_configuration(device)
         self.assertEqual(configuration.get(anpp.ID_PACKET_TIMER_PERIOD), struct.pack('<BBH', 0, 1, 1000))
         periods = configuration.get(anpp.ID_PACKET_PERIODS, b'')
-        self.assertIn(struct.pack('<BI', anpp.ID_SYSTEM_STATE, 5), periods)  # 200 Hz of 1 ms ticks
-        self.assertIn(struct.pack('<BI', anpp.ID_RAW_SENSORS, 5), periods)
+        for packet_id in (anpp.ID_STATUS, anpp.ID_EULER, anpp.ID_RAW_SENSORS):  # 200 Hz of 1 ms ticks
+            self.assertIn(struct.pack("<BI", packet_id, 5), periods)
 
         self.assertTrue(imu.wait_for_publisher() and mag.wait_for_publisher(), 'no connection to the driver')
         capture_path, reason = shared_data_file('anpp', 'boreas_d90.anpp')

@@ -9,6 +9,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import Imu, MagneticField
 
 from wheelchair_localization.drivers import node_support
+from wheelchair_localization.drivers.parameters import ParameterError
 from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
 from wheelchair_localization.protocols import anpp
 
@@ -22,7 +23,7 @@ STD_DEV_RATE_DIVISOR = 10
 
 
 def load_parameters(reader):
-    return OrientusParameters(
+    parameters = OrientusParameters(
         port=reader.text('port', '/dev/ttyUSB0'),
         baud=reader.baud('baud', 115200),
         frame_id=reader.frame_id('frame_id', 'imu_link'),
@@ -41,13 +42,34 @@ def load_parameters(reader):
         magnetic_field_std_dev_tesla=reader.number('magnetic_field_std_dev_tesla', 5e-7, minimum=0.0,
                                                    exclusive_minimum=True, maximum=1e-3),
         use_device_std_dev=reader.boolean('use_device_std_dev', True))
+    if parameters.configure_device and line_load_fraction(parameters.rate_hz, parameters.baud) > 0.9:
+        raise ParameterError('parameter ~rate_hz: %g Hz needs %.0f%% of a %d baud line; lower ~rate_hz or raise '
+                             '~baud (and the device\'s baud rate) so it stays below 90%%' % (
+                                 parameters.rate_hz, 100 * line_load_fraction(parameters.rate_hz, parameters.baud),
+                                 parameters.baud))
+    return parameters
+
+
+# Per sample the driver asks for status (23), Euler angles (39) and raw sensors
+# (28): 79 bytes with headers, where the system state packet (20) alone is 105.
+# At the factory 115200 baud that carries up to ~140 Hz; above, raise the baud.
+SAMPLE_PACKET_IDS = (anpp.ID_STATUS, anpp.ID_EULER, anpp.ID_RAW_SENSORS)
+_PACKET_BYTES = {anpp.ID_STATUS: 9, anpp.ID_EULER: 17, anpp.ID_RAW_SENSORS: 53, anpp.ID_EULER_STD_DEV: 17}
+BITS_PER_BYTE_ON_LINE = 10  # 8N1: start and stop bit
+
+
+def line_load_fraction(rate_hz, baud):
+    """The share of the line the configured packets take."""
+    bytes_per_sample = sum(_PACKET_BYTES[i] for i in SAMPLE_PACKET_IDS) + \
+        _PACKET_BYTES[anpp.ID_EULER_STD_DEV] / float(STD_DEV_RATE_DIVISOR)
+    return rate_hz * bytes_per_sample * BITS_PER_BYTE_ON_LINE / float(baud)
 
 
 def configuration_packets(rate_hz, packet_timer_period_us):
     """What the driver sends on every (re)connect: the timer, the periods, and a request."""
     ticks = max(1, int(round(1e6 / (packet_timer_period_us * rate_hz))))
-    periods = {anpp.ID_SYSTEM_STATE: ticks, anpp.ID_RAW_SENSORS: ticks,
-               anpp.ID_EULER_STD_DEV: ticks * STD_DEV_RATE_DIVISOR}
+    periods = {packet_id: ticks for packet_id in SAMPLE_PACKET_IDS}
+    periods[anpp.ID_EULER_STD_DEV] = ticks * STD_DEV_RATE_DIVISOR
     return [anpp.encode_packet_timer_period(packet_timer_period_us), anpp.encode_packet_periods(periods),
             anpp.encode_request([anpp.ID_DEVICE_INFORMATION, anpp.ID_STATUS])]
 

@@ -1,7 +1,8 @@
 """Assembles Orientus packets into IMU samples in ROS conventions, deciding
 which samples are good enough to publish. ROS-free.
 
-Orientation and status come from the system state packet (20); angular velocity,
+Orientation comes from the Euler packet (39) or the system state packet (20),
+status from the status packet (23) or the system state; angular velocity,
 acceleration (with gravity, as sensor_msgs/Imu wants it) and the magnetic field
 from the raw sensors packet (28), which completes a sample. Orientation standard
 deviations come from the Euler std-dev packet (26) when the device sends it,
@@ -35,7 +36,7 @@ class OrientusSampleAssembler(object):
         self.linear_acceleration_variance = linear_acceleration_std_dev_mps2 ** 2
         self.magnetic_field_variance = magnetic_field_std_dev_tesla ** 2
         self.use_device_std_dev = use_device_std_dev
-        self.state = None
+        self.orientation_rad = None  # (roll, pitch, heading), NED/FRD
         self.device_std_dev = None
         self.system_status = 0
         self.filter_status = 0
@@ -48,8 +49,10 @@ class OrientusSampleAssembler(object):
 
     def feed(self, record):
         if isinstance(record, anpp.SystemState):
-            self.state = record
+            self.orientation_rad = (record.roll_rad, record.pitch_rad, record.heading_rad)
             self._status(record.system_status, record.filter_status)
+        elif isinstance(record, anpp.Euler):
+            self.orientation_rad = (record.roll_rad, record.pitch_rad, record.heading_rad)
         elif isinstance(record, anpp.Status):
             self._status(record.system_status, record.filter_status)
         elif isinstance(record, anpp.EulerStdDev):
@@ -76,11 +79,11 @@ class OrientusSampleAssembler(object):
             # A clipped gyro or accelerometer reading is not a measurement (rough paving does this).
             self.dropped_over_range += 1
             return None
-        state = self.state
-        if state is None or not self.filter_status & anpp.FILTER_STATUS_ORIENTATION_INITIALISED:
+        orientation = self.orientation_rad
+        if orientation is None or not self.filter_status & anpp.FILTER_STATUS_ORIENTATION_INITIALISED:
             self.dropped_not_initialised += 1
             return None
-        values = raw.accelerometers_mps2 + raw.gyroscopes_radps + (state.roll_rad, state.pitch_rad, state.heading_rad)
+        values = tuple(raw.accelerometers_mps2) + tuple(raw.gyroscopes_radps) + orientation
         if not all(math.isfinite(v) for v in values):
             self.dropped_not_finite += 1
             return None
@@ -90,7 +93,7 @@ class OrientusSampleAssembler(object):
             heading_std_dev = max(heading_std_dev, math.pi)  # attitude good, heading not yet
         self.samples += 1
         return ImuSample(
-            ned_frd_euler_to_enu_flu_quaternion(state.roll_rad, state.pitch_rad, state.heading_rad),
+            ned_frd_euler_to_enu_flu_quaternion(*orientation),
             (std_dev[0] ** 2, std_dev[1] ** 2, heading_std_dev ** 2),
             frd_to_flu(raw.gyroscopes_radps), self.angular_velocity_variance,
             frd_to_flu(raw.accelerometers_mps2), self.linear_acceleration_variance)

@@ -1,0 +1,51 @@
+<launch>
+  <!-- The drivers, reading the chair's devices, or (sim:=true) the simulator's
+       pseudo-terminals carrying the same bytes. -->
+  <arg name="sim" default="false"/>
+  <arg name="gps" default="false"/>
+  <arg name="encoder_port" default="/dev/ttyACM0"/>
+  <arg name="imu_port" default="/dev/ttyUSB0"/>
+  <arg name="gps_port" default="/dev/ttyUSB1"/>
+  <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
+  <arg name="route" default="corridor_loop"/>
+  <arg name="seed" default="1"/>
+  <arg name="rate" default="1.0"/>
+  <arg name="imu_dropouts" default="false"/>
+  <arg name="wait_for_topics" default="[]"/>
+  <arg name="calibration_file" default=""/>
+
+  <arg name="encoder_device" value="$(arg sim_port_dir)/encoders" if="$(arg sim)"/>
+  <arg name="encoder_device" value="$(arg encoder_port)" unless="$(arg sim)"/>
+  <arg name="imu_device" value="$(arg sim_port_dir)/orientus" if="$(arg sim)"/>
+  <arg name="imu_device" value="$(arg imu_port)" unless="$(arg sim)"/>
+  <arg name="gps_device" value="$(arg sim_port_dir)/bu353" if="$(arg sim)"/>
+  <arg name="gps_device" value="$(arg gps_port)" unless="$(arg sim)"/>
+
+  <param name="/use_sim_time" value="$(arg sim)"/>
+
+  <node if="$(arg sim)" pkg="wheelchair_localization" type="wheelchair_simulator" name="wheelchair_simulator"
+        required="true" output="screen">
+    <param name="route" value="$(arg route)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="rate" value="$(arg rate)"/>
+    <param name="with_gps" value="$(arg gps)"/>
+    <param name="encoder_port" value="$(arg encoder_device)"/>
+    <param name="imu_port" value="$(arg imu_device)"/>
+    <param name="gps_port" value="$(arg gps_device)"/>
+    <param name="estimate_frame" value="map" if="$(arg gps)"/>
+    <rosparam param="wait_for_topics" subst_value="true">$(arg wait_for_topics)</rosparam>
+    <rosparam if="$(arg imu_dropouts)" param="imu_errors">{dropout_rate_per_s: 0.25}</rosparam>
+  </node>
+
+  <node pkg="wheelchair_localization" type="encoder_odometry" name="encoder_odometry" respawn="true">
+    <param name="port" value="$(arg encoder_device)"/>
+    <param name="calibration_file" value="$(arg calibration_file)"/>
+  </node>
+  <node pkg="wheelchair_localization" type="orientus_driver" name="orientus_driver" respawn="true">
+    <param name="port" value="$(arg imu_device)"/>
+  </node>
+  <node if="$(arg gps)" pkg="wheelchair_localization" type="nmea_gps_driver" name="nmea_gps_driver"
+        respawn="true">
+    <param name="port" value="$(arg gps_device)"/>
+  </node>
+</launch>

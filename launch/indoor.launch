@@ -1,0 +1,39 @@
+<launch>
+  <!-- Indoors: wheel encoders + Orientus fused by ekf_node in the odom frame, as
+       the original experiment did. sim:=true runs the simulator instead of the
+       chair's devices (the drivers still read bytes from ports). -->
+  <arg name="sim" default="false"/>
+  <arg name="rviz" default="false"/>
+  <arg name="encoder_port" default="/dev/ttyACM0"/>
+  <arg name="imu_port" default="/dev/ttyUSB0"/>
+  <arg name="route" default="corridor_loop"/>
+  <arg name="seed" default="1"/>
+  <arg name="rate" default="1.0"/>
+  <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
+  <arg name="calibration_file" default=""/>
+  <arg name="record" default=""/>
+  <arg name="ekf_config" default="$(find wheelchair_localization)/config/ekf_odom.yaml"/>
+
+  <include file="$(find wheelchair_localization)/launch/include/chair_description.launch"/>
+  <include file="$(find wheelchair_localization)/launch/include/devices.launch">
+    <arg name="sim" value="$(arg sim)"/>
+    <arg name="encoder_port" value="$(arg encoder_port)"/>
+    <arg name="imu_port" value="$(arg imu_port)"/>
+    <arg name="route" value="$(arg route)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rate" value="$(arg rate)"/>
+    <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
+    <arg name="calibration_file" value="$(arg calibration_file)"/>
+    <arg name="wait_for_topics" value="[/odometry/filtered, /wheel/odom, /ground_truth/odom]"
+         if="$(eval record != '')"/>
+  </include>
+  <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
+    <rosparam command="load" file="$(arg ekf_config)"/>
+  </node>
+  <include file="$(find wheelchair_localization)/launch/include/visualization.launch">
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="fixed_frame" value="odom"/>
+  </include>
+  <node if="$(eval record != '')" pkg="rosbag" type="record" name="recorder"
+        args="-O $(arg record) /odometry/filtered /wheel/odom /ground_truth/odom /imu/data /diagnostics"/>
+</launch>

@@ -1,0 +1,55 @@
+<launch>
+  <!-- Outdoors: the indoor odom-frame filter, plus the GPS through
+       navsat_transform_node into a map-frame filter that publishes map -> odom. -->
+  <arg name="sim" default="false"/>
+  <arg name="rviz" default="false"/>
+  <arg name="encoder_port" default="/dev/ttyACM0"/>
+  <arg name="imu_port" default="/dev/ttyUSB0"/>
+  <arg name="gps_port" default="/dev/ttyUSB1"/>
+  <arg name="route" default="outdoor_quad"/>
+  <arg name="seed" default="1"/>
+  <arg name="rate" default="1.0"/>
+  <arg name="imu_dropouts" default="false"/>
+  <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
+  <arg name="calibration_file" default=""/>
+  <arg name="record" default=""/>
+  <arg name="ekf_odom_config" default="$(find wheelchair_localization)/config/ekf_odom.yaml"/>
+  <arg name="ekf_map_config" default="$(find wheelchair_localization)/config/ekf_map.yaml"/>
+
+  <include file="$(find wheelchair_localization)/launch/include/chair_description.launch"/>
+  <include file="$(find wheelchair_localization)/launch/include/devices.launch">
+    <arg name="sim" value="$(arg sim)"/>
+    <arg name="gps" value="true"/>
+    <arg name="encoder_port" value="$(arg encoder_port)"/>
+    <arg name="imu_port" value="$(arg imu_port)"/>
+    <arg name="gps_port" value="$(arg gps_port)"/>
+    <arg name="route" value="$(arg route)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rate" value="$(arg rate)"/>
+    <arg name="imu_dropouts" value="$(arg imu_dropouts)"/>
+    <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
+    <arg name="calibration_file" value="$(arg calibration_file)"/>
+    <arg name="wait_for_topics"
+         value="[/odometry/filtered, /odometry/filtered_map, /odometry/gps, /wheel/odom, /ground_truth/odom, /fix]"
+         if="$(eval record != '')"/>
+  </include>
+  <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
+    <rosparam command="load" file="$(arg ekf_odom_config)"/>
+  </node>
+  <node pkg="wheelchair_localization" type="ekf_node" name="ekf_map" clear_params="true">
+    <rosparam command="load" file="$(arg ekf_map_config)"/>
+    <remap from="odometry/filtered" to="odometry/filtered_map"/>
+  </node>
+  <node pkg="wheelchair_localization" type="navsat_transform_node" name="navsat_transform" clear_params="true">
+    <rosparam command="load" file="$(find wheelchair_localization)/config/navsat_transform.yaml"/>
+    <remap from="gps/fix" to="fix"/>
+    <remap from="odometry/filtered" to="odometry/filtered_map"/>
+  </node>
+  <include file="$(find wheelchair_localization)/launch/include/visualization.launch">
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="fixed_frame" value="map"/>
+    <arg name="gps" value="true"/>
+  </include>
+  <node if="$(eval record != '')" pkg="rosbag" type="record" name="recorder"
+        args="-O $(arg record) /odometry/filtered /odometry/filtered_map /odometry/gps /wheel/odom /ground_truth/odom /fix /imu/data /diagnostics"/>
+</launch>

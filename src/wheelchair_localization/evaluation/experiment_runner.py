@@ -1,0 +1,126 @@
+"""The simulated experiments: each trial launches indoor.launch or
+outdoor.launch with sim:=true on a private ROS master, records a bag, and is
+scored against the ground truth; the loop-closure table and the trajectory
+plots are written at the end. `rosrun wheelchair_localization run_experiments
+--help` (and `make demo`) run it."""
+import argparse
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections import namedtuple
+
+from wheelchair_localization.evaluation import loop_report, metrics, plots, trajectory
+
+Trial = namedtuple('Trial', 'experiment launch route seed imu_dropouts')
+SENSOR_SETS = (('dead reckoning', '/wheel/odom'), ('IMU + odometry', '/odometry/filtered'),
+               ('IMU + odometry + GPS', '/odometry/filtered_map'))
+TRUTH_TOPIC = '/ground_truth/odom'
+GPS_TOPIC = '/odometry/gps'
+
+
+def default_trials(indoor_loops=3, outdoor_loops=4):
+    trials = [Trial('indoor', 'indoor.launch', 'corridor_loop', seed, False) for seed in range(1, indoor_loops + 1)]
+    # The last outdoor loop has the IMU dropping out on the brick paving, as on the real chair.
+    trials += [Trial('outdoor', 'outdoor.launch', 'outdoor_quad', seed, seed == outdoor_loops)
+               for seed in range(1, outdoor_loops + 1)]
+    return trials
+
+
+def _free_port():
+    with socket.socket() as probe:
+        probe.bind(('localhost', 0))
+        return probe.getsockname()[1]
+
+
+def run_trial(trial, bag_path, rate, timeout_s, log_path, extra_args=()):
+    """Launches one simulated trial and waits for the simulator to finish it."""
+    port = _free_port()
+    environment = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
+    command = ['roslaunch', '-p', str(port), '--screen', 'wheelchair_localization', trial.launch, 'sim:=true',
+               'route:=%s' % trial.route, 'seed:=%d' % trial.seed, 'rate:=%g' % rate, 'record:=%s' % bag_path,
+               'sim_port_dir:=/tmp/wheelchair_sim_%d' % port] + list(extra_args)
+    if trial.launch == 'outdoor.launch':
+        command.append('imu_dropouts:=%s' % ('true' if trial.imu_dropouts else 'false'))
+    with open(log_path, 'w') as log:
+        process = subprocess.Popen(command, env=environment, stdout=log, stderr=subprocess.STDOUT,
+                                   start_new_session=True)
+        try:
+            process.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGINT)
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.killpg(process.pid, signal.SIGKILL)
+            raise RuntimeError('trial %s seed %d did not finish within %.0f s (log: %s)' % (
+                trial.experiment, trial.seed, timeout_s, log_path))
+    if not os.path.exists(bag_path):
+        raise RuntimeError('trial %s seed %d wrote no bag (log: %s)' % (trial.experiment, trial.seed, log_path))
+
+
+def score_trial(trial, index, bag_path):
+    topics = [TRUTH_TOPIC, GPS_TOPIC] + [topic for _, topic in SENSOR_SETS]
+    trajectories = trajectory.read_bag(bag_path, topics)
+    truth = trajectories[TRUTH_TOPIC]
+    if trajectory.is_empty(truth):
+        raise RuntimeError('%s has no ground truth' % bag_path)
+    scores, plotted = {}, {'ground truth': truth}
+    for name, topic in SENSOR_SETS:
+        estimate = trajectories[topic]
+        if trajectory.is_empty(estimate):
+            continue
+        scores[name] = metrics.score(estimate, truth)
+        plotted[name] = estimate
+    if not trajectory.is_empty(trajectories[GPS_TOPIC]):
+        plotted['GPS fixes'] = trajectories[GPS_TOPIC]
+    note = 'IMU dropouts on brick' if trial.imu_dropouts else ''
+    return loop_report.TrialResult(trial.experiment, index, trial.seed, note, scores), plotted
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--output', default='experiment_results', help='directory for bags, plots, logs, table')
+    parser.add_argument('--rate', type=float, default=4.0, help='simulated seconds per wall second')
+    parser.add_argument('--indoor-loops', type=int, default=3)
+    parser.add_argument('--outdoor-loops', type=int, default=4)
+    parser.add_argument('--timeout', type=float, default=300.0, help='wall seconds allowed per trial')
+    arguments = parser.parse_args(argv)
+    if arguments.rate <= 0 or arguments.indoor_loops < 0 or arguments.outdoor_loops < 0:
+        parser.error('--rate must be > 0 and the loop counts >= 0')
+    os.makedirs(arguments.output, exist_ok=True)
+    trials = default_trials(arguments.indoor_loops, arguments.outdoor_loops)
+    results = []
+    started = time.monotonic()
+    for index, trial in enumerate(trials, 1):
+        name = '%s_%d' % (trial.experiment, trial.seed)
+        bag_path = os.path.join(arguments.output, name + '.bag')
+        if os.path.exists(bag_path):
+            os.remove(bag_path)
+        print('[%3.0f s] trial %d/%d: %s loop %d (%s%s) ...' % (
+            time.monotonic() - started, index, len(trials), trial.experiment, trial.seed, trial.route,
+            ', IMU dropouts' if trial.imu_dropouts else ''), flush=True)
+        run_trial(trial, bag_path, arguments.rate, arguments.timeout, os.path.join(arguments.output, name + '.log'))
+        result, plotted = score_trial(trial, trial.seed, bag_path)
+        results.append(result)
+        plots.plot_trial(os.path.join(arguments.output, name + '.png'), '%s loop %d (seed %d)%s' % (
+            trial.experiment, trial.seed, trial.seed, ', IMU dropouts on brick' if trial.imu_dropouts else ''),
+            plotted, result.scores)
+        print('         ' + ', '.join('%s %.2f m' % (k, v.loop_closure_m) for k, v in result.scores.items()),
+              flush=True)
+    table = loop_report.format_table(results)
+    trials_text = loop_report.format_trials(results)
+    with open(os.path.join(arguments.output, 'loop_closure.txt'), 'w') as out:
+        out.write(table + '\n\n' + trials_text + '\n')
+    print('\nLoop-closure error (m) per sensor set, simulated; ATE = RMS error against ground truth after the '
+          'best rigid alignment\n')
+    print(table)
+    print('\nPer trial:\n' + trials_text)
+    print('\nPlots, bags and logs in %s (%.0f s)' % (os.path.abspath(arguments.output), time.monotonic() - started))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

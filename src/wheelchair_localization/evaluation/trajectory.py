@@ -1,0 +1,37 @@
+"""Planar trajectories (time, x, y, yaw) read from nav_msgs/Odometry messages
+in bags. No rospy: rosbag reads the file."""
+import math
+from collections import namedtuple
+
+import numpy as np
+
+Trajectory = namedtuple('Trajectory', 't_s x_m y_m yaw_rad')
+
+
+def yaw_of(orientation):
+    q = orientation
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def from_samples(samples):
+    """[(t, x, y, yaw), ...] -> Trajectory of arrays, sorted by time."""
+    if not samples:
+        return Trajectory(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
+    array = np.array(sorted(samples))
+    return Trajectory(array[:, 0], array[:, 1], array[:, 2], array[:, 3])
+
+
+def read_bag(bag_path, topics):
+    """{topic: Trajectory} for the Odometry topics of a bag (header stamps)."""
+    import rosbag
+    samples = {topic: [] for topic in topics}
+    with rosbag.Bag(bag_path) as bag:
+        for topic, message, _ in bag.read_messages(topics=list(topics)):
+            pose = message.pose.pose
+            samples[topic].append((message.header.stamp.to_sec(), pose.position.x, pose.position.y,
+                                   yaw_of(pose.orientation)))
+    return {topic: from_samples(values) for topic, values in samples.items()}
+
+
+def is_empty(trajectory):
+    return len(trajectory.t_s) == 0

@@ -1,0 +1,157 @@
+"""The three devices as the simulator emulates them: each turns the chair's
+true motion (plus its error model) into the bytes the real device sends. The
+drivers read these bytes from pseudo-terminals exactly as from the hardware.
+ROS-free; every emulator is driven by `output(t_s, ...)` -> bytes.
+"""
+import math
+
+import numpy as np
+
+from wheelchair_localization.protocols import anpp, anpp_device, galileo
+from wheelchair_localization.protocols.anpp import RawSensors, SystemState
+from wheelchair_localization.sim.error_models import EventProcess, GaussMarkov, MagneticDisturbance
+
+GRAVITY_MPS2 = 9.80665
+
+
+class EncoderBoardEmulator(object):
+    """The Galileo board: x4 counts of both skate wheels, framed every period."""
+
+    def __init__(self, counts_per_revolution=128, period_s=0.02):
+        self.counts_per_revolution = counts_per_revolution
+        self.period_s = period_s
+        self.counts = np.zeros(2)  # real-valued: the board reports whole counts (quantisation)
+        self.sequence = 0
+        self.next_frame_s = 0.0
+        self.booted = False
+
+    def add_counts(self, increments):
+        self.counts += increments
+
+    def output(self, t_s):
+        data = b''
+        if not self.booted:
+            data += galileo.encode_boot(self.counts_per_revolution, int(round(self.period_s * 1e6)))
+            self.booted = True
+        while t_s + 1e-9 >= self.next_frame_s:
+            left, right = (int(math.floor(c)) for c in self.counts)
+            data += galileo.encode_counts(self.sequence, int(self.next_frame_s * 1e6), left, right)
+            self.sequence += 1
+            self.next_frame_s += self.period_s
+        return data
+
+
+class OrientusEmulator(object):
+    """An Orientus AHRS: answers the host's configuration packets, and sends the
+    packets it was asked for at the periods it was asked for. Until configured,
+    the factory setting: system state at 50 Hz."""
+
+    FILTER_STATUS = anpp.FILTER_STATUS_ORIENTATION_INITIALISED | anpp.FILTER_STATUS_HEADING_INITIALISED | \
+        anpp.FILTER_STATUS_MAGNETIC_HEADING_ACTIVE
+    EARTH_FIELD_NED_MGAUSS = np.array([280.0, 45.0, -480.0])  # southern hemisphere: field points up
+    ACCELEROMETER_RANGE_MPS2 = 16 * GRAVITY_MPS2
+    SENT_IDS = (anpp.ID_SYSTEM_STATE, anpp.ID_STATUS, anpp.ID_EULER, anpp.ID_EULER_STD_DEV, anpp.ID_RAW_SENSORS)
+
+    def __init__(self, errors, rng, indoor=True, unix_time_start_s=1797235200):
+        self.errors = errors
+        self.rng = rng
+        self.decoder = anpp.AnppDecoder()
+        self.timer_period_s = 1e-3
+        self.periods = {anpp.ID_SYSTEM_STATE: 20}
+        self.next_send_tick = {}
+        self.tick = 0
+        self.pending = b''
+        self.gyro_bias_frd = rng.normal(0.0, errors.gyro_bias_std_radps, 3)
+        amplitude = errors.indoor_disturbance_amplitude_rad if indoor else errors.outdoor_disturbance_amplitude_rad
+        self.disturbance = MagneticDisturbance(amplitude, errors.disturbance_wavelength_m, rng)
+        self.heading_error_rad = None
+        self.dropout = EventProcess(errors.dropout_duration_s, rng)
+        self.unix_time_start_s = unix_time_start_s
+        self.samples_over_range = 0
+        self._sample = None
+
+    def receive(self, data):
+        """Bytes the host wrote: configuration is applied and acknowledged."""
+        for packet in self.decoder.feed(data):
+            command = anpp_device.decode_command(packet)
+            if command is None:
+                continue
+            crc = anpp.crc16_ccitt_false(packet.data)
+            if isinstance(command, anpp_device.PacketTimerPeriod):
+                self.timer_period_s = command.period_us * 1e-6
+            elif isinstance(command, anpp_device.PacketPeriods):
+                if command.clear_existing:
+                    self.periods = {}
+                self.periods.update({i: p for i, p in command.periods.items() if p > 0})
+                self.next_send_tick = {}
+            else:  # a request: send each listed packet once
+                self.pending += b''.join(self._encode(i) for i in command if self._can_send(i))
+                continue
+            self.pending += anpp_device.encode_acknowledge(packet.packet_id, crc, 0)
+
+    def _can_send(self, packet_id):
+        return packet_id in self.SENT_IDS + (anpp.ID_DEVICE_INFORMATION,) and (
+            self._sample is not None or packet_id == anpp.ID_DEVICE_INFORMATION)
+
+    def update(self, dt_s, pose, linear_velocity_mps, angular_velocity_radps, linear_acceleration_mps2, surface):
+        """The true motion of the last step -> the device's current sample."""
+        errors, rng = self.errors, self.rng
+        self.gyro_bias_frd += rng.normal(0.0, errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s), 3)
+        brick = surface == 'brick'
+        over_range = self.dropout.step(dt_s, errors.dropout_rate_per_s if brick else 0.0) is not None
+        target = self.disturbance.heading_error_rad(pose.x_m, pose.y_m)
+        if self.heading_error_rad is None:
+            self.heading_error_rad = target
+        self.heading_error_rad += (target - self.heading_error_rad) * min(1.0, dt_s / errors.ahrs_time_constant_s)
+        true_heading = 0.5 * math.pi - pose.yaw_rad
+        heading = true_heading + self.heading_error_rad + rng.normal(0.0, errors.heading_noise_std_rad)
+        heading = math.atan2(math.sin(heading), math.cos(heading))
+        accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
+        # Specific force in FRD: forward acceleration, centripetal (to the left, FRD -y), and -g along down.
+        accel_frd = np.array([linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps, -GRAVITY_MPS2])
+        accel_frd += rng.normal(0.0, accel_noise, 3)
+        gyro_frd = np.array([0.0, 0.0, -angular_velocity_radps]) + self.gyro_bias_frd + \
+            rng.normal(0.0, errors.gyro_noise_std_radps, 3)
+        system_status = 0
+        if over_range:
+            system_status |= (1 << 6) | (1 << 7)
+            accel_frd = np.clip(accel_frd * 25.0, -self.ACCELEROMETER_RANGE_MPS2, self.ACCELEROMETER_RANGE_MPS2)
+            self.samples_over_range += 1
+        # The magnetometer sees the Earth's field turned by the disturbance, in the body frame.
+        c, s = math.cos(heading), math.sin(heading)
+        field = self.EARTH_FIELD_NED_MGAUSS
+        mag_frd = np.array([c * field[0] + s * field[1], -s * field[0] + c * field[1], field[2]])
+        self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd)
+
+    def output(self, t_s):
+        data, self.pending = self.pending, b''
+        if self._sample is None:
+            return data
+        now_tick = int(t_s / self.timer_period_s + 1e-9)
+        for packet_id, period in sorted(self.periods.items()):
+            if packet_id not in self.SENT_IDS:
+                continue
+            due = self.next_send_tick.get(packet_id, now_tick)
+            if now_tick >= due:
+                self.tick = now_tick
+                data += self._encode(packet_id, t_s)
+                self.next_send_tick[packet_id] = due + period * max(1, (now_tick - due) // period + 1)
+        return data
+
+    def _encode(self, packet_id, t_s=0.0):
+        if packet_id == anpp.ID_DEVICE_INFORMATION:
+            return anpp_device.encode_device_information(7, 7, 1, b'SIMULATED\0\0\0')
+        system_status, heading, accel, gyro, mag = self._sample
+        if packet_id == anpp.ID_STATUS:
+            return anpp_device.encode_status(system_status, self.FILTER_STATUS)
+        if packet_id == anpp.ID_EULER:
+            return anpp_device.encode_euler(0.0, 0.0, heading)
+        if packet_id == anpp.ID_EULER_STD_DEV:
+            return anpp_device.encode_euler_std_dev(math.radians(0.4), math.radians(0.4), math.radians(0.9))
+        if packet_id == anpp.ID_RAW_SENSORS:
+            return anpp_device.encode_raw_sensors(RawSensors(tuple(accel), tuple(gyro), tuple(mag), 31.0, 101325.0,
+                                                             31.0))
+        whole_s = int(t_s)
+        return anpp_device.encode_system_state(SystemState(
+            system_status, self.FILTER_STATUS, self.unix_time_start_s + whole_s, int((t_s - whole_s) * 1e6),
+            0.0, 0.0, 0.0, (0.0, 0.0, 0.0), tuple(accel), 1.0, 0.0, 0.0, heading, tuple(gyro), (0.0, 0.0, 0.0)))

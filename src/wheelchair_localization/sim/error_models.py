@@ -1,0 +1,144 @@
+"""Error models of the simulated chair's sensors, each with its parameters in
+one namedtuple (defaults chosen for a C300 with the thesis' sensors) and a
+seeded numpy Generator, so a run is reproducible from its seed. ROS-free.
+"""
+import math
+from collections import namedtuple
+
+import numpy as np
+
+WheelErrors = namedtuple('WheelErrors', [
+    'left_diameter_ratio',        # effective / nominal skate-wheel diameter, left (UMBmark type B)
+    'right_diameter_ratio',
+    'wheel_base_ratio',           # true / nominal wheelbase (UMBmark type A)
+    'noise_variance_per_m',       # per-wheel random travel error, m^2 per metre rolled (smooth floor)
+    'turn_scrub_std',             # per turn on the spot: relative error of both wheels' travel (tyre scrub)
+    'rough_ground_factor',        # noise variance multiplier on brick paving
+])
+DEFAULT_WHEEL_ERRORS = WheelErrors(1.0005, 0.9997, 1.01, 2e-5, 0.01, 6.0)
+
+ImuErrors = namedtuple('ImuErrors', [
+    'gyro_noise_std_radps',       # white, per sample
+    'gyro_bias_std_radps',        # initial bias per axis, drawn once per run
+    'gyro_bias_walk_radps_per_sqrt_s',
+    'accel_noise_std_mps2',       # smooth ground
+    'vibration_std_mps2',         # extra on brick paving
+    'heading_noise_std_rad',      # the AHRS's own heading jitter
+    'indoor_disturbance_amplitude_rad',  # heading error near steel, varying with position
+    'outdoor_disturbance_amplitude_rad',
+    'disturbance_wavelength_m',
+    'ahrs_time_constant_s',       # how fast the device's heading follows a disturbance
+    'dropout_rate_per_s',         # over-range events per second on brick (0 disables)
+    'dropout_duration_s',         # (min, max) of one event
+])
+DEFAULT_IMU_ERRORS = ImuErrors(0.0035, 0.002, 2e-5, 0.05, 1.5, math.radians(0.2), math.radians(6.0),
+                               math.radians(1.0), 9.0, 1.0, 0.0, (0.5, 2.5))
+
+GpsErrors = namedtuple('GpsErrors', [
+    'correlated_std_m',           # first-order Gauss-Markov per horizontal axis
+    'correlated_time_constant_s',
+    'white_std_m',
+    'vertical_factor',            # vertical error / horizontal
+    'hdop_open', 'hdop_obstructed',
+    'outage_rate_per_s',          # under obstruction: outages start at this rate
+    'outage_duration_s',          # (min, max)
+    'multipath_rate_per_s',       # jumps (more under obstruction: x4)
+    'multipath_jump_m',           # (min, max) size
+    'multipath_duration_s',       # (min, max)
+])
+DEFAULT_GPS_ERRORS = GpsErrors(2.0, 300.0, 0.5, 1.8, 0.9, 2.2, 1.0 / 40.0, (4.0, 12.0), 1.0 / 300.0, (4.0, 10.0),
+                               (3.0, 12.0))
+
+
+def merge(defaults, overrides, where):
+    """Defaults with the given fields replaced; unknown names are an error."""
+    unknown = set(overrides) - set(defaults._fields)
+    if unknown:
+        raise ValueError('%s: unknown error-model parameters %s (known: %s)' % (
+            where, ', '.join(sorted(unknown)), ', '.join(defaults._fields)))
+    return defaults._replace(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in overrides.items()})
+
+
+class WheelTravelModel(object):
+    """True body motion -> the tyre-surface travel each encoder measures, and the
+    counts it makes on a skate wheel of the given nominal diameter."""
+
+    def __init__(self, errors, nominal_wheel_base_m, encoder_wheel_diameter_m, counts_per_revolution, rng):
+        self.errors = errors
+        self.true_wheel_base_m = nominal_wheel_base_m * errors.wheel_base_ratio
+        circumference = math.pi * encoder_wheel_diameter_m
+        self.counts_per_m = (counts_per_revolution / (circumference * errors.left_diameter_ratio),
+                             counts_per_revolution / (circumference * errors.right_diameter_ratio))
+        self.rng = rng
+        self._turn_scale = 0.0
+        self._segment = None
+
+    def counts(self, distance_m, heading_change_rad, segment):
+        """Real-valued count increments (left, right) for one step of true motion."""
+        if segment is not self._segment:
+            self._segment = segment
+            self._turn_scale = self.rng.normal(0.0, self.errors.turn_scrub_std) if segment is not None \
+                and segment.kind == 'turn' else 0.0
+        half_turn = 0.5 * heading_change_rad * self.true_wheel_base_m
+        travel = np.array([distance_m - half_turn, distance_m + half_turn]) * (1.0 + self._turn_scale)
+        variance_per_m = self.errors.noise_variance_per_m
+        if segment is not None and segment.surface == 'brick':
+            variance_per_m *= self.errors.rough_ground_factor
+        travel += self.rng.normal(0.0, 1.0, 2) * np.sqrt(variance_per_m * np.abs(travel))
+        return travel * np.array(self.counts_per_m)
+
+
+class GaussMarkov(object):
+    """First-order Gauss-Markov process: stationary std dev `std`, correlation time `tau_s`."""
+
+    def __init__(self, std, tau_s, rng, size=1):
+        self.std, self.tau_s, self.rng = std, tau_s, rng
+        self.value = rng.normal(0.0, std, size) if std > 0 else np.zeros(size)
+
+    def step(self, dt_s):
+        if self.std <= 0:
+            return self.value
+        phi = math.exp(-dt_s / self.tau_s)
+        self.value = phi * self.value + self.rng.normal(0.0, self.std * math.sqrt(1.0 - phi * phi), self.value.shape)
+        return self.value
+
+
+class MagneticDisturbance(object):
+    """Heading error from steel (indoors: beams, radiators, lifts): a smooth,
+    seeded function of position, so the same spot always misleads the compass
+    the same way, as in a real building."""
+
+    def __init__(self, amplitude_rad, wavelength_m, rng, components=3):
+        self.amplitude_rad = amplitude_rad
+        self.waves = [(rng.uniform(0, 2 * math.pi), rng.uniform(0.6, 1.4) * 2 * math.pi / wavelength_m,
+                       rng.uniform(0, 2 * math.pi)) for _ in range(components)]
+
+    def heading_error_rad(self, x_m, y_m):
+        total = 0.0
+        for direction, wavenumber, phase in self.waves:
+            total += math.sin(wavenumber * (x_m * math.cos(direction) + y_m * math.sin(direction)) + phase)
+        return self.amplitude_rad * total / math.sqrt(len(self.waves))
+
+
+class EventProcess(object):
+    """Poisson-started events of random duration (IMU over-range, GPS outages,
+    multipath). `step` returns the active event's value, or None."""
+
+    def __init__(self, duration_range_s, rng, make_value=lambda rng: True):
+        self.duration_range_s = duration_range_s
+        self.rng = rng
+        self.make_value = make_value
+        self.remaining_s = 0.0
+        self.value = None
+        self.events = 0
+
+    def step(self, dt_s, rate_per_s):
+        if self.remaining_s > 0.0:
+            self.remaining_s -= dt_s
+            if self.remaining_s <= 0.0:
+                self.value = None
+        elif rate_per_s > 0.0 and self.rng.random() < rate_per_s * dt_s:
+            self.remaining_s = self.rng.uniform(*self.duration_range_s)
+            self.value = self.make_value(self.rng)
+            self.events += 1
+        return self.value

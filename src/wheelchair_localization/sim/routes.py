@@ -1,0 +1,89 @@
+"""Scripted routes for the simulated chair, loaded from YAML (config/routes/).
+
+A route is a list of segments, each either `forward_m: d` (drive straight d
+metres, negative reverses) or `turn_deg: a` (turn on the spot, positive is
+counter-clockwise), optionally tagged with the ground `surface` (smooth,
+carpet, brick) and the GPS sky view (`gps: open | obstructed`). `repeat`
+drives the segment list several times. ROS-free.
+"""
+import math
+from collections import namedtuple
+
+import yaml
+
+SURFACES = ('smooth', 'carpet', 'brick')
+GPS_VIEWS = ('open', 'obstructed')
+ENVIRONMENTS = ('indoor', 'outdoor')
+
+Segment = namedtuple('Segment', 'kind amount surface gps_view')  # kind 'forward' (m) or 'turn' (rad)
+GeodeticOrigin = namedtuple('GeodeticOrigin', 'latitude_deg longitude_deg altitude_m')
+Route = namedtuple('Route', 'name environment origin cruise_speed_mps turn_rate_radps segments')
+
+# Where an indoor route is on Earth does not matter, but the IMU's magnetic model needs a place.
+DEFAULT_ORIGIN = GeodeticOrigin(-27.4975, 153.0137, 20.0)
+
+
+class RouteError(ValueError):
+    pass
+
+
+def _number(mapping, key, default, minimum, maximum, where):
+    value = mapping.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+            or not minimum <= value <= maximum:
+        raise RouteError('%s: %s must be a number in [%g, %g], got %r' % (where, key, minimum, maximum, value))
+    return float(value)
+
+
+def _choice(mapping, key, default, choices, where):
+    value = mapping.get(key, default)
+    if value not in choices:
+        raise RouteError('%s: %s must be one of %s, got %r' % (where, key, ', '.join(choices), value))
+    return value
+
+
+def parse_route(document, where='route'):
+    if not isinstance(document, dict):
+        raise RouteError('%s: a route is a mapping with a segments list' % where)
+    name = str(document.get('name', where))
+    environment = _choice(document, 'environment', 'indoor', ENVIRONMENTS, where)
+    origin_doc = document.get('origin', {}) or {}
+    origin = GeodeticOrigin(
+        _number(origin_doc, 'latitude_deg', DEFAULT_ORIGIN.latitude_deg, -84.0, 84.0, where + ' origin'),
+        _number(origin_doc, 'longitude_deg', DEFAULT_ORIGIN.longitude_deg, -180.0, 180.0, where + ' origin'),
+        _number(origin_doc, 'altitude_m', DEFAULT_ORIGIN.altitude_m, -500.0, 9000.0, where + ' origin'))
+    cruise = _number(document, 'cruise_speed_mps', 1.0, 0.05, 7.0 / 3.6, where)
+    turn_rate = math.radians(_number(document, 'turn_rate_dps', 40.0, 1.0, 180.0, where))
+    repeat = int(_number(document, 'repeat', 1, 1, 1000, where))
+    raw_segments = document.get('segments')
+    if not isinstance(raw_segments, list) or not raw_segments:
+        raise RouteError('%s: segments must be a non-empty list' % where)
+    segments = []
+    for index, raw in enumerate(raw_segments):
+        at = '%s segment %d' % (where, index + 1)
+        if not isinstance(raw, dict) or len({'forward_m', 'turn_deg'} & set(raw)) != 1:
+            raise RouteError('%s: needs exactly one of forward_m or turn_deg' % at)
+        unknown = set(raw) - {'forward_m', 'turn_deg', 'surface', 'gps'}
+        if unknown:
+            raise RouteError('%s: unknown keys %s' % (at, ', '.join(sorted(unknown))))
+        surface = _choice(raw, 'surface', 'smooth', SURFACES, at)
+        gps_view = _choice(raw, 'gps', 'open', GPS_VIEWS, at)
+        if 'forward_m' in raw:
+            segments.append(Segment('forward', _number(raw, 'forward_m', 0, -1e5, 1e5, at), surface, gps_view))
+        else:
+            segments.append(Segment('turn', math.radians(_number(raw, 'turn_deg', 0, -3600, 3600, at)), surface,
+                                    gps_view))
+    return Route(name, environment, origin, cruise, turn_rate, tuple(segments * repeat))
+
+
+def load_route(path):
+    try:
+        with open(path) as route_file:
+            document = yaml.safe_load(route_file)
+    except (OSError, yaml.YAMLError) as error:
+        raise RouteError('cannot read route %s: %s' % (path, error))
+    return parse_route(document, where=path)
+
+
+def route_length_m(route):
+    return sum(abs(segment.amount) for segment in route.segments if segment.kind == 'forward')

@@ -1,0 +1,260 @@
+"""Node wheelchair_simulator: drives the real drivers through pseudo-terminals
+with the bytes a simulated C300's devices would send, on simulated time (it
+publishes /clock, faster than real time when ~rate > 1), and publishes the
+ground truth (`ground_truth/odom` in the `world` frame) for scoring.
+
+It waits until every driver has opened its port (and the topics in
+~wait_for_topics have subscribers, so a recorder misses nothing), runs the
+route, lets the filter settle for ~settle_s, and exits.
+"""
+import math
+import os
+import sys
+import time
+import xml.etree.ElementTree as ElementTree
+from collections import namedtuple
+
+import rosgraph
+import rospy
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+
+from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.sim import error_models
+from wheelchair_localization.sim.chair_simulator import DEFAULT_GEOMETRY, ChairGeometry, ChairSimulator
+from wheelchair_localization.sim.pty_device import PtyDevice
+from wheelchair_localization.sim.routes import RouteError, load_route
+
+# 2026-12-14 00:00 UTC: simulated stamps look like real ones (and are never zero, which ROS reads as "unset").
+DEFAULT_START_TIME_S = 1797206400.0
+
+SimulatorParameters = namedtuple('SimulatorParameters', [
+    'route', 'seed', 'rate', 'step_s', 'clock_period_s', 'truth_rate_hz', 'settle_s', 'start_time_s',
+    'encoder_port', 'imu_port', 'gps_port', 'encoder_baud', 'imu_baud', 'gps_baud', 'with_gps', 'geometry',
+    'wheel_errors', 'imu_errors', 'gps_errors', 'world_frame', 'estimate_frame', 'wait_for_topics',
+    'wait_timeout_s'])
+
+
+def antenna_offset_from_urdf(urdf_xml, link):
+    """xyz of the fixed joint whose child is `link` (base_link -> link), or None."""
+    try:
+        robot = ElementTree.fromstring(urdf_xml)
+    except ElementTree.ParseError as error:
+        raise ParameterError('parameter robot_description: not valid URDF XML (%s)' % error)
+    for joint in robot.iter('joint'):
+        child = joint.find('child')
+        if child is not None and child.get('link') == link:
+            origin = joint.find('origin')
+            if origin is None:
+                return (0.0, 0.0, 0.0)
+            return tuple(float(v) for v in origin.get('xyz', '0 0 0').split())
+    return None
+
+
+def _error_model(name, defaults):
+    overrides = rospy.get_param('~' + name, {})
+    if not isinstance(overrides, dict):
+        raise ParameterError('parameter ~%s must be a mapping of %s' % (name, ', '.join(defaults._fields)))
+    try:
+        errors = error_models.merge(defaults, overrides, 'parameter ~' + name)
+    except (TypeError, ValueError) as error:
+        raise ParameterError(str(error))
+    for field, value in zip(errors._fields, errors):
+        values = value if isinstance(value, tuple) else (value,)
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
+                   for v in values):
+            raise ParameterError('parameter ~%s/%s must be a non-negative number (or a [min, max] pair), got %r'
+                                 % (name, field, value))
+    return errors
+
+
+def route_path(name_or_path):
+    if os.path.isfile(name_or_path):
+        return name_or_path
+    here = os.path.dirname(os.path.abspath(__file__))
+    candidate = os.path.join(here, '..', '..', '..', 'config', 'routes', name_or_path + '.yaml')
+    try:
+        import rospkg
+        candidate = os.path.join(rospkg.RosPack().get_path('wheelchair_localization'), 'config', 'routes',
+                                 name_or_path + '.yaml')
+    except Exception:  # rospkg finds the package when it is on ROS_PACKAGE_PATH; else the source tree
+        pass
+    return candidate
+
+
+def load_parameters(reader):
+    try:
+        route = load_route(route_path(reader.text('route', 'corridor_loop')))
+    except RouteError as error:
+        raise ParameterError('parameter ~route: %s' % error)
+    antenna = DEFAULT_GEOMETRY.gps_antenna_offset_m
+    description = rospy.get_param('robot_description', '')
+    if description:
+        antenna = antenna_offset_from_urdf(description, reader.text('gps_frame_id', 'gps_link')) or antenna
+    geometry = ChairGeometry(
+        reader.number('wheel_base_m', DEFAULT_GEOMETRY.wheel_base_m, minimum=0.1, maximum=5.0),
+        reader.number('encoder_wheel_diameter_m', DEFAULT_GEOMETRY.encoder_wheel_diameter_m, minimum=0.01,
+                      maximum=2.0),
+        reader.number('counts_per_revolution', DEFAULT_GEOMETRY.counts_per_revolution, minimum=1,
+                      maximum=1 << 20, integer=True), antenna)
+    wait_for_topics = rospy.get_param('~wait_for_topics', [])
+    if not isinstance(wait_for_topics, list) or not all(isinstance(t, str) for t in wait_for_topics):
+        raise ParameterError('parameter ~wait_for_topics must be a list of topic names')
+    with_gps = reader.choice('with_gps', 'auto', ('auto', True, False))
+    return SimulatorParameters(
+        route=route, seed=reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True),
+        rate=reader.number('rate', 1.0, minimum=0.01, maximum=100.0),
+        step_s=reader.number('step_s', 0.005, minimum=1e-4, maximum=0.02),
+        clock_period_s=reader.number('clock_period_s', 0.01, minimum=1e-4, maximum=0.1),
+        truth_rate_hz=reader.number('truth_rate_hz', 50.0, minimum=1.0, maximum=1000.0),
+        settle_s=reader.number('settle_s', 3.0, minimum=0.0, maximum=600.0),
+        start_time_s=reader.number('start_time_s', DEFAULT_START_TIME_S, minimum=1.0, maximum=4e9),
+        encoder_port=reader.text('encoder_port', '/tmp/wheelchair_sim/encoders'),
+        imu_port=reader.text('imu_port', '/tmp/wheelchair_sim/orientus'),
+        gps_port=reader.text('gps_port', '/tmp/wheelchair_sim/bu353'),
+        encoder_baud=reader.baud('encoder_baud', 115200), imu_baud=reader.baud('imu_baud', 115200),
+        gps_baud=reader.baud('gps_baud', 4800), with_gps=None if with_gps == 'auto' else with_gps,
+        geometry=geometry,
+        wheel_errors=_error_model('wheel_errors', error_models.DEFAULT_WHEEL_ERRORS),
+        imu_errors=_error_model('imu_errors', error_models.DEFAULT_IMU_ERRORS),
+        gps_errors=_error_model('gps_errors', error_models.DEFAULT_GPS_ERRORS),
+        world_frame=reader.frame_id('world_frame', 'world'),
+        estimate_frame=reader.frame_id('estimate_frame', 'odom'),
+        wait_for_topics=wait_for_topics,
+        wait_timeout_s=reader.number('wait_timeout_s', 60.0, minimum=0.0, maximum=3600.0))
+
+
+class PacedPort(object):
+    """A device's pty with the UART's line rate in simulated time: bytes queue up
+    and leave at baud/10 bytes per simulated second, as on the real wire."""
+
+    def __init__(self, device, baud):
+        self.device = device
+        self.bytes_per_s = baud / 10.0
+        self.queue = bytearray()
+        self.allowance = 0.0
+        self.bytes_sent = 0
+
+    def send(self, data, dt_s):
+        self.queue += data
+        self.allowance = min(self.allowance + self.bytes_per_s * dt_s, max(len(self.queue), 1.0) + 64)
+        count = min(len(self.queue), int(self.allowance))
+        if count:
+            self.device.write(bytes(self.queue[:count]))
+            del self.queue[:count]
+            self.allowance -= count
+            self.bytes_sent += count
+
+
+class SimulatorNode(object):
+    def __init__(self, parameters):
+        self.parameters = p = parameters
+        self.simulator = ChairSimulator(p.route, p.seed, p.wheel_errors, p.imu_errors, p.gps_errors, p.geometry,
+                                        p.step_s, p.with_gps, p.settle_s)
+        for port in (p.encoder_port, p.imu_port, p.gps_port):
+            os.makedirs(os.path.dirname(port) or '.', exist_ok=True)
+        self.encoders = PacedPort(PtyDevice(p.encoder_port), p.encoder_baud)
+        self.imu = PacedPort(PtyDevice(p.imu_port), p.imu_baud)
+        self.gps = PacedPort(PtyDevice(p.gps_port), p.gps_baud) if self.simulator.with_gps else None
+        self.clock_publisher = rospy.Publisher('/clock', Clock, queue_size=10)
+        self.truth_publisher = rospy.Publisher('ground_truth/odom', Odometry, queue_size=50)
+        self.static_broadcaster = tf2_ros.StaticTransformBroadcaster()
+
+    def stamp(self):
+        return rospy.Time.from_sec(self.parameters.start_time_s + self.simulator.t_s)
+
+    def publish_clock(self):
+        self.clock_publisher.publish(Clock(clock=self.stamp()))
+
+    def wait_for_drivers(self):
+        ports = [self.encoders, self.imu] + ([self.gps] if self.gps else [])
+        deadline = time.monotonic() + self.parameters.wait_timeout_s
+        while not rospy.is_shutdown() and time.monotonic() < deadline:
+            self.publish_clock()
+            if all(port.device.opened_by_driver() for port in ports) and self._topics_subscribed():
+                time.sleep(1.0)  # subscriptions registered; let the connections come up
+                return True
+            time.sleep(0.1)
+        rospy.logwarn('wheelchair_simulator: drivers or subscribers not all ready after %.0f s; starting anyway',
+                      self.parameters.wait_timeout_s)
+        return False
+
+    def _topics_subscribed(self):
+        if not self.parameters.wait_for_topics:
+            return True
+        try:
+            _, subscribers, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+        except Exception:  # master busy or restarting: ask again next time
+            return False
+        subscribed = {topic for topic, nodes in subscribers if nodes}
+        return all(rospy.resolve_name(t) in subscribed for t in self.parameters.wait_for_topics)
+
+    def publish_world_frame(self):
+        transform = TransformStamped()
+        transform.header.stamp = self.stamp()
+        transform.header.frame_id = self.parameters.world_frame
+        transform.child_frame_id = self.parameters.estimate_frame
+        transform.transform.rotation.w = 1.0  # the chair starts at the world origin, facing east
+        self.static_broadcaster.sendTransform(transform)
+
+    def publish_truth(self):
+        truth = self.simulator.truth
+        message = Odometry()
+        message.header.stamp = self.stamp()
+        message.header.frame_id = self.parameters.world_frame
+        message.child_frame_id = 'base_link'
+        message.pose.pose.position.x, message.pose.pose.position.y = truth.pose.x_m, truth.pose.y_m
+        message.pose.pose.orientation.z = math.sin(0.5 * truth.pose.yaw_rad)
+        message.pose.pose.orientation.w = math.cos(0.5 * truth.pose.yaw_rad)
+        message.twist.twist.linear.x = truth.linear_velocity_mps
+        message.twist.twist.angular.z = truth.angular_velocity_radps
+        self.truth_publisher.publish(message)
+
+    def run(self):
+        p, simulator = self.parameters, self.simulator
+        self.wait_for_drivers()
+        self.publish_world_frame()
+        rospy.loginfo('wheelchair_simulator: route %s, seed %d, %.1fx real time', p.route.name, p.seed, p.rate)
+        wall_start = time.monotonic()
+        next_clock_s = next_truth_s = 0.0
+        next_progress_s = 10.0
+        while not simulator.finished and not rospy.is_shutdown():
+            output = simulator.step()
+            dt = p.step_s
+            self.encoders.send(output.encoders, dt)
+            self.imu.send(output.imu, dt)
+            if self.gps is not None:
+                self.gps.send(output.gps, dt)
+            commands = self.imu.device.read(0.0)
+            if commands:
+                simulator.imu.receive(commands)
+            if simulator.t_s + 1e-9 >= next_truth_s:
+                self.publish_truth()
+                next_truth_s += 1.0 / p.truth_rate_hz
+            if simulator.t_s + 1e-9 >= next_clock_s:
+                self.publish_clock()
+                next_clock_s += p.clock_period_s
+                ahead_s = wall_start + simulator.t_s / p.rate - time.monotonic()
+                if ahead_s > 0:
+                    time.sleep(ahead_s)
+            if simulator.t_s >= next_progress_s:
+                rospy.loginfo('wheelchair_simulator: %.0f s simulated, %.0f m driven, segment %d of %d',
+                              simulator.t_s, simulator.motion.distance_travelled_m,
+                              min(simulator.motion.segment_index + 1, len(p.route.segments)),
+                              len(p.route.segments))
+                next_progress_s += 10.0
+        rospy.loginfo('wheelchair_simulator: route done after %.1f s simulated (%.1f s wall); IMU over-range '
+                      'samples %d, GPS fixes %d', simulator.t_s, time.monotonic() - wall_start,
+                      simulator.imu.samples_over_range, simulator.gps.fixes if simulator.gps else 0)
+
+
+def main():
+    rospy.init_node('wheelchair_simulator')
+    try:
+        parameters = load_parameters(ParameterReader(rospy.get_param))
+    except ParameterError as error:
+        rospy.logfatal('%s: %s', rospy.get_name(), error)
+        sys.exit(2)
+    SimulatorNode(parameters).run()
