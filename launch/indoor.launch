@@ -12,6 +12,8 @@
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <arg name="calibration_file" default=""/>
   <arg name="record" default=""/>
+  <!-- In simulation, end the whole launch when the route is done (the experiments rely on it). -->
+  <arg name="exit_when_done" default="true"/>
   <arg name="ekf_config" default="$(find wheelchair_localization)/config/ekf_odom.yaml"/>
 
   <include file="$(find wheelchair_localization)/launch/include/chair_description.launch"/>
@@ -24,6 +26,7 @@
     <arg name="rate" value="$(arg rate)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
     <arg name="calibration_file" value="$(arg calibration_file)"/>
+    <arg name="exit_when_done" value="$(arg exit_when_done)"/>
     <arg name="wait_for_topics" value="[/odometry/filtered, /wheel/odom, /ground_truth/odom]"
          if="$(eval record != '')"/>
   </include>

@@ -13,6 +13,8 @@
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <arg name="calibration_file" default=""/>
   <arg name="record" default=""/>
+  <!-- In simulation, end the whole launch when the route is done (the experiments rely on it). -->
+  <arg name="exit_when_done" default="true"/>
   <arg name="ekf_odom_config" default="$(find wheelchair_localization)/config/ekf_odom.yaml"/>
   <arg name="ekf_map_config" default="$(find wheelchair_localization)/config/ekf_map.yaml"/>
 
@@ -29,6 +31,7 @@
     <arg name="imu_dropouts" value="$(arg imu_dropouts)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
     <arg name="calibration_file" value="$(arg calibration_file)"/>
+    <arg name="exit_when_done" value="$(arg exit_when_done)"/>
     <arg name="wait_for_topics"
          value="[/odometry/filtered, /odometry/filtered_map, /odometry/gps, /wheel/odom, /ground_truth/odom, /fix]"
          if="$(eval record != '')"/>

@@ -13,6 +13,7 @@
   <arg name="imu_dropouts" default="false"/>
   <arg name="wait_for_topics" default="[]"/>
   <arg name="calibration_file" default=""/>
+  <arg name="exit_when_done" default="true"/>
 
   <arg name="encoder_device" value="$(arg sim_port_dir)/encoders" if="$(arg sim)"/>
   <arg name="encoder_device" value="$(arg encoder_port)" unless="$(arg sim)"/>
@@ -24,7 +25,7 @@
   <param name="/use_sim_time" value="$(arg sim)"/>
 
   <node if="$(arg sim)" pkg="wheelchair_localization" type="wheelchair_simulator" name="wheelchair_simulator"
-        required="true" output="screen">
+        required="$(arg exit_when_done)" output="screen">
     <param name="route" value="$(arg route)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="rate" value="$(arg rate)"/>

@@ -39,7 +39,7 @@ class TrajectoryPaths(object):
         marker.ns, marker.id, marker.type, marker.action = 'north', 0, Marker.ARROW, Marker.ADD
         marker.points = [Point(0.0, 0.0, 0.05), Point(0.0, 3.0, 0.05)]
         marker.scale.x, marker.scale.y, marker.scale.z = 0.25, 0.5, 0.6
-        marker.color.r, marker.color.g, marker.color.b, marker.color.a = 1.0, 1.0, 1.0, 0.9
+        marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.7, 0.47, 1.0, 1.0  # no path has this colour
         marker.pose.orientation.w = 1.0
         self.marker_publisher.publish(marker)
 
