@@ -25,22 +25,22 @@ def nmea_sentence(body):
     return '$%s*%02X\r\n' % (body, checksum)
 
 
-def _latitude(latitude_deg):
-    hemisphere = 'N' if latitude_deg >= 0 else 'S'
-    degrees, minutes = divmod(abs(latitude_deg) * 60.0, 60.0)
+def _degrees_minutes(value_deg, degree_digits, positive, negative):
+    """NMEA's dddmm.mmmm with SiRF's four decimals of minutes, and the hemisphere letter."""
+    hemisphere = positive if value_deg >= 0 else negative
+    degrees, minutes = divmod(abs(value_deg) * 60.0, 60.0)
     minutes = round(minutes, 4)
     if minutes >= 60.0:
         degrees, minutes = degrees + 1, 0.0
-    return '%02d%07.4f' % (degrees, minutes), hemisphere
+    return '%0*d%07.4f' % (degree_digits, degrees, minutes), hemisphere
+
+
+def _latitude(latitude_deg):
+    return _degrees_minutes(latitude_deg, 2, 'N', 'S')
 
 
 def _longitude(longitude_deg):
-    hemisphere = 'E' if longitude_deg >= 0 else 'W'
-    degrees, minutes = divmod(abs(longitude_deg) * 60.0, 60.0)
-    minutes = round(minutes, 4)
-    if minutes >= 60.0:
-        degrees, minutes = degrees + 1, 0.0
-    return '%03d%07.4f' % (degrees, minutes), hemisphere
+    return _degrees_minutes(longitude_deg, 3, 'E', 'W')
 
 
 class Bu353Emulator(object):
