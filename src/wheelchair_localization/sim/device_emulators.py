@@ -59,7 +59,6 @@ class OrientusEmulator(object):
         self.timer_period_s = 1e-3
         self.periods = {anpp.ID_SYSTEM_STATE: 20}
         self.next_send_tick = {}
-        self.tick = 0
         self.pending = b''
         self.gyro_bias_frd = rng.normal(0.0, errors.gyro_bias_std_radps, 3)
         amplitude = errors.indoor_disturbance_amplitude_rad if indoor else errors.outdoor_disturbance_amplitude_rad
@@ -133,7 +132,6 @@ class OrientusEmulator(object):
                 continue
             due = self.next_send_tick.get(packet_id, now_tick)
             if now_tick >= due:
-                self.tick = now_tick
                 data += self._encode(packet_id, t_s)
                 self.next_send_tick[packet_id] = due + period * max(1, (now_tick - due) // period + 1)
         return data

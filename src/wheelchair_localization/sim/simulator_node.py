@@ -139,6 +139,7 @@ class PacedPort(object):
 
     def send(self, data, dt_s):
         self.queue += data
+        # A line idle for a while does not bank time: at most the queue (plus a little) may leave at once.
         self.allowance = min(self.allowance + self.bytes_per_s * dt_s, max(len(self.queue), 1.0) + 64)
         count = min(len(self.queue), int(self.allowance))
         if count:
