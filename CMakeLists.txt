@@ -91,6 +91,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY config launch urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/replay_bag scripts/encoder_odometry scripts/orientus_driver
   scripts/nmea_gps_driver scripts/wheelchair_simulator scripts/trajectory_paths scripts/run_experiments
+  scripts/umbmark scripts/magcal scripts/loop_report
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks: built by `make bench`, not by default.
