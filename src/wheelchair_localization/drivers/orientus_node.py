@@ -5,9 +5,11 @@ import math
 from collections import namedtuple
 
 import rospy
+import yaml
 from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import Imu, MagneticField
 
+from wheelchair_localization.calibration import magcal, magcal_tool
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.parameters import ParameterError
 from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
@@ -16,10 +18,20 @@ from wheelchair_localization.protocols import anpp
 OrientusParameters = namedtuple('OrientusParameters', [
     'port', 'baud', 'frame_id', 'rate_hz', 'packet_timer_period_us', 'configure_device', 'roll_pitch_std_dev_deg',
     'heading_std_dev_deg', 'angular_velocity_std_dev_radps', 'linear_acceleration_std_dev_mps2',
-    'magnetic_field_std_dev_tesla', 'use_device_std_dev'])
+    'magnetic_field_std_dev_tesla', 'use_device_std_dev', 'magnetic_calibration'])
 
 # The orientation standard deviations change slowly: a tenth of the IMU rate is plenty.
 STD_DEV_RATE_DIVISOR = 10
+
+
+def load_magnetic_calibration(path):
+    """magcal's YAML (hard iron in tesla after conversion), or None without a file."""
+    if not path:
+        return None
+    try:
+        return magcal_tool.load_calibration(path)
+    except (OSError, ValueError, yaml.YAMLError) as error:
+        raise ParameterError('parameter ~magnetic_calibration_file: %s' % error)
 
 
 def load_parameters(reader):
@@ -41,7 +53,8 @@ def load_parameters(reader):
                                                        exclusive_minimum=True, maximum=100.0),
         magnetic_field_std_dev_tesla=reader.number('magnetic_field_std_dev_tesla', 5e-7, minimum=0.0,
                                                    exclusive_minimum=True, maximum=1e-3),
-        use_device_std_dev=reader.boolean('use_device_std_dev', True))
+        use_device_std_dev=reader.boolean('use_device_std_dev', True),
+        magnetic_calibration=load_magnetic_calibration(reader.text('magnetic_calibration_file', '', allow_empty=True)))
     if parameters.configure_device and line_load_fraction(parameters.rate_hz, parameters.baud) > 0.9:
         raise ParameterError('parameter ~rate_hz: %g Hz needs %.0f%% of a %d baud line; lower ~rate_hz or raise '
                              '~baud (and the device\'s baud rate) so it stays below 90%%' % (
@@ -134,7 +147,10 @@ class OrientusDriver(object):
         message = MagneticField()
         message.header.stamp = stamp
         message.header.frame_id = self.parameters.frame_id
-        message.magnetic_field.x, message.magnetic_field.y, message.magnetic_field.z = magnetic.field_flu_tesla
+        field = magnetic.field_flu_tesla
+        if self.parameters.magnetic_calibration is not None:
+            field = tuple(float(v) for v in magcal.apply(self.parameters.magnetic_calibration, field))
+        message.magnetic_field.x, message.magnetic_field.y, message.magnetic_field.z = field
         message.magnetic_field_covariance = _diagonal((magnetic.variance_tesla2,) * 3)
         self.mag_publisher.publish(message)
 

@@ -49,6 +49,7 @@ Acceleration = namedtuple('Acceleration', 'acceleration_mps2')
 Euler = namedtuple('Euler', 'roll_rad pitch_rad heading_rad')
 Quaternion = namedtuple('Quaternion', 'q0 q1 q2 q3')  # q0 is the scalar part
 AngularVelocity = namedtuple('AngularVelocity', 'angular_velocity_radps')
+MagneticCalibrationValues = namedtuple('MagneticCalibrationValues', 'permanent hard_iron_mgauss soft_iron')
 
 # System status bits (ANPP reference).
 SYSTEM_STATUS_BITS = {
@@ -74,6 +75,11 @@ def _decode_raw_sensors(data):
     return RawSensors(v[0:3], v[3:6], v[6:9], v[9], v[10], v[11])
 
 
+def _decode_magnetic_calibration(data):
+    v = struct.unpack('<B12f', data)
+    return MagneticCalibrationValues(v[0], v[1:4], (v[4:7], v[7:10], v[10:13]))
+
+
 # id -> (data size, decoder)
 _DECODERS = {
     ID_ACKNOWLEDGE: (4, lambda d: Acknowledge(*struct.unpack('<BHB', d))),
@@ -88,6 +94,7 @@ _DECODERS = {
     ID_EULER: (12, lambda d: Euler(*struct.unpack('<3f', d))),
     ID_QUATERNION: (16, lambda d: Quaternion(*struct.unpack('<4f', d))),
     ID_ANGULAR_VELOCITY: (12, lambda d: AngularVelocity(struct.unpack('<3f', d))),
+    ID_MAGNETIC_CALIBRATION_VALUES: (49, lambda d: _decode_magnetic_calibration(d)),
 }
 
 

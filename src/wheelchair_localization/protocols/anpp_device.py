@@ -58,6 +58,8 @@ def decode_command(packet):
         permanent, clear_existing = struct.unpack('<BB', data[:2])
         periods = dict(struct.unpack('<BI', data[i:i + 5]) for i in range(2, len(data), 5))
         return PacketPeriods(permanent, clear_existing, periods)
+    if packet.packet_id == anpp.ID_MAGNETIC_CALIBRATION_VALUES and len(data) == 49:
+        return anpp.PacketInterpreter().interpret(packet)
     if packet.packet_id == anpp.ID_REQUEST:
         return tuple(bytearray(data))
     return None

@@ -68,6 +68,8 @@ class OrientusEmulator(object):
         self.unix_time_start_s = unix_time_start_s
         self.samples_over_range = 0
         self._sample = None
+        self.magnetic_calibration = anpp.MagneticCalibrationValues(0, (0.0, 0.0, 0.0),
+                                                                   ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)))
 
     def receive(self, data):
         """Bytes the host wrote: configuration is applied and acknowledged."""
@@ -78,6 +80,8 @@ class OrientusEmulator(object):
             crc = anpp.crc16_ccitt_false(packet.data)
             if isinstance(command, anpp_device.PacketTimerPeriod):
                 self.timer_period_s = command.period_us * 1e-6
+            elif isinstance(command, anpp.MagneticCalibrationValues):
+                self.magnetic_calibration = command
             elif isinstance(command, anpp_device.PacketPeriods):
                 if command.clear_existing:
                     self.periods = {}
@@ -89,8 +93,8 @@ class OrientusEmulator(object):
             self.pending += anpp_device.encode_acknowledge(packet.packet_id, crc, 0)
 
     def _can_send(self, packet_id):
-        return packet_id in self.SENT_IDS + (anpp.ID_DEVICE_INFORMATION,) and (
-            self._sample is not None or packet_id == anpp.ID_DEVICE_INFORMATION)
+        always = (anpp.ID_DEVICE_INFORMATION, anpp.ID_MAGNETIC_CALIBRATION_VALUES)
+        return packet_id in self.SENT_IDS + always and (self._sample is not None or packet_id in always)
 
     def update(self, dt_s, pose, linear_velocity_mps, angular_velocity_radps, linear_acceleration_mps2, surface):
         """The true motion of the last step -> the device's current sample."""
@@ -139,6 +143,9 @@ class OrientusEmulator(object):
     def _encode(self, packet_id, t_s=0.0):
         if packet_id == anpp.ID_DEVICE_INFORMATION:
             return anpp_device.encode_device_information(7, 7, 1, b'SIMULATED\0\0\0')
+        if packet_id == anpp.ID_MAGNETIC_CALIBRATION_VALUES:
+            stored = self.magnetic_calibration
+            return anpp.encode_magnetic_calibration_values(stored.hard_iron_mgauss, stored.soft_iron, stored.permanent)
         system_status, heading, accel, gyro, mag = self._sample
         if packet_id == anpp.ID_STATUS:
             return anpp_device.encode_status(system_status, self.FILTER_STATUS)
