@@ -61,9 +61,66 @@ def test_too_short_an_overlap_is_an_error():
 
 def test_table_reports_range_mean_sample_std_and_thesis_figures():
     def s(closure):
-        return metrics.TrajectoryScore(closure, 0.5, 1.0, closure, 100)
+        return metrics.TrajectoryScore(closure, 0.5, 1.0, closure, 100, 16.0, 100 * closure / 16.0)
     results = [loop_report.TrialResult('indoor', i, i, '', {'dead reckoning': s(c)}) for i, c in
                enumerate((2.0, 3.0, 4.0), 1)]
     table = loop_report.format_table(results)
     row = [line for line in table.splitlines() if line.startswith('indoor')][0]
     assert '2.00-4.00' in row and ' 3.00 ' in row and ' 1.00 ' in row and '2.1-4.2' in row
+
+
+def test_without_truth_the_closure_is_the_gap_between_first_and_last_pose():
+    estimate = square(closure=(0.3, 0.4))
+    result = metrics.score(estimate)
+    assert result.loop_closure_m == pytest.approx(0.5, abs=1e-9)
+    assert math.isnan(result.ate_rms_m)
+    assert result.path_length_m == pytest.approx(16.0, abs=0.2)
+    assert result.closure_percent == pytest.approx(100 * 0.5 / result.path_length_m)
+
+
+def write_run_bag(path, with_truth=True, closure=(0.3, 0.4)):
+    import rosbag
+    import rospy
+    from nav_msgs.msg import Odometry
+    topics = {'/wheel/odom': square(closure=closure), '/odometry/filtered': square(closure=(0.0, 0.1))}
+    if with_truth:
+        topics['/ground_truth/odom'] = square()
+    with rosbag.Bag(str(path), 'w') as bag:
+        for topic, trajectory in topics.items():
+            for t, x, y, yaw in zip(*trajectory):
+                message = Odometry()
+                message.header.stamp = rospy.Time(1000 + t)
+                message.pose.pose.position.x, message.pose.pose.position.y = x, y
+                message.pose.pose.orientation.w = 1.0
+                bag.write(topic, message, message.header.stamp)
+
+
+def test_loop_report_cli_tables_plots_and_tum(tmp_path, capsys):
+    from wheelchair_localization.evaluation import loop_report_tool
+    for index in (1, 2):
+        write_run_bag(tmp_path / ('hall_%d.bag' % index))
+    write_run_bag(tmp_path / 'yard.bag', with_truth=False)
+    output = tmp_path / 'report'
+    assert loop_report_tool.main([str(tmp_path / 'hall_1.bag'), str(tmp_path / 'hall_2.bag'),
+                                  str(tmp_path / 'yard.bag'), '--output', str(output)]) == 0
+    text = capsys.readouterr().out
+    hall = [line for line in text.splitlines() if line.startswith('hall') and 'dead reckoning' in line][0]
+    assert '0.50-0.50' in hall and '2' in hall.split()[3]  # two loops grouped, closure 0.5 m each
+    yard = [line for line in text.splitlines() if line.startswith('yard') and 'dead reckoning' in line][0]
+    assert yard.split()[-2] == '-'  # no truth, no ATE
+    markdown = (output / 'loop_closure.md').read_text()
+    assert markdown.startswith('| run | sensor set |') and 'hall' in markdown
+    csv_text = (output / 'loop_closure.csv').read_text()
+    assert csv_text.count('\n') == 1 + 3 * 2  # header, then 3 runs x 2 sensor sets
+    assert (output / 'hall_1.png').stat().st_size > 10000
+    tum = (output / 'hall_1.dead_reckoning.tum').read_text().splitlines()
+    assert len(tum) == 400 and len(tum[0].split()) == 8
+
+
+def test_loop_report_cli_names_a_bag_without_the_topics(tmp_path, capsys):
+    import rosbag
+    from wheelchair_localization.evaluation import loop_report_tool
+    with rosbag.Bag(str(tmp_path / 'empty.bag'), 'w'):
+        pass
+    assert loop_report_tool.main([str(tmp_path / 'empty.bag'), '--output', str(tmp_path / 'out')]) == 2
+    assert 'none of the topics' in capsys.readouterr().err

@@ -12,13 +12,9 @@ import sys
 import time
 from collections import namedtuple
 
-from wheelchair_localization.evaluation import loop_report, metrics, plots, trajectory
+from wheelchair_localization.evaluation import loop_report, loop_report_tool
 
 Trial = namedtuple('Trial', 'experiment launch route seed imu_dropouts')
-SENSOR_SETS = (('dead reckoning', '/wheel/odom'), ('IMU + odometry', '/odometry/filtered'),
-               ('IMU + odometry + GPS', '/odometry/filtered_map'))
-TRUTH_TOPIC = '/ground_truth/odom'
-GPS_TOPIC = '/odometry/gps'
 
 
 def default_trials(indoor_loops=3, outdoor_loops=4):
@@ -62,20 +58,9 @@ def run_trial(trial, bag_path, rate, timeout_s, log_path, extra_args=()):
 
 
 def score_trial(trial, index, bag_path):
-    topics = [TRUTH_TOPIC, GPS_TOPIC] + [topic for _, topic in SENSOR_SETS]
-    trajectories = trajectory.read_bag(bag_path, topics)
-    truth = trajectories[TRUTH_TOPIC]
-    if trajectory.is_empty(truth):
+    scores, plotted = loop_report_tool.score_bag(bag_path)
+    if 'ground truth' not in plotted:
         raise RuntimeError('%s has no ground truth' % bag_path)
-    scores, plotted = {}, {'ground truth': truth}
-    for name, topic in SENSOR_SETS:
-        estimate = trajectories[topic]
-        if trajectory.is_empty(estimate):
-            continue
-        scores[name] = metrics.score(estimate, truth)
-        plotted[name] = estimate
-    if not trajectory.is_empty(trajectories[GPS_TOPIC]):
-        plotted['GPS fixes'] = trajectories[GPS_TOPIC]
     note = 'IMU dropouts on brick' if trial.imu_dropouts else ''
     return loop_report.TrialResult(trial.experiment, index, trial.seed, note, scores), plotted
 
@@ -105,15 +90,13 @@ def main(argv=None):
         run_trial(trial, bag_path, arguments.rate, arguments.timeout, os.path.join(arguments.output, name + '.log'))
         result, plotted = score_trial(trial, trial.seed, bag_path)
         results.append(result)
-        plots.plot_trial(os.path.join(arguments.output, name + '.png'), '%s loop %d (seed %d)%s' % (
+        loop_report_tool.write_run_outputs(arguments.output, name, '%s loop %d (seed %d)%s' % (
             trial.experiment, trial.seed, trial.seed, ', IMU dropouts on brick' if trial.imu_dropouts else ''),
             plotted, result.scores)
         print('         ' + ', '.join('%s %.2f m' % (k, v.loop_closure_m) for k, v in result.scores.items()),
               flush=True)
-    table = loop_report.format_table(results)
+    table = loop_report_tool.write_reports(arguments.output, results)
     trials_text = loop_report.format_trials(results)
-    with open(os.path.join(arguments.output, 'loop_closure.txt'), 'w') as out:
-        out.write(table + '\n\n' + trials_text + '\n')
     print('\nLoop-closure error (m) per sensor set, simulated; ATE = RMS error against ground truth after the '
           'best rigid alignment\n')
     print(table)

@@ -7,7 +7,10 @@ from collections import namedtuple
 
 import numpy as np
 
-TrajectoryScore = namedtuple('TrajectoryScore', 'loop_closure_m ate_rms_m ate_max_m final_error_m samples')
+# ATE figures are NaN without a ground truth; closure_percent is of the distance travelled (the truth's
+# path length when there is one, else the estimate's).
+TrajectoryScore = namedtuple('TrajectoryScore', 'loop_closure_m ate_rms_m ate_max_m final_error_m samples '
+                                                'path_length_m closure_percent')
 
 
 def positions_at(trajectory, times_s):
@@ -26,17 +29,31 @@ def align_rigid_2d(source_xy, target_xy):
     return rotation, target_mean - rotation @ source_mean
 
 
-def loop_closure_error_m(estimate, truth):
-    """|estimate displacement - true displacement| between the run's start and
-    end (the true displacement of a closed loop is zero to rounding)."""
+def path_length_m(trajectory):
+    return float(np.sum(np.hypot(np.diff(trajectory.x_m), np.diff(trajectory.y_m))))
+
+
+def loop_closure_error_m(estimate, truth=None):
+    """Without truth: the distance between the estimate's first and last
+    position. With truth: |estimate displacement - true displacement| over the
+    common time span (the same for a loop that truly closes)."""
+    if truth is None:
+        return float(math.hypot(estimate.x_m[-1] - estimate.x_m[0], estimate.y_m[-1] - estimate.y_m[0]))
     start, end = max(estimate.t_s[0], truth.t_s[0]), min(estimate.t_s[-1], truth.t_s[-1])
     estimated = positions_at(estimate, [start, end])
     true = positions_at(truth, [start, end])
     return float(np.linalg.norm((estimated[1] - estimated[0]) - (true[1] - true[0])))
 
 
-def score(estimate, truth, period_s=0.1):
-    """Loop closure and ATE of an estimate against the truth, on a common time grid."""
+def score(estimate, truth=None, period_s=0.1):
+    """Loop closure, path length and (with a truth) ATE on a common time grid."""
+    if len(estimate.t_s) < 2:
+        raise ValueError('an estimate needs at least two poses')
+    if truth is None:
+        closure, length = loop_closure_error_m(estimate), path_length_m(estimate)
+        nan = float('nan')
+        return TrajectoryScore(closure, nan, nan, nan, len(estimate.t_s), length,
+                               100.0 * closure / length if length > 0 else nan)
     start, end = max(estimate.t_s[0], truth.t_s[0]), min(estimate.t_s[-1], truth.t_s[-1])
     if end - start < period_s:
         raise ValueError('estimate and truth overlap for %.2f s only' % max(0.0, end - start))
@@ -44,5 +61,6 @@ def score(estimate, truth, period_s=0.1):
     estimated, true = positions_at(estimate, times), positions_at(truth, times)
     rotation, translation = align_rigid_2d(estimated, true)
     errors = np.linalg.norm(estimated @ rotation.T + translation - true, axis=1)
-    return TrajectoryScore(loop_closure_error_m(estimate, truth), float(math.sqrt(np.mean(errors ** 2))),
-                           float(errors.max()), float(errors[-1]), len(times))
+    closure, length = loop_closure_error_m(estimate, truth), path_length_m(truth)
+    return TrajectoryScore(closure, float(math.sqrt(np.mean(errors ** 2))), float(errors.max()), float(errors[-1]),
+                           len(times), path_length_m(estimate), 100.0 * closure / length if length > 0 else float('nan'))

@@ -35,3 +35,10 @@ def read_bag(bag_path, topics):
 
 def is_empty(trajectory):
     return len(trajectory.t_s) == 0
+
+
+def write_tum(path, trajectory):
+    """TUM trajectory format (timestamp tx ty tz qx qy qz qw), which evo reads."""
+    with open(path, 'w') as out:
+        for t, x, y, yaw in zip(trajectory.t_s, trajectory.x_m, trajectory.y_m, trajectory.yaw_rad):
+            out.write('%.9f %.6f %.6f 0 0 0 %.9f %.9f\n' % (t, x, y, math.sin(0.5 * yaw), math.cos(0.5 * yaw)))
