@@ -11,7 +11,7 @@
   <arg name="rate" default="1.0"/>
   <arg name="imu_dropouts" default="false"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
-  <arg name="calibration_file" default=""/>
+  <arg name="calibration_file" default="$(find wheelchair_localization)/config/umbmark_calibration.yaml"/>
   <arg name="record" default=""/>
   <!-- In simulation, end the whole launch when the route is done (the experiments rely on it). -->
   <arg name="exit_when_done" default="true"/>

@@ -107,6 +107,8 @@ def analyse(runs, side_m=4.0, wheel_base_m=0.56):
     result['side_m'] = side_m
     result['wheel_base_m'] = wheel_base_m
     result['runs_cw'], result['runs_ccw'] = cw.runs, ccw.runs
+    result['end_errors'] = [OrderedDict([('direction', d), ('x_m', dx), ('y_m', dy), ('theta_rad', dtheta)])
+                            for d, dx, dy, dtheta in errors]
     for name, stats in (('cw', cw), ('ccw', ccw)):
         result['x_cg_%s_m' % name], result['y_cg_%s_m' % name] = stats.x_cg_m, stats.y_cg_m
         result['r_cg_%s_m' % name] = stats.r_cg_m

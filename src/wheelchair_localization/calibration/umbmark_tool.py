@@ -123,7 +123,9 @@ def format_result(result):
     keys = ['E_max_syst', 'r_cg_cw_m', 'r_cg_ccw_m', 'alpha_deg_from_x', 'alpha_deg_from_y', 'alpha_deg',
             'beta_deg_from_x', 'beta_deg_from_y', 'beta_deg', 'R_m', 'E_d', 'E_b', 'c_L', 'c_R',
             'std_x_cw_m', 'std_y_cw_m', 'std_x_ccw_m', 'std_y_ccw_m', 'left_variance_per_m']
-    lines = ['%-20s %.6g' % (key, result[key]) for key in keys]
+    lines = ['%-4s run: error x %+.4f m, y %+.4f m, theta %+.3f deg' % (
+        e['direction'], e['x_m'], e['y_m'], math.degrees(e['theta_rad'])) for e in result['end_errors']]
+    lines += ['%-20s %.6g' % (key, result[key]) for key in keys]
     lines += ['WARNING: ' + warning for warning in result['warnings']]
     return '\n'.join(lines)
 
@@ -131,6 +133,8 @@ def format_result(result):
 def _plain(value):
     if isinstance(value, dict):
         return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, tuple):
+        return [_plain(v) for v in value]
     if isinstance(value, list):
         return [_plain(v) for v in value]
     if isinstance(value, float) and math.isinf(value):
@@ -143,7 +147,7 @@ def write_yaml(path, result):
         out.write('# UMBmark calibration (wheelchair_localization umbmark). encoder_odometry reads c_L, c_R, E_b\n'
                   '# and left/right_variance_per_m from this file (~calibration_file).\n')
         for key, value in result.items():
-            yaml.safe_dump({key: _plain(value)}, out, default_flow_style=False)
+            yaml.safe_dump({key: _plain(value)}, out, default_flow_style=False, sort_keys=False)
 
 
 def default_install_path():
