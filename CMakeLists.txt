@@ -36,7 +36,7 @@ generate_messages(DEPENDENCIES geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_navsat
+  LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_navsat
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp rospy
                  sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
   DEPENDS EIGEN3 GeographicLib
@@ -55,8 +55,19 @@ add_library(${PROJECT_NAME}_filter
   src/filter/process_noise.cpp
 )
 
+# The wheelchair models beside the filter (ROS-free too).
+add_library(${PROJECT_NAME}_chair
+  src/chair/chair_model.cpp
+  src/chair/gps_bias_model.cpp
+  src/chair/gyro_bias_estimator.cpp
+  src/chair/yaw_consistency_gate.cpp
+  src/chair/zero_velocity_detector.cpp
+)
+target_link_libraries(${PROJECT_NAME}_chair ${PROJECT_NAME}_filter)
+
 # ROS wrapper pieces shared by the node and its tests.
 add_library(${PROJECT_NAME}_ros
+  src/ros/chair_model_parameters.cpp
   src/ros/cycle_pacer.cpp
   src/ros/ekf_diagnostics.cpp
   src/ros/ekf_node.cpp
@@ -68,7 +79,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/transform_lookup.cpp
 )
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_filter ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_chair ${PROJECT_NAME}_filter ${catkin_LIBRARIES})
 
 add_executable(ekf_node src/nodes/ekf_node.cpp)
 target_link_libraries(ekf_node ${PROJECT_NAME}_ros)
@@ -82,7 +93,7 @@ add_executable(navsat_transform_node src/nodes/navsat_transform_node.cpp src/ros
 add_dependencies(navsat_transform_node ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 target_link_libraries(navsat_transform_node ${PROJECT_NAME}_navsat ${PROJECT_NAME}_ros)
 
-install(TARGETS ekf_node navsat_transform_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
+install(TARGETS ekf_node navsat_transform_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -113,6 +124,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp test/gtest/test_cycle_pacer.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
 
+  catkin_add_gtest(test_chair_model test/gtest/test_chair_model.cpp)
+  target_link_libraries(test_chair_model ${PROJECT_NAME}_chair gtest_main)
   catkin_add_gtest(test_navsat_transform test/gtest/test_navsat_transform.cpp)
   target_link_libraries(test_navsat_transform ${PROJECT_NAME}_navsat gtest_main)
   catkin_add_gtest(test_encoder_protocol test/gtest/test_encoder_protocol.cpp)

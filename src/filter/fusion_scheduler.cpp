@@ -98,7 +98,23 @@ bool FusionScheduler::process(const Measurement& measurement)
   {
     ekf_.predict(measurement.time_s - state_time_s_);
   }
-  const UpdateResult result = ekf_.correct(measurement);
+  UpdateResult result;
+  if (adjuster_ != nullptr && ekf_.isInitialized())
+  {
+    Measurement adjusted = measurement;
+    if (!adjuster_->adjust(ekf_, adjusted))
+    {
+      ++countersFor(measurement.sensor_id).dropped_by_model;
+      state_time_s_ = std::max(state_time_s_, measurement.time_s);
+      return false;
+    }
+    result = ekf_.correct(adjusted);
+    adjuster_->afterUpdate(adjusted, result);
+  }
+  else
+  {
+    result = ekf_.correct(measurement);
+  }
   count(measurement, result);
   // The prediction happened whether or not the measurement was accepted, so the
   // state now belongs to the measurement's time either way.

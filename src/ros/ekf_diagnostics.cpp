@@ -21,9 +21,10 @@ std::uint64_t totalRejected(const filter::SensorCounters& c)
 
 EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
                                const std::vector<std::unique_ptr<SensorSubscriber>>& sensors,
-                               double sensor_timeout_s)
+                               double sensor_timeout_s, const chair::ChairModel* chair_model)
   : scheduler_(scheduler)
   , sensors_(sensors)
+  , chair_model_(chair_model)
   , silence_warning_s_(std::max(kMinSilenceWarning_s, sensor_timeout_s))
   , rejected_at_last_report_(sensors.size(), 0)
 {
@@ -34,6 +35,32 @@ EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
     updater_.add("sensor " + sensors_[i]->parameters().name + " (" + sensors_[i]->parameters().topic + ")",
                  [this, i](diagnostic_updater::DiagnosticStatusWrapper& status) { sensorStatus(i, status); });
   }
+  if (chair_model_ != nullptr)
+  {
+    updater_.add("wheelchair model", this, &EkfDiagnostics::chairModelStatus);
+  }
+}
+
+void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  const chair::ChairModelStatus s = chair_model_->status();
+  if (s.compass_disturbed)
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "compass disturbed: absolute yaw not fused");
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, s.stationary ? "still" : "moving");
+  }
+  status.add("zero-velocity updates", s.zero_velocity_updates);
+  status.add("gyro bias x (rad/s)", s.gyro_bias_radps[0]);
+  status.add("gyro bias y (rad/s)", s.gyro_bias_radps[1]);
+  status.add("gyro bias z (rad/s)", s.gyro_bias_radps[2]);
+  status.add("compass disturbances", s.compass_disturbances);
+  status.add("yaw samples skipped", s.yaw_samples_skipped);
+  status.add("GPS bias x (m)", s.gps_bias_m[0]);
+  status.add("GPS bias y (m)", s.gps_bias_m[1]);
+  status.add("GPS fixes gated", s.gps_fixes_gated);
 }
 
 void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status)

@@ -20,6 +20,11 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   , transforms_(parameters.transform_timeout_s)
   , enabled_(!parameters.disabled_at_startup)
 {
+  if (parameters_.chair_model.any())
+  {
+    chair_model_.reset(new chair::ChairModel(parameters_.chair_model));
+    scheduler_.setAdjuster(chair_model_.get());
+  }
   const FrameNames frames{ parameters_.world_frame, parameters_.base_link_frame };
   ros::NodeHandle sensor_nh(nh);  // sensor callbacks wait for the cycle (see spin())
   sensor_nh.setCallbackQueue(&sensor_queue_);
@@ -32,7 +37,7 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   }
   if (parameters_.print_diagnostics)
   {
-    diagnostics_.reset(new EkfDiagnostics(scheduler_, sensors_, parameters_.sensor_timeout_s));
+    diagnostics_.reset(new EkfDiagnostics(scheduler_, sensors_, parameters_.sensor_timeout_s, chair_model_.get()));
   }
   odometry_publisher_ = nh.advertise<nav_msgs::Odometry>("odometry/filtered", 20);
   if (parameters_.publish_acceleration)

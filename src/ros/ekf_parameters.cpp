@@ -1,5 +1,7 @@
 #include "wheelchair_localization/ros/ekf_parameters.h"
 
+#include "wheelchair_localization/ros/chair_model_parameters.h"
+
 #include <cmath>
 #include <regex>
 #include <set>
@@ -148,7 +150,7 @@ void findIgnored(const ros::NodeHandle& nh, const EkfNodeParameters& params, std
       continue;
     }
     const std::string name = full.substr(prefix.size());
-    if (name.find('/') != std::string::npos || kGlobalNames.count(name) > 0)
+    if (name.find('/') != std::string::npos || kGlobalNames.count(name) > 0 || kChairModelParameterNames.count(name) > 0)
     {
       continue;
     }
@@ -291,6 +293,7 @@ EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<s
       p.sensors.push_back(sensor);
     }
   }
+  p.chair_model = loadChairModelOptions(nh, p.sensors, p.smooth_lagged_data);
   findIgnored(nh, p, ignored);
   return p;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "wheelchair_localization/filter/ekf.h"
+#include "wheelchair_localization/filter/measurement_adjuster.h"
 
 namespace wheelchair_localization
 {
@@ -34,6 +35,7 @@ struct SensorCounters
   std::uint64_t rejected_by_gate = 0;
   std::uint64_t rejected_numerical = 0;
   std::uint64_t rejected_late = 0;
+  std::uint64_t dropped_by_model = 0;  // a MeasurementAdjuster declined it (e.g. a disturbed compass)
   // Normalised innovation squared of the last fused or gated measurement,
   // and its running sum over `nis_count` measurements (for consistency checks).
   double last_nis = 0.0;
@@ -47,6 +49,8 @@ public:
   FusionScheduler(const EkfOptions& ekf_options, const SchedulerOptions& options);
 
   void enqueue(const Measurement& measurement);
+  // Not owned; nullptr for none. Incompatible with smooth_lagged_data (a rewind would adjust twice).
+  void setAdjuster(MeasurementAdjuster* adjuster) { adjuster_ = adjuster; }
 
   // Fuses every queued measurement stamped at or before now_s, oldest first;
   // predicts to now_s instead when no sensor has spoken for sensor_timeout_s.
@@ -102,6 +106,7 @@ private:
   std::vector<SensorCounters> sensors_;
   std::uint64_t timeout_predictions_ = 0;
   std::uint64_t rewinds_ = 0;
+  MeasurementAdjuster* adjuster_ = nullptr;
 };
 
 }  // namespace filter

@@ -6,6 +6,7 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 
+#include "wheelchair_localization/chair/chair_model.h"
 #include "wheelchair_localization/filter/fusion_scheduler.h"
 #include "wheelchair_localization/ros/sensor_subscriber.h"
 
@@ -19,17 +20,21 @@ namespace ros_interface
 class EkfDiagnostics
 {
 public:
+  // chair_model: nullptr when the wheelchair options are off.
   EkfDiagnostics(const filter::FusionScheduler& scheduler,
-                 const std::vector<std::unique_ptr<SensorSubscriber>>& sensors, double sensor_timeout_s);
+                 const std::vector<std::unique_ptr<SensorSubscriber>>& sensors, double sensor_timeout_s,
+                 const chair::ChairModel* chair_model = nullptr);
   // Rate-limited by diagnostic_updater (about 1 Hz); cheap to call every cycle.
   void update() { updater_.update(); }
 
 private:
   void filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
   void sensorStatus(std::size_t index, diagnostic_updater::DiagnosticStatusWrapper& status);
+  void chairModelStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   const filter::FusionScheduler& scheduler_;
   const std::vector<std::unique_ptr<SensorSubscriber>>& sensors_;
+  const chair::ChairModel* chair_model_;
   double silence_warning_s_;
   diagnostic_updater::Updater updater_;
   std::vector<std::uint64_t> rejected_at_last_report_;

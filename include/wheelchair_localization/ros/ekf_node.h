@@ -54,6 +54,7 @@ private:
   EkfNodeParameters parameters_;
   ros::CallbackQueue sensor_queue_;
   filter::FusionScheduler scheduler_;
+  std::unique_ptr<chair::ChairModel> chair_model_;  // only when a wheelchair option is on
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   TransformLookup transforms_;
   std::vector<std::unique_ptr<SensorSubscriber>> sensors_;

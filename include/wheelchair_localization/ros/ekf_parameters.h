@@ -9,6 +9,7 @@
 
 #include <ros/node_handle.h>
 
+#include "wheelchair_localization/chair/chair_model.h"
 #include "wheelchair_localization/filter/ekf.h"
 #include "wheelchair_localization/filter/fusion_scheduler.h"
 #include "wheelchair_localization/filter/measurement.h"
@@ -71,6 +72,7 @@ struct EkfNodeParameters
   filter::StateVector initial_state;
 
   std::vector<SensorParameters> sensors;
+  chair::ChairModelOptions chair_model;  // the wheelchair options (off by default)
 
   filter::EkfOptions ekfOptions() const;
   filter::SchedulerOptions schedulerOptions() const;

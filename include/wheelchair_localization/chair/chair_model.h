@@ -1,0 +1,109 @@
+// What ekf_node knows about a wheelchair beyond robot_localization's
+// omnidirectional body (all opt-in; none changes the default behaviour):
+// a differential drive cannot move sideways or vertically (pseudo-measurement
+// with the wheel odometry), a parked chair is still (zero-velocity updates from
+// the encoders), its gyro has a bias (learnt while still), its compass is
+// disturbed near steel (yaw consistency gate), and its GPS error is a slowly
+// wandering offset (Gauss-Markov bias, innovation gate). ROS-free.
+#ifndef WHEELCHAIR_LOCALIZATION_CHAIR_CHAIR_MODEL_H
+#define WHEELCHAIR_LOCALIZATION_CHAIR_CHAIR_MODEL_H
+
+#include <cstdint>
+#include <memory>
+
+#include "wheelchair_localization/chair/gps_bias_model.h"
+#include "wheelchair_localization/chair/gyro_bias_estimator.h"
+#include "wheelchair_localization/chair/yaw_consistency_gate.h"
+#include "wheelchair_localization/chair/zero_velocity_detector.h"
+#include "wheelchair_localization/filter/measurement_adjuster.h"
+
+namespace wheelchair_localization
+{
+namespace chair
+{
+
+struct ChairModelOptions
+{
+  int odometry_sensor_id = -1;  // the wheel odometry (ZUPT detection, constraint)
+  int imu_sensor_id = -1;
+  int gps_sensor_id = -1;
+
+  bool diff_drive_constraint = false;
+  double lateral_velocity_variance = 1e-4;  // (m/s)^2 of vy = vz = 0
+
+  bool zero_velocity_updates = false;
+  double zero_velocity_window_s = 0.5;
+  double zero_velocity_speed_mps = 0.005;
+  double zero_velocity_yaw_rate_radps = 0.003;
+  double zero_velocity_variance = 1e-6;  // (m/s)^2 and (rad/s)^2 while still
+
+  bool gyro_bias_estimation = false;
+  double gyro_bias_initial_std_radps = 0.01;
+  double gyro_bias_random_walk = 2e-5;  // rad/s per sqrt(s)
+
+  bool magnetic_disturbance_rejection = false;
+  double magnetic_disturbance_window_s = 2.0;
+  double magnetic_disturbance_threshold = 10.83;  // chi-square, 1 dof, 99.9%
+  double gyro_noise_density = 1.2e-7;             // rad^2/s (integrated yaw-rate noise per second)
+
+  bool gps_bias_estimation = false;
+  double gps_bias_time_constant_s = 300.0;
+  double gps_bias_std_m = 2.0;
+  double gps_innovation_gate_sigma = 4.0;
+
+  bool any() const
+  {
+    return diff_drive_constraint || zero_velocity_updates || gyro_bias_estimation || magnetic_disturbance_rejection ||
+           gps_bias_estimation;
+  }
+};
+
+struct ChairModelStatus
+{
+  bool stationary = false;
+  std::uint64_t zero_velocity_updates = 0;
+  double gyro_bias_radps[3] = { 0.0, 0.0, 0.0 };
+  bool compass_disturbed = false;
+  std::uint64_t compass_disturbances = 0;
+  std::uint64_t yaw_samples_skipped = 0;
+  double gps_bias_m[2] = { 0.0, 0.0 };
+  std::uint64_t gps_fixes_gated = 0;
+};
+
+class ChairModel : public filter::MeasurementAdjuster
+{
+public:
+  explicit ChairModel(const ChairModelOptions& options);
+
+  bool adjust(const filter::Ekf& predicted, filter::Measurement& measurement) override;
+  void afterUpdate(const filter::Measurement& measurement, const filter::UpdateResult& result) override;
+
+  ChairModelStatus status() const;
+  const ChairModelOptions& options() const { return options_; }
+
+private:
+  void adjustOdometry(filter::Measurement& measurement);
+  void adjustAngularVelocity(filter::Measurement& measurement);
+  bool adjustOrientation(const filter::Ekf& predicted, filter::Measurement& measurement);
+  bool adjustGps(const filter::Ekf& predicted, filter::Measurement& measurement);
+
+  ChairModelOptions options_;
+  ZeroVelocityDetector zero_velocity_;
+  GyroBiasEstimator gyro_bias_;
+  YawConsistencyGate yaw_gate_;
+  GpsBiasModel gps_bias_;
+  std::uint64_t zero_velocity_updates_ = 0;
+  std::uint64_t yaw_samples_skipped_ = 0;
+  bool gps_pending_ = false;
+};
+
+// Measurement row helpers: the row measuring `state_index`, or -1.
+int findRow(const filter::Measurement& measurement, int state_index);
+// Sets (adding if absent) a row measuring state_index, uncorrelated with the others.
+void setRow(filter::Measurement& measurement, int state_index, double value, double variance);
+void removeRow(filter::Measurement& measurement, int row);
+
+}  // namespace chair
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_CHAIR_CHAIR_MODEL_H

@@ -1,0 +1,57 @@
+// Magnetic disturbance check for an AHRS's absolute yaw. Near steel the
+// compass-based yaw drifts away from what the gyro integrates; the gate
+// compares the two over a sliding window and, when they disagree beyond what
+// their noise allows (a chi-square test on the normalised difference), stops
+// the absolute yaw until they agree again and the yaw is back within the
+// filter's own uncertainty. ROS-free.
+#ifndef WHEELCHAIR_LOCALIZATION_CHAIR_YAW_CONSISTENCY_GATE_H
+#define WHEELCHAIR_LOCALIZATION_CHAIR_YAW_CONSISTENCY_GATE_H
+
+#include <cstdint>
+#include <deque>
+
+namespace wheelchair_localization
+{
+namespace chair
+{
+
+class YawConsistencyGate
+{
+public:
+  // window_s: comparison span; threshold: chi-square (1 dof) bound on the normalised
+  // difference; rate_variance: the gyro's yaw-rate variance per sample (rad^2/s^2).
+  YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps);
+
+  // An angular-rate sample (bias corrected) to integrate, at time_s.
+  void addRate(double time_s, double yaw_rate_radps);
+  // An absolute yaw sample with its variance, and the filter's predicted yaw and
+  // variance; returns whether the yaw may be fused.
+  bool accept(double time_s, double yaw_rad, double yaw_variance, double predicted_yaw_rad,
+              double predicted_variance);
+
+  bool disturbed() const { return disturbed_; }
+  double lastWindowStatistic() const { return last_statistic_; }
+  std::uint64_t disturbances() const { return disturbances_; }
+
+private:
+  struct Sample
+  {
+    double time_s;
+    double yaw_rad;
+    double integrated_rad;
+  };
+  double window_s_, threshold_, rate_noise_density_;
+  double integrated_rad_ = 0.0;
+  double last_rate_time_s_ = -1.0;
+  double last_rate_ = 0.0;
+  std::deque<Sample> samples_;
+  bool disturbed_ = false;
+  double disturbed_since_s_ = 0.0;
+  double last_statistic_ = 0.0;
+  std::uint64_t disturbances_ = 0;
+};
+
+}  // namespace chair
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_CHAIR_YAW_CONSISTENCY_GATE_H

@@ -1,0 +1,28 @@
+// A hook between the scheduler's prediction to a measurement's time and the
+// update: models that need the predicted state (bias states kept beside the
+// filter, consistency gates, pseudo-measurements) adjust or drop the
+// measurement there, and learn from the update's result afterwards.
+#ifndef WHEELCHAIR_LOCALIZATION_FILTER_MEASUREMENT_ADJUSTER_H
+#define WHEELCHAIR_LOCALIZATION_FILTER_MEASUREMENT_ADJUSTER_H
+
+#include "wheelchair_localization/filter/ekf.h"
+#include "wheelchair_localization/filter/measurement.h"
+
+namespace wheelchair_localization
+{
+namespace filter
+{
+
+class MeasurementAdjuster
+{
+public:
+  virtual ~MeasurementAdjuster() = default;
+  // `predicted` is the filter at the measurement's time. Return false to drop the measurement.
+  virtual bool adjust(const Ekf& predicted, Measurement& measurement) = 0;
+  virtual void afterUpdate(const Measurement& measurement, const UpdateResult& result) = 0;
+};
+
+}  // namespace filter
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_FILTER_MEASUREMENT_ADJUSTER_H

@@ -1,0 +1,30 @@
+// ekf_node's wheelchair options (our additions to robot_localization's
+// parameters, all off by default), read and validated for loadEkfNodeParameters.
+#ifndef WHEELCHAIR_LOCALIZATION_ROS_CHAIR_MODEL_PARAMETERS_H
+#define WHEELCHAIR_LOCALIZATION_ROS_CHAIR_MODEL_PARAMETERS_H
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include <ros/node_handle.h>
+
+#include "wheelchair_localization/chair/chair_model.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+struct SensorParameters;
+
+// The parameter names, so that the unused-parameter report knows them.
+extern const std::set<std::string> kChairModelParameterNames;
+
+chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const std::vector<SensorParameters>& sensors,
+                                               bool smooth_lagged_data);
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_ROS_CHAIR_MODEL_PARAMETERS_H

@@ -1,0 +1,233 @@
+#include "wheelchair_localization/chair/chair_model.h"
+
+namespace wheelchair_localization
+{
+namespace chair
+{
+
+using filter::Measurement;
+
+int findRow(const Measurement& measurement, int state_index)
+{
+  for (int row = 0; row < measurement.size(); ++row)
+  {
+    if (measurement.state_indices[row] == state_index)
+    {
+      return row;
+    }
+  }
+  return -1;
+}
+
+void setRow(Measurement& measurement, int state_index, double value, double variance)
+{
+  int row = findRow(measurement, state_index);
+  if (row < 0)
+  {
+    row = measurement.size();
+    measurement.values.conservativeResize(row + 1);
+    measurement.covariance.conservativeResize(row + 1, row + 1);
+    measurement.state_indices[row] = state_index;
+  }
+  measurement.values(row) = value;
+  measurement.covariance.row(row).setZero();
+  measurement.covariance.col(row).setZero();
+  measurement.covariance(row, row) = variance;
+}
+
+void removeRow(Measurement& measurement, int row)
+{
+  const int m = measurement.size();
+  for (int r = row; r + 1 < m; ++r)
+  {
+    measurement.state_indices[r] = measurement.state_indices[r + 1];
+    measurement.values(r) = measurement.values(r + 1);
+  }
+  filter::MeasurementMatrix kept(m - 1, m - 1);
+  for (int r = 0, rr = 0; r < m; ++r)
+  {
+    if (r == row)
+    {
+      continue;
+    }
+    for (int c = 0, cc = 0; c < m; ++c)
+    {
+      if (c != row)
+      {
+        kept(rr, cc++) = measurement.covariance(r, c);
+      }
+    }
+    ++rr;
+  }
+  measurement.values.conservativeResize(m - 1);
+  measurement.covariance = kept;
+}
+
+ChairModel::ChairModel(const ChairModelOptions& options)
+  : options_(options)
+  , zero_velocity_(options.zero_velocity_window_s, options.zero_velocity_speed_mps,
+                   options.zero_velocity_yaw_rate_radps)
+  , gyro_bias_(options.gyro_bias_initial_std_radps, options.gyro_bias_random_walk)
+  , yaw_gate_(options.magnetic_disturbance_window_s, options.magnetic_disturbance_threshold,
+              options.gyro_noise_density)
+  , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
+{
+}
+
+bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
+{
+  gyro_bias_.predict(measurement.time_s);
+  gps_bias_.predict(measurement.time_s);
+  gps_pending_ = false;
+  if (measurement.sensor_id == options_.odometry_sensor_id && findRow(measurement, filter::kVx) >= 0)
+  {
+    adjustOdometry(measurement);
+  }
+  if (measurement.sensor_id == options_.imu_sensor_id)
+  {
+    adjustAngularVelocity(measurement);
+    if (!adjustOrientation(predicted, measurement))
+    {
+      return false;
+    }
+  }
+  if (measurement.sensor_id == options_.gps_sensor_id && options_.gps_bias_estimation)
+  {
+    return adjustGps(predicted, measurement);
+  }
+  return measurement.size() > 0;
+}
+
+void ChairModel::adjustOdometry(Measurement& measurement)
+{
+  const int vx_row = findRow(measurement, filter::kVx);
+  const int yaw_rate_row = findRow(measurement, filter::kVyaw);
+  const double yaw_rate = yaw_rate_row >= 0 ? measurement.values(yaw_rate_row) : 0.0;
+  if (options_.zero_velocity_updates &&
+      zero_velocity_.update(measurement.time_s, measurement.values(vx_row), yaw_rate))
+  {
+    for (int index : { filter::kVx, filter::kVy, filter::kVz, filter::kVyaw })
+    {
+      setRow(measurement, index, 0.0, options_.zero_velocity_variance);
+    }
+    ++zero_velocity_updates_;
+    return;
+  }
+  if (options_.diff_drive_constraint)
+  {
+    // Unless the user measures them, the sideways and vertical speeds of a chair on its wheels are zero.
+    for (int index : { filter::kVy, filter::kVz })
+    {
+      if (findRow(measurement, index) < 0)
+      {
+        setRow(measurement, index, 0.0, options_.lateral_velocity_variance);
+      }
+    }
+  }
+}
+
+void ChairModel::adjustAngularVelocity(Measurement& measurement)
+{
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const int row = findRow(measurement, filter::kVroll + axis);
+    if (row < 0)
+    {
+      continue;
+    }
+    if (options_.gyro_bias_estimation)
+    {
+      if (zero_velocity_.stationary())
+      {
+        gyro_bias_.observeStill(axis, measurement.values(row), measurement.covariance(row, row));
+      }
+      measurement.values(row) -= gyro_bias_.bias(axis);
+      measurement.covariance(row, row) += gyro_bias_.variance(axis);
+    }
+    if (axis == 2 && options_.magnetic_disturbance_rejection)
+    {
+      yaw_gate_.addRate(measurement.time_s, measurement.values(row));
+    }
+  }
+}
+
+bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& measurement)
+{
+  const int row = findRow(measurement, filter::kYaw);
+  if (row < 0 || !options_.magnetic_disturbance_rejection)
+  {
+    return true;
+  }
+  const bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), measurement.covariance(row, row),
+                                       predicted.state()(filter::kYaw),
+                                       predicted.covariance()(filter::kYaw, filter::kYaw));
+  if (accept)
+  {
+    return true;
+  }
+  ++yaw_samples_skipped_;
+  removeRow(measurement, row);
+  return measurement.size() > 0;
+}
+
+bool ChairModel::adjustGps(const filter::Ekf& predicted, Measurement& measurement)
+{
+  double values[2], variances[2];
+  int rows[2];
+  for (int axis = 0; axis < 2; ++axis)
+  {
+    rows[axis] = findRow(measurement, filter::kX + axis);
+    if (rows[axis] < 0)
+    {
+      continue;
+    }
+    const int index = filter::kX + axis;
+    if (!gps_bias_.prepare(axis, measurement.values(rows[axis]), measurement.covariance(rows[axis], rows[axis]),
+                           predicted.state()(index), predicted.covariance()(index, index), values[axis],
+                           variances[axis]))
+    {
+      return false;  // a multipath jump: neither axis of this fix is fused
+    }
+  }
+  for (int axis = 0; axis < 2; ++axis)
+  {
+    if (rows[axis] >= 0)
+    {
+      setRow(measurement, filter::kX + axis, values[axis], variances[axis]);
+    }
+  }
+  gps_pending_ = true;
+  return true;
+}
+
+void ChairModel::afterUpdate(const Measurement& measurement, const filter::UpdateResult& result)
+{
+  if (gps_pending_ && measurement.sensor_id == options_.gps_sensor_id &&
+      result.outcome == filter::UpdateOutcome::kFused)
+  {
+    gps_bias_.learn(0);
+    gps_bias_.learn(1);
+  }
+  gps_pending_ = false;
+}
+
+ChairModelStatus ChairModel::status() const
+{
+  ChairModelStatus status;
+  status.stationary = zero_velocity_.stationary();
+  status.zero_velocity_updates = zero_velocity_updates_;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    status.gyro_bias_radps[axis] = gyro_bias_.bias(axis);
+  }
+  status.compass_disturbed = yaw_gate_.disturbed();
+  status.compass_disturbances = yaw_gate_.disturbances();
+  status.yaw_samples_skipped = yaw_samples_skipped_;
+  status.gps_bias_m[0] = gps_bias_.bias(0);
+  status.gps_bias_m[1] = gps_bias_.bias(1);
+  status.gps_fixes_gated = gps_bias_.rejected();
+  return status;
+}
+
+}  // namespace chair
+}  // namespace wheelchair_localization

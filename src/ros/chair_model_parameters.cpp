@@ -1,0 +1,87 @@
+#include "wheelchair_localization/ros/chair_model_parameters.h"
+
+#include <limits>
+
+#include "wheelchair_localization/ros/ekf_parameters.h"
+#include "wheelchair_localization/ros/parameter_reading.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+const std::set<std::string> kChairModelParameterNames = {
+  "diff_drive_constraint",     "diff_drive_lateral_velocity_variance", "zero_velocity_updates",
+  "zero_velocity_window",      "zero_velocity_speed_threshold",        "zero_velocity_yaw_rate_threshold",
+  "zero_velocity_variance",    "gyro_bias_estimation",                 "gyro_bias_initial_std",
+  "gyro_bias_random_walk",     "magnetic_disturbance_rejection",       "magnetic_disturbance_window",
+  "magnetic_disturbance_threshold", "gyro_noise_density",              "gps_bias_estimation",
+  "gps_bias_time_constant",    "gps_bias_std",                         "gps_innovation_gate",
+  "chair_odometry_sensor",     "chair_imu_sensor",                     "chair_gps_sensor",
+};
+
+namespace
+{
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+int sensorId(const std::vector<SensorParameters>& sensors, const std::string& parameter, const std::string& name,
+             bool required)
+{
+  for (std::size_t i = 0; i < sensors.size(); ++i)
+  {
+    if (sensors[i].name == name)
+    {
+      return static_cast<int>(i);
+    }
+  }
+  if (required)
+  {
+    throw ParameterError(parameter, "is '" + name + "', which is not a configured sensor (odom0, imu0, ...)");
+  }
+  return -1;
+}
+}  // namespace
+
+chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const std::vector<SensorParameters>& sensors,
+                                               bool smooth_lagged_data)
+{
+  chair::ChairModelOptions o;
+  o.diff_drive_constraint = readBool(nh, "diff_drive_constraint", false);
+  o.lateral_velocity_variance = readDouble(nh, "diff_drive_lateral_velocity_variance", 1e-4, 1e-12, 100.0);
+  o.zero_velocity_updates = readBool(nh, "zero_velocity_updates", false);
+  o.zero_velocity_window_s = readDouble(nh, "zero_velocity_window", 0.5, 0.0, 60.0);
+  o.zero_velocity_speed_mps = readDouble(nh, "zero_velocity_speed_threshold", 0.005, 0.0, 1.0);
+  o.zero_velocity_yaw_rate_radps = readDouble(nh, "zero_velocity_yaw_rate_threshold", 0.003, 0.0, 1.0);
+  o.zero_velocity_variance = readDouble(nh, "zero_velocity_variance", 1e-6, 1e-12, 1.0);
+  o.gyro_bias_estimation = readBool(nh, "gyro_bias_estimation", false);
+  o.gyro_bias_initial_std_radps = readDouble(nh, "gyro_bias_initial_std", 0.01, 1e-9, 10.0);
+  o.gyro_bias_random_walk = readDouble(nh, "gyro_bias_random_walk", 2e-5, 0.0, 1.0);
+  o.magnetic_disturbance_rejection = readBool(nh, "magnetic_disturbance_rejection", false);
+  o.magnetic_disturbance_window_s = readDouble(nh, "magnetic_disturbance_window", 2.0, 0.05, 600.0);
+  o.magnetic_disturbance_threshold = readDouble(nh, "magnetic_disturbance_threshold", 10.83, 0.1, kInf);
+  o.gyro_noise_density = readDouble(nh, "gyro_noise_density", 1.2e-7, 0.0, 1.0);
+  o.gps_bias_estimation = readBool(nh, "gps_bias_estimation", false);
+  o.gps_bias_time_constant_s = readDouble(nh, "gps_bias_time_constant", 300.0, 1.0, 1e6);
+  o.gps_bias_std_m = readDouble(nh, "gps_bias_std", 2.0, 0.0, 1000.0);
+  o.gps_innovation_gate_sigma = readDouble(nh, "gps_innovation_gate", 4.0, 0.5, kInf);
+  const bool needs_odometry = o.diff_drive_constraint || o.zero_velocity_updates || o.gyro_bias_estimation;
+  const bool needs_imu = o.gyro_bias_estimation || o.magnetic_disturbance_rejection;
+  o.odometry_sensor_id =
+      sensorId(sensors, "chair_odometry_sensor", readString(nh, "chair_odometry_sensor", "odom0"), needs_odometry);
+  o.imu_sensor_id = sensorId(sensors, "chair_imu_sensor", readString(nh, "chair_imu_sensor", "imu0"), needs_imu);
+  const std::string gps = readString(nh, "chair_gps_sensor", "");
+  if (o.gps_bias_estimation && gps.empty())
+  {
+    throw ParameterError("chair_gps_sensor", "must name the GPS input (e.g. odom1) when gps_bias_estimation is on");
+  }
+  o.gps_sensor_id = gps.empty() ? -1 : sensorId(sensors, "chair_gps_sensor", gps, true);
+  if (o.any() && smooth_lagged_data)
+  {
+    throw ParameterError("smooth_lagged_data", "cannot be combined with the wheelchair options (a rewind would "
+                                               "re-apply their stateful models)");
+  }
+  return o;
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization
