@@ -9,7 +9,7 @@ ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 WS := $(ROOT)/catkin_ws
 CATKIN_ARGS := -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test demo bench lint clean
+.PHONY: deps build test demo bench bench-accuracy lint clean
 
 deps:
 	@$(ROOT)/tools/install-deps
@@ -26,6 +26,9 @@ demo: build
 
 bench: build
 	@$(ROOT)/bench/run
+
+bench-accuracy: build
+	@$(ROOT)/bench/accuracy
 
 lint: deps
 	catkin_lint --strict -W2 $(ROOT)

@@ -11,6 +11,10 @@ map_frame: map
 odom_frame: odom
 base_link_frame: base_link
 world_frame: map
+# GPS fixes arrive after the IMU has moved the filter on: fuse them in their place, as
+# robot_localization's documentation recommends.
+smooth_lagged_data: true
+history_length: 1.0
 
 # Wheel odometry: forward speed, vertical speed (zero: the chair cannot jump) and yaw rate.
 odom0: wheel/odom

@@ -7,6 +7,7 @@ cruise_speed_mps: 1.8
 turn_rate_dps: 40
 repeat: 2
 segments:
+  - {pause_s: 3.0}
   - {forward_m: 180.0}
   - {turn_deg: 90}
   - {forward_m: 120.0, surface: brick}

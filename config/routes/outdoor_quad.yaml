@@ -7,6 +7,7 @@ origin: {latitude_deg: -27.4975, longitude_deg: 153.0137, altitude_m: 20.0}
 cruise_speed_mps: 1.5
 turn_rate_dps: 40
 segments:
+  - {pause_s: 3.0}
   - {forward_m: 45.0}
   - {turn_deg: 90}
   - {forward_m: 30.0, surface: brick}

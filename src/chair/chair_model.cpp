@@ -1,5 +1,8 @@
 #include "wheelchair_localization/chair/chair_model.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace wheelchair_localization
 {
 namespace chair
@@ -69,7 +72,7 @@ ChairModel::ChairModel(const ChairModelOptions& options)
                    options.zero_velocity_yaw_rate_radps)
   , gyro_bias_(options.gyro_bias_initial_std_radps, options.gyro_bias_random_walk)
   , yaw_gate_(options.magnetic_disturbance_window_s, options.magnetic_disturbance_threshold,
-              options.gyro_noise_density)
+              options.gyro_noise_density, options.magnetic_disturbance_recovery_s)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
 {
 }
@@ -112,6 +115,10 @@ void ChairModel::adjustOdometry(Measurement& measurement)
     }
     ++zero_velocity_updates_;
     return;
+  }
+  if (options_.prefer_gyro_yaw_rate && yaw_rate_row >= 0)
+  {
+    removeRow(measurement, yaw_rate_row);
   }
   if (options_.diff_drive_constraint)
   {
@@ -159,6 +166,7 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
     return true;
   }
   const bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), measurement.covariance(row, row),
+                                       options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad,
                                        predicted.state()(filter::kYaw),
                                        predicted.covariance()(filter::kYaw, filter::kYaw));
   if (accept)
@@ -166,6 +174,12 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
     return true;
   }
   ++yaw_samples_skipped_;
+  if (options_.disturbed_yaw_std_rad > 0.0)
+  {
+    const double floor = options_.disturbed_yaw_std_rad * options_.disturbed_yaw_std_rad;
+    setRow(measurement, filter::kYaw, measurement.values(row), std::max(measurement.covariance(row, row), floor));
+    return true;
+  }
   removeRow(measurement, row);
   return measurement.size() > 0;
 }
@@ -211,6 +225,28 @@ void ChairModel::afterUpdate(const Measurement& measurement, const filter::Updat
   gps_pending_ = false;
 }
 
+bool ChairModel::bringForward(const filter::Ekf& filter, Measurement& measurement, double state_time_s)
+{
+  if (measurement.sensor_id != options_.gps_sensor_id || !options_.gps_bias_estimation)
+  {
+    return false;
+  }
+  const filter::StateVector& x = filter.state();
+  const double lag_s = state_time_s - measurement.time_s;
+  const double c = std::cos(x(filter::kYaw)), s = std::sin(x(filter::kYaw));
+  const double velocity[2] = { c * x(filter::kVx) - s * x(filter::kVy), s * x(filter::kVx) + c * x(filter::kVy) };
+  for (int axis = 0; axis < 2; ++axis)
+  {
+    const int row = findRow(measurement, filter::kX + axis);
+    if (row >= 0)
+    {
+      measurement.values(row) += velocity[axis] * lag_s;
+    }
+  }
+  ++gps_fixes_restated_;
+  return true;
+}
+
 ChairModelStatus ChairModel::status() const
 {
   ChairModelStatus status;
@@ -226,6 +262,7 @@ ChairModelStatus ChairModel::status() const
   status.gps_bias_m[0] = gps_bias_.bias(0);
   status.gps_bias_m[1] = gps_bias_.bias(1);
   status.gps_fixes_gated = gps_bias_.rejected();
+  status.gps_fixes_restated = gps_fixes_restated_;
   return status;
 }
 

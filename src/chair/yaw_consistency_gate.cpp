@@ -9,8 +9,9 @@ namespace wheelchair_localization
 namespace chair
 {
 
-YawConsistencyGate::YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps)
-  : window_s_(window_s), threshold_(threshold), rate_noise_density_(rate_noise_density_rad2ps)
+YawConsistencyGate::YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps,
+                                       double recovery_s)
+  : window_s_(window_s), threshold_(threshold), rate_noise_density_(rate_noise_density_rad2ps), recovery_s_(recovery_s)
 {
 }
 
@@ -25,8 +26,8 @@ void YawConsistencyGate::addRate(double time_s, double yaw_rate_radps)
   last_rate_ = yaw_rate_radps;
 }
 
-bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_variance, double predicted_yaw_rad,
-                                double predicted_variance)
+bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_variance, double jitter_variance,
+                                double predicted_yaw_rad, double predicted_variance)
 {
   samples_.push_back(Sample{ time_s, yaw_rad, integrated_rad_ });
   while (samples_.size() > 2 && samples_[1].time_s <= time_s - window_s_)
@@ -41,7 +42,7 @@ bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_varian
     const double difference =
         filter::wrapAngle((yaw_rad - oldest.yaw_rad) - (integrated_rad_ - oldest.integrated_rad));
     // Two yaw samples' noise and the integrated gyro noise over the span.
-    const double variance = 2.0 * yaw_variance + rate_noise_density_ * span_s;
+    const double variance = 2.0 * jitter_variance + rate_noise_density_ * span_s;
     last_statistic_ = difference * difference / variance;
     consistent = last_statistic_ <= threshold_;
   }
@@ -55,11 +56,12 @@ bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_varian
     }
     return !disturbed_;
   }
-  // Back only once the compass tracks the gyro again for a whole window and its yaw
-  // falls within the (meanwhile grown) uncertainty of the filter's own.
+  // Back only once the compass has tracked the gyro again for the recovery time and its
+  // yaw falls within the (meanwhile grown) uncertainty of the filter's own: near steel the
+  // disturbance comes and goes as the chair moves, and a short agreement is not enough.
   const double innovation = filter::wrapAngle(yaw_rad - predicted_yaw_rad);
   const bool agrees = innovation * innovation <= threshold_ * (yaw_variance + predicted_variance);
-  if (consistent && agrees && time_s - disturbed_since_s_ >= window_s_)
+  if (consistent && agrees && time_s - disturbed_since_s_ >= recovery_s_)
   {
     disturbed_ = false;
   }

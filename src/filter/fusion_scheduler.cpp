@@ -58,12 +58,19 @@ int FusionScheduler::integrateUpTo(double now_s)
   bool processed_any = false;
   while (!queue_.empty() && queue_.top().time_s <= now_s)
   {
-    const Measurement measurement = queue_.top();
+    Measurement measurement = queue_.top();
     queue_.pop();
     processed_any = true;
     if (ekf_.isInitialized() && measurement.time_s < state_time_s_)
     {
-      if (!options_.smooth_lagged_data || !rewindTo(measurement.time_s))
+      const bool restated = !options_.smooth_lagged_data && adjuster_ != nullptr &&
+                            state_time_s_ - measurement.time_s <= options_.late_measurement_limit_s &&
+                            adjuster_->bringForward(ekf_, measurement, state_time_s_);
+      if (restated)
+      {
+        measurement.time_s = state_time_s_;
+      }
+      else if (!options_.smooth_lagged_data || !rewindTo(measurement.time_s))
       {
         ++countersFor(measurement.sensor_id).rejected_late;
         continue;

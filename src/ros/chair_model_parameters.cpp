@@ -15,9 +15,9 @@ const std::set<std::string> kChairModelParameterNames = {
   "zero_velocity_window",      "zero_velocity_speed_threshold",        "zero_velocity_yaw_rate_threshold",
   "zero_velocity_variance",    "gyro_bias_estimation",                 "gyro_bias_initial_std",
   "gyro_bias_random_walk",     "magnetic_disturbance_rejection",       "magnetic_disturbance_window",
-  "magnetic_disturbance_threshold", "gyro_noise_density",              "gps_bias_estimation",
-  "gps_bias_time_constant",    "gps_bias_std",                         "gps_innovation_gate",
-  "chair_odometry_sensor",     "chair_imu_sensor",                     "chair_gps_sensor",
+  "magnetic_disturbance_threshold", "gyro_noise_density",              "compass_yaw_noise", "disturbed_yaw_std", "magnetic_disturbance_recovery",              "gps_bias_estimation",
+  "gps_bias_time_constant",    "gps_bias_std",                         "gps_innovation_gate",     "gps_latency_limit",
+  "prefer_gyro_yaw_rate",      "chair_odometry_sensor",     "chair_imu_sensor",                     "chair_gps_sensor",
 };
 
 namespace
@@ -48,6 +48,7 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
   chair::ChairModelOptions o;
   o.diff_drive_constraint = readBool(nh, "diff_drive_constraint", false);
   o.lateral_velocity_variance = readDouble(nh, "diff_drive_lateral_velocity_variance", 1e-4, 1e-12, 100.0);
+  o.prefer_gyro_yaw_rate = readBool(nh, "prefer_gyro_yaw_rate", false);
   o.zero_velocity_updates = readBool(nh, "zero_velocity_updates", false);
   o.zero_velocity_window_s = readDouble(nh, "zero_velocity_window", 0.5, 0.0, 60.0);
   o.zero_velocity_speed_mps = readDouble(nh, "zero_velocity_speed_threshold", 0.005, 0.0, 1.0);
@@ -55,17 +56,22 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
   o.zero_velocity_variance = readDouble(nh, "zero_velocity_variance", 1e-6, 1e-12, 1.0);
   o.gyro_bias_estimation = readBool(nh, "gyro_bias_estimation", false);
   o.gyro_bias_initial_std_radps = readDouble(nh, "gyro_bias_initial_std", 0.01, 1e-9, 10.0);
-  o.gyro_bias_random_walk = readDouble(nh, "gyro_bias_random_walk", 2e-5, 0.0, 1.0);
+  o.gyro_bias_random_walk = readDouble(nh, "gyro_bias_random_walk", 2e-6, 0.0, 1.0);
   o.magnetic_disturbance_rejection = readBool(nh, "magnetic_disturbance_rejection", false);
   o.magnetic_disturbance_window_s = readDouble(nh, "magnetic_disturbance_window", 2.0, 0.05, 600.0);
   o.magnetic_disturbance_threshold = readDouble(nh, "magnetic_disturbance_threshold", 10.83, 0.1, kInf);
   o.gyro_noise_density = readDouble(nh, "gyro_noise_density", 1.2e-7, 0.0, 1.0);
+  o.compass_yaw_noise_rad = readDouble(nh, "compass_yaw_noise", 0.02, 1e-6, 1.0);
+  o.disturbed_yaw_std_rad = readDouble(nh, "disturbed_yaw_std", 1.0, 0.0, 10.0);
+  o.magnetic_disturbance_recovery_s = readDouble(nh, "magnetic_disturbance_recovery", 10.0, 0.0, 3600.0);
   o.gps_bias_estimation = readBool(nh, "gps_bias_estimation", false);
   o.gps_bias_time_constant_s = readDouble(nh, "gps_bias_time_constant", 300.0, 1.0, 1e6);
   o.gps_bias_std_m = readDouble(nh, "gps_bias_std", 2.0, 0.0, 1000.0);
   o.gps_innovation_gate_sigma = readDouble(nh, "gps_innovation_gate", 4.0, 0.5, kInf);
-  const bool needs_odometry = o.diff_drive_constraint || o.zero_velocity_updates || o.gyro_bias_estimation;
-  const bool needs_imu = o.gyro_bias_estimation || o.magnetic_disturbance_rejection;
+  o.gps_latency_limit_s = readDouble(nh, "gps_latency_limit", 0.5, 0.0, 10.0);
+  const bool needs_odometry =
+      o.diff_drive_constraint || o.prefer_gyro_yaw_rate || o.zero_velocity_updates || o.gyro_bias_estimation;
+  const bool needs_imu = o.gyro_bias_estimation || o.magnetic_disturbance_rejection || o.prefer_gyro_yaw_rate;
   o.odometry_sensor_id =
       sensorId(sensors, "chair_odometry_sensor", readString(nh, "chair_odometry_sensor", "odom0"), needs_odometry);
   o.imu_sensor_id = sensorId(sensors, "chair_imu_sensor", readString(nh, "chair_imu_sensor", "imu0"), needs_imu);

@@ -61,6 +61,7 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("GPS bias x (m)", s.gps_bias_m[0]);
   status.add("GPS bias y (m)", s.gps_bias_m[1]);
   status.add("GPS fixes gated", s.gps_fixes_gated);
+  status.add("late GPS fixes moved to the state time", s.gps_fixes_restated);
 }
 
 void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status)

@@ -218,6 +218,10 @@ filter::SchedulerOptions EkfNodeParameters::schedulerOptions() const
   options.sensor_timeout_s = sensor_timeout_s;
   options.smooth_lagged_data = smooth_lagged_data;
   options.history_length_s = history_length_s;
+  if (chair_model.gps_bias_estimation)
+  {
+    options.late_measurement_limit_s = chair_model.gps_latency_limit_s;
+  }
   return options;
 }
 

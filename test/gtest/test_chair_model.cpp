@@ -80,7 +80,7 @@ TEST(GyroBiasEstimator, StillReadingsConvergeOnTheBiasAndUncertaintyGrowsWhileMo
 
 TEST(YawConsistencyGate, AcceptsAYawThatFollowsTheGyroAndStopsADriftingOne)
 {
-  chair::YawConsistencyGate gate(2.0, 10.83, 1.2e-7);
+  chair::YawConsistencyGate gate(2.0, 10.83, 1.2e-7, 2.0);
   const double variance = std::pow(0.2 * M_PI / 180.0, 2);
   double yaw = 0.0;
   // Turning at 0.3 rad/s, compass and gyro agree.
@@ -89,7 +89,7 @@ TEST(YawConsistencyGate, AcceptsAYawThatFollowsTheGyroAndStopsADriftingOne)
     const double t = i * 0.01;
     gate.addRate(t, 0.3);
     yaw = 0.3 * t;
-    EXPECT_TRUE(gate.accept(t, yaw, variance, yaw, 1e-4)) << t;
+    EXPECT_TRUE(gate.accept(t, yaw, variance, variance, yaw, 1e-4)) << t;
   }
   // Standing still by a steel door: the compass swings 10 degrees in a second, the gyro says nothing.
   bool stopped = false;
@@ -97,7 +97,7 @@ TEST(YawConsistencyGate, AcceptsAYawThatFollowsTheGyroAndStopsADriftingOne)
   {
     const double t = 3.0 + i * 0.01;
     gate.addRate(t, 0.0);
-    stopped |= !gate.accept(t, yaw + (10.0 * M_PI / 180.0) * i / 100.0, variance, yaw, 1e-4);
+    stopped |= !gate.accept(t, yaw + (10.0 * M_PI / 180.0) * i / 100.0, variance, variance, yaw, 1e-4);
   }
   EXPECT_TRUE(stopped);
   EXPECT_TRUE(gate.disturbed());
@@ -108,7 +108,7 @@ TEST(YawConsistencyGate, AcceptsAYawThatFollowsTheGyroAndStopsADriftingOne)
   {
     const double t = 4.0 + i * 0.01;
     gate.addRate(t, 0.0);
-    back = gate.accept(t, yaw, variance, yaw, 1e-4);
+    back = gate.accept(t, yaw, variance, variance, yaw, 1e-4);
   }
   EXPECT_TRUE(back);
   EXPECT_FALSE(gate.disturbed());

@@ -31,6 +31,10 @@ struct ChairModelOptions
   bool diff_drive_constraint = false;
   double lateral_velocity_variance = 1e-4;  // (m/s)^2 of vy = vz = 0
 
+  // The wheels' yaw rate carries the wheelbase error and tyre scrub in every turn; with a gyro
+  // fused, drop it (it still tells the zero-velocity detector that the chair turns on the spot).
+  bool prefer_gyro_yaw_rate = false;
+
   bool zero_velocity_updates = false;
   double zero_velocity_window_s = 0.5;
   double zero_velocity_speed_mps = 0.005;
@@ -39,22 +43,31 @@ struct ChairModelOptions
 
   bool gyro_bias_estimation = false;
   double gyro_bias_initial_std_radps = 0.01;
-  double gyro_bias_random_walk = 2e-5;  // rad/s per sqrt(s)
+  double gyro_bias_random_walk = 2e-6;  // rad/s per sqrt(s)
 
   bool magnetic_disturbance_rejection = false;
   double magnetic_disturbance_window_s = 2.0;
   double magnetic_disturbance_threshold = 10.83;  // chi-square, 1 dof, 99.9%
+  double magnetic_disturbance_recovery_s = 10.0;
   double gyro_noise_density = 1.2e-7;             // rad^2/s (integrated yaw-rate noise per second)
+  // The jitter of successive compass yaws (rad), not their absolute accuracy: what the window test needs.
+  double compass_yaw_noise_rad = 0.02;
+  // While disturbed the compass yaw is fused with at least this standard deviation (rad), so the
+  // gyro carries the heading and the compass only pulls on average; 0 skips it altogether.
+  double disturbed_yaw_std_rad = 1.0;  // per sample: at 100 Hz the compass then steers over ~30 s
 
   bool gps_bias_estimation = false;
   double gps_bias_time_constant_s = 300.0;
   double gps_bias_std_m = 2.0;
   double gps_innovation_gate_sigma = 4.0;
+  // A fix reaches the filter after it has moved on (4800 baud, navsat's timer): up to this
+  // late (s) it is moved along by the filter's velocity instead of being dropped.
+  double gps_latency_limit_s = 0.5;
 
   bool any() const
   {
-    return diff_drive_constraint || zero_velocity_updates || gyro_bias_estimation || magnetic_disturbance_rejection ||
-           gps_bias_estimation;
+    return diff_drive_constraint || prefer_gyro_yaw_rate || zero_velocity_updates || gyro_bias_estimation ||
+           magnetic_disturbance_rejection || gps_bias_estimation;
   }
 };
 
@@ -65,9 +78,10 @@ struct ChairModelStatus
   double gyro_bias_radps[3] = { 0.0, 0.0, 0.0 };
   bool compass_disturbed = false;
   std::uint64_t compass_disturbances = 0;
-  std::uint64_t yaw_samples_skipped = 0;
+  std::uint64_t yaw_samples_skipped = 0;  // skipped or down-weighted
   double gps_bias_m[2] = { 0.0, 0.0 };
   std::uint64_t gps_fixes_gated = 0;
+  std::uint64_t gps_fixes_restated = 0;
 };
 
 class ChairModel : public filter::MeasurementAdjuster
@@ -77,6 +91,7 @@ public:
 
   bool adjust(const filter::Ekf& predicted, filter::Measurement& measurement) override;
   void afterUpdate(const filter::Measurement& measurement, const filter::UpdateResult& result) override;
+  bool bringForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s) override;
 
   ChairModelStatus status() const;
   const ChairModelOptions& options() const { return options_; }
@@ -94,6 +109,7 @@ private:
   GpsBiasModel gps_bias_;
   std::uint64_t zero_velocity_updates_ = 0;
   std::uint64_t yaw_samples_skipped_ = 0;
+  std::uint64_t gps_fixes_restated_ = 0;
   bool gps_pending_ = false;
 };
 

@@ -20,13 +20,14 @@ class YawConsistencyGate
 public:
   // window_s: comparison span; threshold: chi-square (1 dof) bound on the normalised
   // difference; rate_variance: the gyro's yaw-rate variance per sample (rad^2/s^2).
-  YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps);
+  // recovery_s: how long the compass must agree again before it is trusted again.
+  YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps, double recovery_s);
 
   // An angular-rate sample (bias corrected) to integrate, at time_s.
   void addRate(double time_s, double yaw_rate_radps);
-  // An absolute yaw sample with its variance, and the filter's predicted yaw and
-  // variance; returns whether the yaw may be fused.
-  bool accept(double time_s, double yaw_rad, double yaw_variance, double predicted_yaw_rad,
+  // An absolute yaw sample with its variance (absolute accuracy) and jitter variance (between
+  // successive samples), and the filter's predicted yaw and variance; returns whether the yaw may be fused.
+  bool accept(double time_s, double yaw_rad, double yaw_variance, double jitter_variance, double predicted_yaw_rad,
               double predicted_variance);
 
   bool disturbed() const { return disturbed_; }
@@ -40,7 +41,7 @@ private:
     double yaw_rad;
     double integrated_rad;
   };
-  double window_s_, threshold_, rate_noise_density_;
+  double window_s_, threshold_, rate_noise_density_, recovery_s_;
   double integrated_rad_ = 0.0;
   double last_rate_time_s_ = -1.0;
   double last_rate_ = 0.0;

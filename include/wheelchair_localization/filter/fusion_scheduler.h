@@ -25,6 +25,8 @@ struct SchedulerOptions
   // Late measurements: rewind and re-fuse (true), or reject and count (false).
   bool smooth_lagged_data = false;
   double history_length_s = 0.0;
+  // Without smoothing, a measurement at most this late may be restated by the adjuster.
+  double late_measurement_limit_s = 0.0;
 };
 
 struct SensorCounters

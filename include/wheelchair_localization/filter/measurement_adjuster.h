@@ -20,6 +20,16 @@ public:
   // `predicted` is the filter at the measurement's time. Return false to drop the measurement.
   virtual bool adjust(const Ekf& predicted, Measurement& measurement) = 0;
   virtual void afterUpdate(const Measurement& measurement, const UpdateResult& result) = 0;
+  // A measurement older than the filter (by at most SchedulerOptions::late_measurement_limit_s):
+  // return true after restating it at state_time_s (e.g. moving a position by the filter's
+  // velocity over the lag), false to have it rejected as late.
+  virtual bool bringForward(const Ekf& filter, Measurement& measurement, double state_time_s)
+  {
+    (void)filter;
+    (void)measurement;
+    (void)state_time_s;
+    return false;
+  }
 };
 
 }  // namespace filter

@@ -31,15 +31,13 @@ def _free_port():
         return probe.getsockname()[1]
 
 
-def run_trial(trial, bag_path, rate, timeout_s, log_path, extra_args=()):
-    """Launches one simulated trial and waits for the simulator to finish it."""
+def run_launch(launch_file, launch_args, bag_path, timeout_s, log_path):
+    """roslaunch wheelchair_localization LAUNCH ARGS on a private master; waits until the
+    simulator ends the launch, and checks the bag was written."""
     port = _free_port()
     environment = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
-    command = ['roslaunch', '-p', str(port), '--screen', 'wheelchair_localization', trial.launch, 'sim:=true',
-               'route:=%s' % trial.route, 'seed:=%d' % trial.seed, 'rate:=%g' % rate, 'record:=%s' % bag_path,
-               'sim_port_dir:=/tmp/wheelchair_sim_%d' % port] + list(extra_args)
-    if trial.launch == 'outdoor.launch':
-        command.append('imu_dropouts:=%s' % ('true' if trial.imu_dropouts else 'false'))
+    command = ['roslaunch', '-p', str(port), '--screen', 'wheelchair_localization', launch_file,
+               'record:=%s' % bag_path, 'sim_port_dir:=/tmp/wheelchair_sim_%d' % port] + list(launch_args)
     with open(log_path, 'w') as log:
         process = subprocess.Popen(command, env=environment, stdout=log, stderr=subprocess.STDOUT,
                                    start_new_session=True)
@@ -51,10 +49,18 @@ def run_trial(trial, bag_path, rate, timeout_s, log_path, extra_args=()):
                 process.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 os.killpg(process.pid, signal.SIGKILL)
-            raise RuntimeError('trial %s seed %d did not finish within %.0f s (log: %s)' % (
-                trial.experiment, trial.seed, timeout_s, log_path))
+            raise RuntimeError('%s %s did not finish within %.0f s (log: %s)' % (
+                launch_file, ' '.join(launch_args), timeout_s, log_path))
     if not os.path.exists(bag_path):
-        raise RuntimeError('trial %s seed %d wrote no bag (log: %s)' % (trial.experiment, trial.seed, log_path))
+        raise RuntimeError('%s %s wrote no bag (log: %s)' % (launch_file, ' '.join(launch_args), log_path))
+
+
+def run_trial(trial, bag_path, rate, timeout_s, log_path):
+    """Launches one simulated trial and waits for the simulator to finish it."""
+    launch_args = ['sim:=true', 'route:=%s' % trial.route, 'seed:=%d' % trial.seed, 'rate:=%g' % rate]
+    if trial.launch == 'outdoor.launch':
+        launch_args.append('imu_dropouts:=%s' % ('true' if trial.imu_dropouts else 'false'))
+    run_launch(trial.launch, launch_args, bag_path, timeout_s, log_path)
 
 
 def score_trial(trial, index, bag_path):

@@ -46,6 +46,12 @@ class ChairMotion(object):
         segment = self.segment
         if segment is None:
             return MotionSample(self.pose, 0.0, 0.0, 0.0, 0.0, 0.0, None)
+        if segment.kind == 'pause':
+            self._done_in_segment += dt_s
+            if self._done_in_segment >= segment.amount - 1e-12:
+                self.segment_index += 1
+                self._done_in_segment = 0.0
+            return MotionSample(self.pose, 0.0, 0.0, 0.0, 0.0, 0.0, segment)
         if segment.kind == 'forward':
             cruise, acceleration = self.route.cruise_speed_mps, self.limits.linear_acceleration_mps2
         else:

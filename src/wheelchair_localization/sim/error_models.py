@@ -20,7 +20,7 @@ DEFAULT_WHEEL_ERRORS = WheelErrors(1.0005, 0.9997, 1.01, 2e-5, 0.01, 6.0)
 ImuErrors = namedtuple('ImuErrors', [
     'gyro_noise_std_radps',       # white, per sample
     'gyro_bias_std_radps',        # initial bias per axis, drawn once per run
-    'gyro_bias_walk_radps_per_sqrt_s',
+    'gyro_bias_walk_radps_per_sqrt_s',  # 2e-6: a few deg/h over a run, the Orientus' bias stability
     'accel_noise_std_mps2',       # smooth ground
     'vibration_std_mps2',         # extra on brick paving
     'heading_noise_std_rad',      # the AHRS's own heading jitter
@@ -31,7 +31,7 @@ ImuErrors = namedtuple('ImuErrors', [
     'dropout_rate_per_s',         # over-range events per second on brick (0 disables)
     'dropout_duration_s',         # (min, max) of one event
 ])
-DEFAULT_IMU_ERRORS = ImuErrors(0.0035, 0.002, 2e-5, 0.05, 1.5, math.radians(0.2), math.radians(6.0),
+DEFAULT_IMU_ERRORS = ImuErrors(0.0035, 0.002, 2e-6, 0.05, 1.5, math.radians(0.2), math.radians(6.0),
                                math.radians(1.0), 9.0, 1.0, 0.0, (0.5, 2.5))
 
 GpsErrors = namedtuple('GpsErrors', [

@@ -1,8 +1,8 @@
 """Scripted routes for the simulated chair, loaded from YAML (config/routes/).
 
-A route is a list of segments, each either `forward_m: d` (drive straight d
-metres, negative reverses) or `turn_deg: a` (turn on the spot, positive is
-counter-clockwise), optionally tagged with the ground `surface` (smooth,
+A route is a list of segments, each `forward_m: d` (drive straight d metres,
+negative reverses), `turn_deg: a` (turn on the spot, positive is
+counter-clockwise) or `pause_s: t` (stand still, as a rider does), optionally tagged with the ground `surface` (smooth,
 carpet, brick) and the GPS sky view (`gps: open | obstructed`). `repeat`
 drives the segment list several times. ROS-free.
 """
@@ -15,7 +15,7 @@ SURFACES = ('smooth', 'carpet', 'brick')
 GPS_VIEWS = ('open', 'obstructed')
 ENVIRONMENTS = ('indoor', 'outdoor')
 
-Segment = namedtuple('Segment', 'kind amount surface gps_view')  # kind 'forward' (m) or 'turn' (rad)
+Segment = namedtuple('Segment', 'kind amount surface gps_view')  # kind 'forward' (m), 'turn' (rad), 'pause' (s)
 GeodeticOrigin = namedtuple('GeodeticOrigin', 'latitude_deg longitude_deg altitude_m')
 Route = namedtuple('Route', 'name environment origin cruise_speed_mps turn_rate_radps segments')
 
@@ -61,15 +61,17 @@ def parse_route(document, where='route'):
     segments = []
     for index, raw in enumerate(raw_segments):
         at = '%s segment %d' % (where, index + 1)
-        if not isinstance(raw, dict) or len({'forward_m', 'turn_deg'} & set(raw)) != 1:
-            raise RouteError('%s: needs exactly one of forward_m or turn_deg' % at)
-        unknown = set(raw) - {'forward_m', 'turn_deg', 'surface', 'gps'}
+        if not isinstance(raw, dict) or len({'forward_m', 'turn_deg', 'pause_s'} & set(raw)) != 1:
+            raise RouteError('%s: needs exactly one of forward_m, turn_deg or pause_s' % at)
+        unknown = set(raw) - {'forward_m', 'turn_deg', 'pause_s', 'surface', 'gps'}
         if unknown:
             raise RouteError('%s: unknown keys %s' % (at, ', '.join(sorted(unknown))))
         surface = _choice(raw, 'surface', 'smooth', SURFACES, at)
         gps_view = _choice(raw, 'gps', 'open', GPS_VIEWS, at)
         if 'forward_m' in raw:
             segments.append(Segment('forward', _number(raw, 'forward_m', 0, -1e5, 1e5, at), surface, gps_view))
+        elif 'pause_s' in raw:
+            segments.append(Segment('pause', _number(raw, 'pause_s', 0, 0, 3600, at), surface, gps_view))
         else:
             segments.append(Segment('turn', math.radians(_number(raw, 'turn_deg', 0, -3600, 3600, at)), surface,
                                     gps_view))
