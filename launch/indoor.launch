@@ -14,7 +14,8 @@
   <arg name="record" default=""/>
   <!-- In simulation, end the whole launch when the route is done (the experiments rely on it). -->
   <arg name="exit_when_done" default="true"/>
-  <arg name="ekf_config" default="$(find wheelchair_localization)/config/ekf_odom.yaml"/>
+  <!-- The wheelchair model on; config/ekf_odom.yaml is the thesis' robot_localization configuration. -->
+  <arg name="ekf_config" default="$(find wheelchair_localization)/config/ekf_odom_chair.yaml"/>
 
   <include file="$(find wheelchair_localization)/launch/include/chair_description.launch"/>
   <include file="$(find wheelchair_localization)/launch/include/devices.launch">

@@ -15,8 +15,9 @@
   <arg name="record" default=""/>
   <!-- In simulation, end the whole launch when the route is done (the experiments rely on it). -->
   <arg name="exit_when_done" default="true"/>
-  <arg name="ekf_odom_config" default="$(find wheelchair_localization)/config/ekf_odom.yaml"/>
-  <arg name="ekf_map_config" default="$(find wheelchair_localization)/config/ekf_map.yaml"/>
+  <!-- The wheelchair model on; ekf_odom.yaml / ekf_map.yaml are the thesis' robot_localization configuration. -->
+  <arg name="ekf_odom_config" default="$(find wheelchair_localization)/config/ekf_odom_chair.yaml"/>
+  <arg name="ekf_map_config" default="$(find wheelchair_localization)/config/ekf_map_chair.yaml"/>
 
   <include file="$(find wheelchair_localization)/launch/include/chair_description.launch"/>
   <include file="$(find wheelchair_localization)/launch/include/devices.launch">

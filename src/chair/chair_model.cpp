@@ -161,7 +161,20 @@ void ChairModel::adjustAngularVelocity(Measurement& measurement)
 bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& measurement)
 {
   const int row = findRow(measurement, filter::kYaw);
-  if (row < 0 || !options_.magnetic_disturbance_rejection)
+  if (row < 0)
+  {
+    return true;
+  }
+  if (options_.compass_correlation_time_s > 0.0)
+  {
+    const double interval_s = last_compass_time_s_ >= 0.0 ? measurement.time_s - last_compass_time_s_ : 0.0;
+    last_compass_time_s_ = measurement.time_s;
+    if (interval_s > 0.0 && interval_s < options_.compass_correlation_time_s)
+    {
+      measurement.covariance(row, row) *= options_.compass_correlation_time_s / interval_s;
+    }
+  }
+  if (!options_.magnetic_disturbance_rejection)
   {
     return true;
   }

@@ -11,13 +11,33 @@ namespace ros_interface
 {
 
 const std::set<std::string> kChairModelParameterNames = {
-  "diff_drive_constraint",     "diff_drive_lateral_velocity_variance", "zero_velocity_updates",
-  "zero_velocity_window",      "zero_velocity_speed_threshold",        "zero_velocity_yaw_rate_threshold",
-  "zero_velocity_variance",    "gyro_bias_estimation",                 "gyro_bias_initial_std",
-  "gyro_bias_random_walk",     "magnetic_disturbance_rejection",       "magnetic_disturbance_window",
-  "magnetic_disturbance_threshold", "gyro_noise_density",              "compass_yaw_noise", "disturbed_yaw_std", "magnetic_disturbance_recovery",              "gps_bias_estimation",
-  "gps_bias_time_constant",    "gps_bias_std",                         "gps_innovation_gate",     "gps_latency_limit",
-  "prefer_gyro_yaw_rate",      "chair_odometry_sensor",     "chair_imu_sensor",                     "chair_gps_sensor",
+  "diff_drive_constraint",
+  "diff_drive_lateral_velocity_variance",
+  "prefer_gyro_yaw_rate",
+  "zero_velocity_updates",
+  "zero_velocity_window",
+  "zero_velocity_speed_threshold",
+  "zero_velocity_yaw_rate_threshold",
+  "zero_velocity_variance",
+  "gyro_bias_estimation",
+  "gyro_bias_initial_std",
+  "gyro_bias_random_walk",
+  "magnetic_disturbance_rejection",
+  "magnetic_disturbance_window",
+  "magnetic_disturbance_threshold",
+  "magnetic_disturbance_recovery",
+  "gyro_noise_density",
+  "compass_yaw_noise",
+  "compass_correlation_time",
+  "disturbed_yaw_std",
+  "gps_bias_estimation",
+  "gps_bias_time_constant",
+  "gps_bias_std",
+  "gps_innovation_gate",
+  "gps_latency_limit",
+  "chair_odometry_sensor",
+  "chair_imu_sensor",
+  "chair_gps_sensor",
 };
 
 namespace
@@ -64,6 +84,7 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
   o.compass_yaw_noise_rad = readDouble(nh, "compass_yaw_noise", 0.02, 1e-6, 1.0);
   o.disturbed_yaw_std_rad = readDouble(nh, "disturbed_yaw_std", 1.0, 0.0, 10.0);
   o.magnetic_disturbance_recovery_s = readDouble(nh, "magnetic_disturbance_recovery", 10.0, 0.0, 3600.0);
+  o.compass_correlation_time_s = readDouble(nh, "compass_correlation_time", 0.0, 0.0, 600.0);
   o.gps_bias_estimation = readBool(nh, "gps_bias_estimation", false);
   o.gps_bias_time_constant_s = readDouble(nh, "gps_bias_time_constant", 300.0, 1.0, 1e6);
   o.gps_bias_std_m = readDouble(nh, "gps_bias_std", 2.0, 0.0, 1000.0);

@@ -212,3 +212,55 @@ TEST(ChairModel, AParkedChairWithABiasedGyroKeepsItsHeading)
     }
   }
 }
+
+TEST(ChairModel, TheGyroYawRateReplacesTheWheelsButStillnessIsStillSeen)
+{
+  ChairModelOptions options = allOn();
+  options.prefer_gyro_yaw_rate = true;
+  ChairModel model(options);
+  filter::Ekf ekf(planarOptions());
+  ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
+  // Turning on the spot: no forward speed, but a yaw rate: not still, and the wheels' yaw rate is dropped.
+  for (int i = 0; i <= 10; ++i)
+  {
+    Measurement turning = twoRows(filter::kVx, 0.0, filter::kVyaw, 0.5, 1e-3, 0.1 * i, kOdometry);
+    ASSERT_TRUE(model.adjust(ekf, turning));
+    EXPECT_LT(chair::findRow(turning, filter::kVyaw), 0);
+    EXPECT_GE(chair::findRow(turning, filter::kVx), 0);
+  }
+  EXPECT_FALSE(model.status().stationary);
+}
+
+TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
+{
+  ChairModelOptions options = allOn();
+  ChairModel model(options);
+  filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+  // The chair heads north (yaw 90 deg) at 1.5 m/s.
+  filter::StateVector state = filter::StateVector::Zero();
+  state(filter::kYaw) = M_PI / 2;
+  state(filter::kVx) = 1.5;
+  scheduler.setState(state, filter::StateMatrix::Identity() * 1e-4, 10.0);
+  Measurement fix = twoRows(filter::kX, 0.0, filter::kY, 0.0, 4.0, 9.8, kGps);
+  ASSERT_TRUE(model.bringForward(scheduler.filter(), fix, 10.0));
+  EXPECT_NEAR(fix.values(0), 0.0, 1e-9);
+  EXPECT_NEAR(fix.values(1), 0.3, 1e-9);  // 0.2 s late, 1.5 m/s north
+  Measurement other = scalarMeasurement(filter::kVx, 1.0, 1e-3, 9.8, kOdometry);
+  EXPECT_FALSE(model.bringForward(scheduler.filter(), other, 10.0));  // only GPS fixes are restated
+
+  // Through the scheduler: with a limit, the late fix is fused; without one, it is rejected as late.
+  for (double limit : { 0.0, 0.5 })
+  {
+    filter::SchedulerOptions scheduler_options;
+    scheduler_options.late_measurement_limit_s = limit;
+    filter::FusionScheduler late(planarOptions(), scheduler_options);
+    ChairModel fresh(options);
+    late.setAdjuster(&fresh);
+    late.setState(state, filter::StateMatrix::Identity() * 1e-4, 10.0);
+    late.enqueue(twoRows(filter::kX, 0.0, filter::kY, 0.0, 4.0, 9.8, kGps));
+    late.integrateUpTo(10.0);
+    const filter::SensorCounters& counters = late.sensorCounters()[kGps];
+    EXPECT_EQ(counters.fused, limit > 0.0 ? 1u : 0u);
+    EXPECT_EQ(counters.rejected_late, limit > 0.0 ? 0u : 1u);
+  }
+}

@@ -124,3 +124,24 @@ def test_loop_report_cli_names_a_bag_without_the_topics(tmp_path, capsys):
         pass
     assert loop_report_tool.main([str(tmp_path / 'empty.bag'), '--output', str(tmp_path / 'out')]) == 2
     assert 'none of the topics' in capsys.readouterr().err
+
+
+def test_chi_square_quantiles_match_the_tables():
+    from wheelchair_localization.evaluation.consistency import chi_square_quantile
+    assert chi_square_quantile(0.995, 10) == pytest.approx(25.188, rel=0.01)
+    assert chi_square_quantile(0.005, 10) == pytest.approx(2.156, rel=0.03)
+    assert chi_square_quantile(0.5, 50) == pytest.approx(49.335, rel=0.005)
+
+
+def test_heading_nees_of_a_consistent_estimate_is_within_its_bounds():
+    from wheelchair_localization.evaluation.consistency import heading_nees
+    rng = np.random.default_rng(5)
+    t = np.arange(0.0, 600.0, 0.1)
+    truth = from_samples([(ti, 0.0, 0.0, 0.3) for ti in t])
+    sigma = 0.02
+    rows = np.column_stack([t, 0.3 + rng.normal(0.0, sigma, len(t)), np.full(len(t), sigma ** 2)])
+    mean, low, high, n = heading_nees(rows, truth)
+    assert n > 100 and low < mean < high
+    overconfident = rows.copy()
+    overconfident[:, 2] = (sigma / 3) ** 2
+    assert heading_nees(overconfident, truth)[0] > high

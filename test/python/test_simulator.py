@@ -51,6 +51,7 @@ def test_every_shipped_route_loads_and_the_outdoor_loop_is_about_150_m():
     ({'segments': [{'forward_m': 1, 'speed': 3}]}, 'unknown keys'),
     ({'cruise_speed_mps': 3.0, 'segments': [{'forward_m': 1}]}, 'cruise_speed_mps'),  # above 7 km/h
     ({'environment': 'space', 'segments': [{'forward_m': 1}]}, 'environment'),
+    ({'segments': [{'pause_s': -1}]}, 'pause_s'),
 ])
 def test_bad_routes_are_refused_with_the_reason(document, message):
     with pytest.raises(RouteError, match=message):
@@ -213,3 +214,17 @@ def test_error_model_overrides_name_unknown_fields():
         error_models.merge(error_models.DEFAULT_IMU_ERRORS, {'gyro_nosie': 1.0}, 'imu_errors')
     merged = error_models.merge(error_models.DEFAULT_IMU_ERRORS, {'dropout_duration_s': [1, 2]}, 'imu_errors')
     assert merged.dropout_duration_s == (1, 2)
+
+
+def test_a_pause_keeps_the_chair_still_for_its_time():
+    pausing = parse_route({'segments': [{'pause_s': 2.0}, {'forward_m': 1.0}]})
+    motion = ChairMotion(pausing)
+    still_steps = 0
+    while motion.segment is not None and motion.segment.kind == 'pause':
+        sample = motion.step(0.01)
+        assert sample.linear_velocity_mps == 0.0 and sample.distance_m == 0.0
+        still_steps += 1
+    assert still_steps == pytest.approx(200, abs=1)
+    while not motion.finished:
+        motion.step(0.01)
+    assert motion.pose.x_m == pytest.approx(1.0)

@@ -5,12 +5,15 @@ and (outdoors) GPS fixes reach the map frame through navsat_transform_node."""
 import math
 import unittest
 
+import numpy as np
 import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu, NavSatFix
 
 import junit_runner
 from driver_test_support import TopicCollector, wait_for
+from wheelchair_localization.evaluation.consistency import heading_nees
+from wheelchair_localization.evaluation.trajectory import from_samples, yaw_of
 
 
 def distance(a, b):
@@ -50,6 +53,16 @@ class SimulatedRun(unittest.TestCase):
             # Every GPS position lies near the true path (the map origin is the first fix, within metres).
             worst = max(min(distance(g, t) for t in truth.messages[::10]) for g in gps.messages)
             self.assertLess(worst, rospy.get_param('~max_gps_error_m'))
+        if rospy.get_param('~check_heading_nees', False):
+            # The filter's heading error against the truth, normalised by its own variance, sampled
+            # every 5 s: a consistent filter's mean lies within the chi-square bounds.
+            truth_path = from_samples([(m.header.stamp.to_sec(), 0.0, 0.0, yaw_of(m.pose.pose.orientation))
+                                       for m in truth.messages])
+            rows = np.array([(m.header.stamp.to_sec(), yaw_of(m.pose.pose.orientation), m.pose.covariance[35])
+                             for m in filtered.messages])
+            mean, low, high, samples = heading_nees(rows, truth_path)
+            rospy.loginfo('heading NEES %.2f over %d samples, 99%% bounds [%.2f, %.2f]', mean, samples, low, high)
+            self.assertTrue(low <= mean <= high, 'heading NEES %.2f outside [%.2f, %.2f]' % (mean, low, high))
 
 
 if __name__ == '__main__':

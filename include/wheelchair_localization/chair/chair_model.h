@@ -55,6 +55,9 @@ struct ChairModelOptions
   // While disturbed the compass yaw is fused with at least this standard deviation (rad), so the
   // gyro carries the heading and the compass only pulls on average; 0 skips it altogether.
   double disturbed_yaw_std_rad = 1.0;  // per sample: at 100 Hz the compass then steers over ~30 s
+  // An AHRS's heading errors last about its filter's time constant (s): samples closer than that
+  // are not independent, so each is fused with its variance times (this / sample interval).
+  double compass_correlation_time_s = 0.0;
 
   bool gps_bias_estimation = false;
   double gps_bias_time_constant_s = 300.0;
@@ -111,6 +114,7 @@ private:
   std::uint64_t yaw_samples_skipped_ = 0;
   std::uint64_t gps_fixes_restated_ = 0;
   bool gps_pending_ = false;
+  double last_compass_time_s_ = -1.0;
 };
 
 // Measurement row helpers: the row measuring `state_index`, or -1.

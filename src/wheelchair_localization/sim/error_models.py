@@ -8,14 +8,15 @@ from collections import namedtuple
 import numpy as np
 
 WheelErrors = namedtuple('WheelErrors', [
-    'left_diameter_ratio',        # effective / nominal skate-wheel diameter, left (UMBmark type B)
+    'left_diameter_ratio',        # effective / nominal skate-wheel diameter, left (UMBmark type B); both
+                                  # about 1% large: the tyres' rolling radius under load (odometry scale)
     'right_diameter_ratio',
     'wheel_base_ratio',           # true / nominal wheelbase (UMBmark type A)
     'noise_variance_per_m',       # per-wheel random travel error, m^2 per metre rolled (smooth floor)
     'turn_scrub_std',             # per turn on the spot: relative error of both wheels' travel (tyre scrub)
     'rough_ground_factor',        # noise variance multiplier on brick paving
 ])
-DEFAULT_WHEEL_ERRORS = WheelErrors(1.0005, 0.9997, 1.01, 2e-5, 0.01, 6.0)
+DEFAULT_WHEEL_ERRORS = WheelErrors(1.0105, 1.0097, 1.01, 2e-5, 0.01, 6.0)
 
 ImuErrors = namedtuple('ImuErrors', [
     'gyro_noise_std_radps',       # white, per sample
