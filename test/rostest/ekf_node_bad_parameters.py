@@ -56,6 +56,14 @@ class EkfNodeBadParameters(unittest.TestCase):
         self.check_rejected('bad_matrix', {'initial_estimate_covariance': ['a'] * 15},
                             'initial_estimate_covariance[0]', 'must be a number')
 
+    def test_wheelchair_options_name_their_sensor_and_conflicts(self):
+        self.check_rejected('bad_gps_sensor', {'gps_bias_estimation': True, 'chair_gps_sensor': 'odom7'},
+                            'chair_gps_sensor', 'not a configured sensor')
+        self.check_rejected('bad_gate', {'gps_bias_estimation': True, 'chair_gps_sensor': 'odom0',
+                                         'gps_innovation_gate': 0.1}, 'gps_innovation_gate', 'must be a finite number in')
+        self.check_rejected('bad_smoothing', {'diff_drive_constraint': True, 'smooth_lagged_data': True},
+                            'smooth_lagged_data', 'cannot be combined')
+
     def test_unsupported_and_unknown_parameters_are_named(self):
         parameters = dict(VALID)
         parameters.update({'use_control': True, 'odom0_nodlay': True, 'twist3': 'x', 'frequencyy': 3})
