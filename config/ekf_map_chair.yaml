@@ -58,7 +58,7 @@ gyro_bias_estimation: true
 magnetic_disturbance_rejection: true
 magnetic_disturbance_window: 5.0
 magnetic_disturbance_recovery: 30.0
-compass_correlation_time: 1.0
+compass_correlation_time: 5.0
 disturbed_yaw_std: 0.0
 chair_odometry_sensor: odom0
 chair_imu_sensor: imu0
