@@ -165,6 +165,8 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   {
     return true;
   }
+  // The gate judges the compass by its own accuracy, not by the correlation-inflated variance below.
+  const double compass_variance = measurement.covariance(row, row);
   if (options_.compass_correlation_time_s > 0.0)
   {
     const double interval_s = last_compass_time_s_ >= 0.0 ? measurement.time_s - last_compass_time_s_ : 0.0;
@@ -178,7 +180,7 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   {
     return true;
   }
-  const bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), measurement.covariance(row, row),
+  const bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
                                        options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad,
                                        predicted.state()(filter::kYaw),
                                        predicted.covariance()(filter::kYaw, filter::kYaw));
