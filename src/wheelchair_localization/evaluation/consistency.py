@@ -10,7 +10,7 @@ import numpy as np
 
 def chi_square_quantile(probability, dof):
     """Wilson-Hilferty approximation (no scipy needed; within 1% for dof >= 10)."""
-    # Standard normal quantile by Acklam's rational approximation is overkill here: use erfinv via bisection.
+    # The standard normal quantile, by bisection on erf (scipy is not a dependency).
     low, high = -10.0, 10.0
     for _ in range(100):
         middle = 0.5 * (low + high)

@@ -6,12 +6,12 @@ plots are written at the end. `rosrun wheelchair_localization run_experiments
 import argparse
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
 from collections import namedtuple
 
+from wheelchair_localization.bag_replay import free_port
 from wheelchair_localization.evaluation import loop_report, loop_report_tool
 
 Trial = namedtuple('Trial', 'experiment launch route seed imu_dropouts')
@@ -25,16 +25,10 @@ def default_trials(indoor_loops=3, outdoor_loops=4):
     return trials
 
 
-def _free_port():
-    with socket.socket() as probe:
-        probe.bind(('localhost', 0))
-        return probe.getsockname()[1]
-
-
 def run_launch(launch_file, launch_args, bag_path, timeout_s, log_path):
     """roslaunch wheelchair_localization LAUNCH ARGS on a private master; waits until the
     simulator ends the launch, and checks the bag was written."""
-    port = _free_port()
+    port = free_port()
     environment = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
     command = ['roslaunch', '-p', str(port), '--screen', 'wheelchair_localization', launch_file,
                'record:=%s' % bag_path, 'sim_port_dir:=/tmp/wheelchair_sim_%d' % port] + list(launch_args)
