@@ -60,6 +60,7 @@ add_library(${PROJECT_NAME}_chair
   src/chair/chair_model.cpp
   src/chair/gps_bias_model.cpp
   src/chair/gyro_bias_estimator.cpp
+  src/chair/odometry_scale_estimator.cpp
   src/chair/yaw_consistency_gate.cpp
   src/chair/zero_velocity_detector.cpp
 )

@@ -48,6 +48,16 @@ odom1_queue_size: 10
 odom1_differential: false
 odom1_relative: false
 
+# The GPS' Doppler velocity (ENU, from RMC/VTG): with chair_gps_velocity_sensor below it is never
+# fused as a body twist; its ground speed teaches the odometry scale.
+twist0: gps/vel
+twist0_config: [false, false, false,
+                false, false, false,
+                true,  true,  false,
+                false, false, false,
+                false, false, false]
+twist0_queue_size: 10
+
 # The wheelchair model (ekf_node options beyond robot_localization; see the README).
 diff_drive_constraint: true
 diff_drive_lateral_velocity_variance: 0.0001
@@ -65,13 +75,16 @@ chair_imu_sensor: imu0
 gps_bias_estimation: true
 gps_bias_time_constant: 300.0
 gps_bias_std: 2.0
+gps_white_noise_std: 0.5
 gps_innovation_gate: 4.0
 chair_gps_sensor: odom1
+odometry_scale_estimation: true
+chair_gps_velocity_sensor: twist0
 
 # A chair moves by its velocities: little noise on the pose itself, so the gyro and the wheels
 # carry it between absolute fixes (robot_localization's default lets yaw wander 14 deg/sqrt(s)).
-process_noise_covariance: [0.001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-                           0, 0.001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+process_noise_covariance: [0.0001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                           0, 0.0001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0.001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0, 0.03, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0, 0, 0.03, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,

@@ -43,6 +43,7 @@
   <node pkg="wheelchair_localization" type="ekf_node" name="ekf_map" clear_params="true">
     <rosparam command="load" file="$(arg ekf_map_config)"/>
     <remap from="odometry/filtered" to="odometry/filtered_map"/>
+    <remap from="gps/vel" to="vel"/>
   </node>
   <node pkg="wheelchair_localization" type="navsat_transform_node" name="navsat_transform" clear_params="true">
     <rosparam command="load" file="$(find wheelchair_localization)/config/navsat_transform.yaml"/>

@@ -17,6 +17,7 @@
       <remap from="wheel/odom" to="/wheel/odom"/>
       <remap from="imu/data" to="/imu/data"/>
       <remap from="odometry/filtered" to="odometry/filtered_map"/>
+      <remap from="gps/vel" to="/vel"/>
     </node>
     <node pkg="wheelchair_localization" type="navsat_transform_node" name="navsat_transform" clear_params="true">
       <rosparam command="load" file="$(find wheelchair_localization)/config/navsat_transform.yaml"/>

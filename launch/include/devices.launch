@@ -48,5 +48,6 @@
   <node if="$(arg gps)" pkg="wheelchair_localization" type="nmea_gps_driver" name="nmea_gps_driver"
         respawn="true">
     <param name="port" value="$(arg gps_device)"/>
+    <param name="velocity_std_dev_mps" value="0.1"/>  <!-- the BU-353's specified velocity accuracy -->
   </node>
 </launch>

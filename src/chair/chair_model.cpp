@@ -66,6 +66,18 @@ void removeRow(Measurement& measurement, int row)
   measurement.covariance = kept;
 }
 
+namespace
+{
+OdometryScaleOptions withGpsBias(const ChairModelOptions& options)
+{
+  OdometryScaleOptions scale = options.odometry_scale;
+  scale.gps_bias_std_m = options.gps_bias_std_m;
+  scale.gps_bias_time_constant_s = options.gps_bias_time_constant_s;
+  scale.gps_white_noise_std_m = options.gps_white_noise_std_m;
+  return scale;
+}
+}  // namespace
+
 ChairModel::ChairModel(const ChairModelOptions& options)
   : options_(options)
   , zero_velocity_(options.zero_velocity_window_s, options.zero_velocity_speed_mps,
@@ -74,6 +86,7 @@ ChairModel::ChairModel(const ChairModelOptions& options)
   , yaw_gate_(options.magnetic_disturbance_window_s, options.magnetic_disturbance_threshold,
               options.gyro_noise_density, options.magnetic_disturbance_recovery_s)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
+  , odometry_scale_(withGpsBias(options))
 {
 }
 
@@ -82,9 +95,14 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   gyro_bias_.predict(measurement.time_s);
   gps_bias_.predict(measurement.time_s);
   gps_pending_ = false;
+  if (measurement.sensor_id == options_.gps_velocity_sensor_id)
+  {
+    observeGroundSpeed(measurement);
+    return false;  // an ENU velocity is not a body twist: only its magnitude is used
+  }
   if (measurement.sensor_id == options_.odometry_sensor_id && findRow(measurement, filter::kVx) >= 0)
   {
-    adjustOdometry(measurement);
+    adjustOdometry(predicted, measurement);
   }
   if (measurement.sensor_id == options_.imu_sensor_id)
   {
@@ -101,10 +119,14 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   return measurement.size() > 0;
 }
 
-void ChairModel::adjustOdometry(Measurement& measurement)
+void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measurement)
 {
   const int vx_row = findRow(measurement, filter::kVx);
   const int yaw_rate_row = findRow(measurement, filter::kVyaw);
+  if (options_.odometry_scale_estimation)
+  {
+    odometry_scale_.addOdometry(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
+  }
   const double yaw_rate = yaw_rate_row >= 0 ? measurement.values(yaw_rate_row) : 0.0;
   if (options_.zero_velocity_updates &&
       zero_velocity_.update(measurement.time_s, measurement.values(vx_row), yaw_rate))
@@ -115,6 +137,23 @@ void ChairModel::adjustOdometry(Measurement& measurement)
     }
     ++zero_velocity_updates_;
     return;
+  }
+  if (options_.odometry_scale_estimation)
+  {
+    // Both wheels' travel scales alike, so the speed and the wheels' yaw rate do; the scale's own
+    // uncertainty is added to each sample's (it is correlated over time, but small once learnt).
+    const double scale = odometry_scale_.scale(), scale_variance = odometry_scale_.variance();
+    for (int row : { vx_row, yaw_rate_row })
+    {
+      if (row >= 0)
+      {
+        const double value = measurement.values(row);
+        measurement.values(row) = scale * value;
+        measurement.covariance.row(row) *= scale;
+        measurement.covariance.col(row) *= scale;
+        measurement.covariance(row, row) += value * value * scale_variance;
+      }
+    }
   }
   if (options_.prefer_gyro_yaw_rate && yaw_rate_row >= 0)
   {
@@ -131,6 +170,19 @@ void ChairModel::adjustOdometry(Measurement& measurement)
       }
     }
   }
+}
+
+void ChairModel::observeGroundSpeed(const Measurement& measurement)
+{
+  const int east_row = findRow(measurement, filter::kVx), north_row = findRow(measurement, filter::kVy);
+  if (!options_.odometry_scale_estimation || east_row < 0 || north_row < 0)
+  {
+    return;
+  }
+  // The magnitude does not depend on the frame the velocity was rotated into.
+  odometry_scale_.addGroundSpeed(
+      measurement.time_s, std::hypot(measurement.values(east_row), measurement.values(north_row)),
+      0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row)));
 }
 
 void ChairModel::adjustAngularVelocity(Measurement& measurement)
@@ -218,6 +270,13 @@ bool ChairModel::adjustGps(const filter::Ekf& predicted, Measurement& measuremen
       return false;  // a multipath jump: neither axis of this fix is fused
     }
   }
+  if (options_.odometry_scale_estimation && rows[0] >= 0 && rows[1] >= 0)
+  {
+    const double reported_variance =
+        0.5 * (measurement.covariance(rows[0], rows[0]) + measurement.covariance(rows[1], rows[1]));
+    odometry_scale_.addFix(measurement.time_s, measurement.values(rows[0]), measurement.values(rows[1]),
+                           reported_variance);
+  }
   for (int axis = 0; axis < 2; ++axis)
   {
     if (rows[axis] >= 0)
@@ -242,6 +301,10 @@ void ChairModel::afterUpdate(const Measurement& measurement, const filter::Updat
 
 bool ChairModel::bringForward(const filter::Ekf& filter, Measurement& measurement, double state_time_s)
 {
+  if (measurement.sensor_id == options_.odometry_sensor_id)
+  {
+    return bringOdometryForward(measurement, state_time_s);
+  }
   if (measurement.sensor_id != options_.gps_sensor_id || !options_.gps_bias_estimation)
   {
     return false;
@@ -262,6 +325,23 @@ bool ChairModel::bringForward(const filter::Ekf& filter, Measurement& measuremen
   return true;
 }
 
+bool ChairModel::bringOdometryForward(const Measurement& measurement, double state_time_s)
+{
+  if (state_time_s - measurement.time_s > options_.odometry_latency_limit_s)
+  {
+    return false;
+  }
+  for (int row = 0; row < measurement.size(); ++row)
+  {
+    if (measurement.state_indices[row] < filter::kVx || measurement.state_indices[row] > filter::kVyaw)
+    {
+      return false;  // a pose (a differential or absolute odometry input) would need moving, not restating
+    }
+  }
+  ++odometry_restated_;
+  return true;
+}
+
 ChairModelStatus ChairModel::status() const
 {
   ChairModelStatus status;
@@ -278,6 +358,11 @@ ChairModelStatus ChairModel::status() const
   status.gps_bias_m[1] = gps_bias_.bias(1);
   status.gps_fixes_gated = gps_bias_.rejected();
   status.gps_fixes_restated = gps_fixes_restated_;
+  status.odometry_restated = odometry_restated_;
+  status.odometry_scale = odometry_scale_.scale();
+  status.odometry_scale_std = std::sqrt(odometry_scale_.variance());
+  status.odometry_scale_comparisons = odometry_scale_.comparisons();
+  status.odometry_scale_rejected = odometry_scale_.rejected();
   return status;
 }
 

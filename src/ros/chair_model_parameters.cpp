@@ -33,11 +33,19 @@ const std::set<std::string> kChairModelParameterNames = {
   "gps_bias_estimation",
   "gps_bias_time_constant",
   "gps_bias_std",
+  "gps_white_noise_std",
   "gps_innovation_gate",
   "gps_latency_limit",
+  "odometry_latency_limit",
+  "odometry_scale_estimation",
+  "odometry_scale_initial_std",
+  "odometry_scale_random_walk",
+  "odometry_scale_window",
+  "odometry_scale_min_displacement",
   "chair_odometry_sensor",
   "chair_imu_sensor",
   "chair_gps_sensor",
+  "chair_gps_velocity_sensor",
 };
 
 namespace
@@ -88,10 +96,21 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
   o.gps_bias_estimation = readBool(nh, "gps_bias_estimation", false);
   o.gps_bias_time_constant_s = readDouble(nh, "gps_bias_time_constant", 300.0, 1.0, 1e6);
   o.gps_bias_std_m = readDouble(nh, "gps_bias_std", 2.0, 0.0, 1000.0);
+  o.gps_white_noise_std_m = readDouble(nh, "gps_white_noise_std", 0.5, 1e-3, 1000.0);
   o.gps_innovation_gate_sigma = readDouble(nh, "gps_innovation_gate", 4.0, 0.5, kInf);
   o.gps_latency_limit_s = readDouble(nh, "gps_latency_limit", 0.5, 0.0, 10.0);
-  const bool needs_odometry =
-      o.diff_drive_constraint || o.prefer_gyro_yaw_rate || o.zero_velocity_updates || o.gyro_bias_estimation;
+  o.odometry_latency_limit_s = readDouble(nh, "odometry_latency_limit", 0.1, 0.0, 1.0);
+  o.odometry_scale_estimation = readBool(nh, "odometry_scale_estimation", false);
+  o.odometry_scale.initial_std = readDouble(nh, "odometry_scale_initial_std", 0.02, 1e-6, 0.5);
+  o.odometry_scale.random_walk_per_sqrt_s = readDouble(nh, "odometry_scale_random_walk", 1e-5, 0.0, 0.1);
+  o.odometry_scale.window_s = readDouble(nh, "odometry_scale_window", 60.0, 1.0, 3600.0);
+  o.odometry_scale.min_displacement_m = readDouble(nh, "odometry_scale_min_displacement", 20.0, 0.1, 1e4);
+  if (o.odometry_scale_estimation && !o.gps_bias_estimation)
+  {
+    throw ParameterError("odometry_scale_estimation", "needs gps_bias_estimation (it shares the GPS bias model)");
+  }
+  const bool needs_odometry = o.diff_drive_constraint || o.prefer_gyro_yaw_rate || o.zero_velocity_updates ||
+                              o.gyro_bias_estimation || o.odometry_scale_estimation;
   const bool needs_imu = o.gyro_bias_estimation || o.magnetic_disturbance_rejection || o.prefer_gyro_yaw_rate;
   o.odometry_sensor_id =
       sensorId(sensors, "chair_odometry_sensor", readString(nh, "chair_odometry_sensor", "odom0"), needs_odometry);
@@ -102,6 +121,13 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
     throw ParameterError("chair_gps_sensor", "must name the GPS input (e.g. odom1) when gps_bias_estimation is on");
   }
   o.gps_sensor_id = gps.empty() ? -1 : sensorId(sensors, "chair_gps_sensor", gps, true);
+  const std::string gps_velocity = readString(nh, "chair_gps_velocity_sensor", "");
+  if (!gps_velocity.empty() && !o.odometry_scale_estimation)
+  {
+    throw ParameterError("chair_gps_velocity_sensor", "is only used by odometry_scale_estimation, which is off");
+  }
+  o.gps_velocity_sensor_id =
+      gps_velocity.empty() ? -1 : sensorId(sensors, "chair_gps_velocity_sensor", gps_velocity, true);
   if (o.any() && smooth_lagged_data)
   {
     throw ParameterError("smooth_lagged_data", "cannot be combined with the wheelchair options (a rewind would "

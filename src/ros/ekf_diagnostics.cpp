@@ -62,6 +62,11 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("GPS bias y (m)", s.gps_bias_m[1]);
   status.add("GPS fixes gated", s.gps_fixes_gated);
   status.add("late GPS fixes moved to the state time", s.gps_fixes_restated);
+  status.add("late wheel speeds fused at the state time", s.odometry_restated);
+  status.add("odometry scale", s.odometry_scale);
+  status.add("odometry scale std", s.odometry_scale_std);
+  status.add("odometry scale comparisons", s.odometry_scale_comparisons);
+  status.add("odometry scale comparisons rejected", s.odometry_scale_rejected);
 }
 
 void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status)

@@ -1,5 +1,7 @@
 #include "wheelchair_localization/ros/ekf_parameters.h"
 
+#include <algorithm>
+
 #include "wheelchair_localization/ros/chair_model_parameters.h"
 
 #include <cmath>
@@ -221,6 +223,11 @@ filter::SchedulerOptions EkfNodeParameters::schedulerOptions() const
   if (chair_model.gps_bias_estimation)
   {
     options.late_measurement_limit_s = chair_model.gps_latency_limit_s;
+  }
+  if (chair_model.any())
+  {
+    options.late_measurement_limit_s =
+        std::max(options.late_measurement_limit_s, chair_model.odometry_latency_limit_s);
   }
   return options;
 }

@@ -20,6 +20,7 @@ namespace
 constexpr int kOdometry = 0;
 constexpr int kImu = 1;
 constexpr int kGps = 2;
+constexpr int kGpsVelocity = 3;
 
 Measurement twoRows(int index_a, double a, int index_b, double b, double variance, double time_s, int sensor)
 {
@@ -138,6 +139,137 @@ TEST(GpsBiasModel, AConstantOffsetBecomesBiasNotMotionAndJumpsAreGated)
   EXPECT_NEAR(model.variance(0), 4.0, 1e-3);
 }
 
+TEST(OdometryScaleEstimator, LearnsTheTyresScaleFromCorrelatedGpsAndGatesAJump)
+{
+  // Two laps of a 180 m x 120 m block at 1.5 m/s; the odometry reads 1.2% short. The receiver's error
+  // is a 2 m, 300 s Gauss-Markov bias plus 0.5 m white noise, one fix per second, and for 70 s the
+  // fixes are 30 m off (multipath): longer than a window, so at least one comparison ends in it.
+  const double true_scale = 1.012, speed_mps = 1.5, odometry_period_s = 0.05;
+  chair::OdometryScaleEstimator estimator{ chair::OdometryScaleOptions() };
+  std::mt19937 rng(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double phi = std::exp(-1.0 / 300.0);
+  double bias[2] = { 2.0 * unit(rng), 2.0 * unit(rng) };
+  double x = 0.0, y = 0.0, time_s = 0.0, next_fix_s = 0.0;
+  int fixes = 0;
+  for (int leg = 0; leg < 8; ++leg)
+  {
+    const double length_m = leg % 2 == 0 ? 180.0 : 120.0, yaw = leg * M_PI / 2;
+    for (double travelled = 0.0; travelled < length_m; travelled += speed_mps * odometry_period_s)
+    {
+      x += std::cos(yaw) * speed_mps * odometry_period_s;
+      y += std::sin(yaw) * speed_mps * odometry_period_s;
+      time_s += odometry_period_s;
+      estimator.addOdometry(time_s, speed_mps / true_scale, yaw);
+      if (time_s >= next_fix_s)
+      {
+        next_fix_s += 1.0;
+        for (double& b : bias)
+        {
+          b = phi * b + 2.0 * std::sqrt(1.0 - phi * phi) * unit(rng);
+        }
+        ++fixes;
+        const double jump_m = fixes >= 390 && fixes < 460 ? 30.0 : 0.0;
+        // Reported: bias and jitter variances together (HDOP 1).
+        estimator.addFix(time_s, x + bias[0] + 0.5 * unit(rng) + jump_m, y + bias[1] + 0.5 * unit(rng), 4.25);
+      }
+    }
+  }
+  const double std = std::sqrt(estimator.variance());
+  EXPECT_LT(std, 0.006);  // from the 2% prior
+  EXPECT_NEAR(estimator.scale(), true_scale, 3.0 * std);
+  EXPECT_GE(estimator.comparisons(), 10u);
+  EXPECT_GE(estimator.rejected(), 1u);  // the comparisons into and out of the jump
+  EXPECT_LE(estimator.rejected(), 3u);
+}
+
+TEST(OdometryScaleEstimator, LearnsFromGroundSpeedOnlyWhileDrivingSteadilyStraight)
+{
+  const double true_scale = 0.988;
+  chair::OdometryScaleEstimator estimator{ chair::OdometryScaleOptions() };
+  std::mt19937 rng(3);
+  std::normal_distribution<double> doppler(0.0, 0.05);
+  // 10 s speeding up from 0 to 1.5 m/s, then 2 minutes steady, at 50 Hz; a Doppler speed each second.
+  for (int step = 1; step <= 6500; ++step)
+  {
+    const double time_s = 0.02 * step, speed = std::min(1.5, 0.15 * time_s);
+    // Each sample jumps by a count's worth (0.15 m/s), as the encoders' 50 Hz speeds do.
+    const double quantization = step % 2 == 0 ? 0.075 : -0.075;
+    estimator.addOdometry(time_s, speed / true_scale + quantization, 0.3);
+    if (step % 50 == 0)
+    {
+      const double reported = speed + doppler(rng);
+      estimator.addGroundSpeed(time_s, reported, 0.01);  // RMC: the BU-353's 0.1 m/s
+      estimator.addGroundSpeed(time_s + 0.1, reported, 0.01);  // VTG: the same epoch again, not counted
+    }
+    if (step == 550)
+    {
+      EXPECT_EQ(estimator.comparisons(), 0u);  // nothing while the window holds the ramp (until 11 s)
+    }
+  }
+  EXPECT_GE(estimator.comparisons(), 100u);
+  EXPECT_EQ(estimator.rejected(), 0u);
+  EXPECT_NEAR(estimator.scale(), true_scale, 0.003);
+  EXPECT_LT(std::sqrt(estimator.variance()), 0.006);  // as the reported 0.1 m/s allows
+  // A receiver's static navigation reporting 0 m/s while the wheels turn is gated, not learnt.
+  const double before = estimator.scale();
+  for (int step = 6501; step <= 6600; ++step)
+  {
+    estimator.addOdometry(0.02 * step, 1.5 / true_scale, 0.3);
+  }
+  estimator.addGroundSpeed(132.0, 0.0, 0.01);
+  EXPECT_EQ(estimator.rejected(), 1u);
+  EXPECT_EQ(estimator.scale(), before);
+  // Turning: no comparison.
+  const std::uint64_t comparisons = estimator.comparisons();
+  for (int step = 6601; step <= 6800; ++step)
+  {
+    estimator.addOdometry(0.02 * step, 1.5 / true_scale, 0.3 + 0.5 * 0.02 * (step - 6600));
+  }
+  estimator.addGroundSpeed(136.0, 1.5, 0.01);
+  EXPECT_EQ(estimator.comparisons(), comparisons);
+}
+
+TEST(ChairModel, TheLearntScaleIsAppliedToTheWheelsSpeed)
+{
+  ChairModelOptions options = allOn();
+  options.odometry_scale_estimation = true;
+  ChairModel model(options);
+  filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+  scheduler.setAdjuster(&model);
+  scheduler.setState(filter::StateVector::Zero(), filter::StateMatrix::Identity() * 1e-4, 0.0);
+  // Heading east, the odometry says 1 m/s; the GPS (no error) sees 1.02 m/s.
+  for (int step = 1; step <= 4000; ++step)
+  {
+    const double time_s = 0.1 * step;
+    scheduler.enqueue(scalarMeasurement(filter::kVx, 1.0, 1e-4, time_s, kOdometry));
+    if (step % 10 == 0)
+    {
+      scheduler.enqueue(twoRows(filter::kX, 1.02 * time_s, filter::kY, 0.0, 0.25, time_s, kGps));
+    }
+    scheduler.integrateUpTo(time_s);
+  }
+  const chair::ChairModelStatus status = model.status();
+  // Six comparisons of 60 m, each allowing for 1.2 m of bias change, against a 2% prior: the
+  // estimate is most of the way there (a Kalman filter shrinks towards its prior).
+  EXPECT_GE(status.odometry_scale_comparisons, 6u);
+  EXPECT_LT(status.odometry_scale_std, 0.01);
+  EXPECT_GT(status.odometry_scale, 1.015);
+  EXPECT_NEAR(status.odometry_scale, 1.02, 2.0 * status.odometry_scale_std);
+  EXPECT_NEAR(scheduler.filter().state()(filter::kVx), status.odometry_scale, 5e-3);  // the wheels' speed, scaled
+  Measurement odometry = scalarMeasurement(filter::kVx, 1.0, 1e-4, 400.1, kOdometry);
+  ASSERT_TRUE(model.adjust(scheduler.filter(), odometry));
+  const int row = chair::findRow(odometry, filter::kVx);
+  EXPECT_NEAR(odometry.values(row), status.odometry_scale, 1e-12);
+  EXPECT_GT(odometry.covariance(row, row), 1e-4 * status.odometry_scale * status.odometry_scale);
+
+  // The GPS velocity input teaches the scale and is never fused.
+  options.gps_velocity_sensor_id = kGpsVelocity;
+  ChairModel with_velocity(options);
+  Measurement velocity = twoRows(filter::kVx, 1.0, filter::kVy, 1.0, 0.04, 400.2, kGpsVelocity);
+  EXPECT_FALSE(with_velocity.adjust(scheduler.filter(), velocity));
+}
+
 TEST(ChairModel, OdometryGetsTheNonHolonomicRowsAndZeroVelocityWhenStill)
 {
   ChairModel model(allOn());
@@ -245,8 +377,15 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
   ASSERT_TRUE(model.bringForward(scheduler.filter(), fix, 10.0));
   EXPECT_NEAR(fix.values(0), 0.0, 1e-9);
   EXPECT_NEAR(fix.values(1), 0.3, 1e-9);  // 0.2 s late, 1.5 m/s north
-  Measurement other = scalarMeasurement(filter::kVx, 1.0, 1e-3, 9.8, kOdometry);
-  EXPECT_FALSE(model.bringForward(scheduler.filter(), other, 10.0));  // only GPS fixes are restated
+  // Wheel speeds are fused at the state time when a little late (0.05 s), not when 0.2 s late; an
+  // IMU sample never.
+  Measurement wheels = scalarMeasurement(filter::kVx, 1.0, 1e-3, 9.8, kOdometry);
+  EXPECT_FALSE(model.bringForward(scheduler.filter(), wheels, 10.0));
+  wheels.time_s = 9.95;
+  EXPECT_TRUE(model.bringForward(scheduler.filter(), wheels, 10.0));
+  EXPECT_EQ(model.status().odometry_restated, 1u);
+  Measurement imu = scalarMeasurement(filter::kVyaw, 0.1, 1e-3, 9.95, kImu);
+  EXPECT_FALSE(model.bringForward(scheduler.filter(), imu, 10.0));
 
   // Through the scheduler: with a limit, the late fix is fused; without one, it is rejected as late.
   for (double limit : { 0.0, 0.5 })

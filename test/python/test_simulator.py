@@ -10,7 +10,7 @@ import pytest
 from geographiclib.geodesic import Geodesic
 
 from wheelchair_localization.drivers.orientus_node import configuration_packets
-from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX, Fix, FixAssembler
+from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX, Fix, FixAssembler, Velocity
 from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
 from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
 from wheelchair_localization.protocols import anpp
@@ -183,6 +183,22 @@ def test_gps_emulator_sentences_parse_to_fixes_near_the_truth_and_outages_to_no_
     for sentence in parser.feed(gps.output(61.0, np.zeros(3), (0.0, 0.0), True)):
         records += assembler.feed(sentence)
     assert [r.status for r in records if isinstance(r, Fix)] == [STATUS_NO_FIX]
+
+
+def test_gps_emulator_ground_speed_is_unbiased_while_moving():
+    origin = route('outdoor_quad').origin
+    gps = Bu353Emulator(error_models.DEFAULT_GPS_ERRORS, np.random.default_rng(5), origin)
+    parser, assembler = NmeaStreamParser(), FixAssembler()
+    speeds = []
+    for second in range(1, 401):
+        gps.update(1.0, obstructed=False)
+        for sentence in parser.feed(gps.output(float(second), np.array([1.5 * second, 0.0, 1.1]), (1.5, 0.0), False)):
+            speeds += [r.speed_mps for r in assembler.feed(sentence) if isinstance(r, Velocity)]
+    assert len(speeds) >= 390
+    # 0.05 m/s per axis: the mean of 400 speeds is within 0.01 m/s of the truth (it was 0.04 m/s high
+    # when the noise was added to the speed's magnitude).
+    assert abs(np.mean(speeds) - 1.5) < 0.01
+    assert 0.03 < np.std(speeds) < 0.07
 
 
 def decode_dead_reckoning(simulator):

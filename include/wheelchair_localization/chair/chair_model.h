@@ -13,6 +13,7 @@
 
 #include "wheelchair_localization/chair/gps_bias_model.h"
 #include "wheelchair_localization/chair/gyro_bias_estimator.h"
+#include "wheelchair_localization/chair/odometry_scale_estimator.h"
 #include "wheelchair_localization/chair/yaw_consistency_gate.h"
 #include "wheelchair_localization/chair/zero_velocity_detector.h"
 #include "wheelchair_localization/filter/measurement_adjuster.h"
@@ -27,6 +28,9 @@ struct ChairModelOptions
   int odometry_sensor_id = -1;  // the wheel odometry (ZUPT detection, constraint)
   int imu_sensor_id = -1;
   int gps_sensor_id = -1;
+  // The GPS' velocity (a twist input whose vx, vy are the receiver's ENU velocity): never fused, its
+  // ground speed teaches the odometry scale.
+  int gps_velocity_sensor_id = -1;
 
   bool diff_drive_constraint = false;
   double lateral_velocity_variance = 1e-4;  // (m/s)^2 of vy = vz = 0
@@ -62,15 +66,24 @@ struct ChairModelOptions
   bool gps_bias_estimation = false;
   double gps_bias_time_constant_s = 300.0;
   double gps_bias_std_m = 2.0;
+  double gps_white_noise_std_m = 0.5;  // fix-to-fix jitter (for the odometry scale's comparisons)
   double gps_innovation_gate_sigma = 4.0;
   // A fix reaches the filter after it has moved on (4800 baud, navsat's timer): up to this
   // late (s) it is moved along by the filter's velocity instead of being dropped.
   double gps_latency_limit_s = 0.5;
+  // Wheel speeds that reach the filter after it has moved on (an IMU sample with a later stamp came
+  // first) are fused at the filter's time up to this lag (s): a chair's speed barely changes in it.
+  double odometry_latency_limit_s = 0.1;
+
+  // The odometry's common scale learnt from GPS displacements (needs gps_bias_estimation, whose
+  // bias parameters it shares) and applied to the wheels' speeds.
+  bool odometry_scale_estimation = false;
+  OdometryScaleOptions odometry_scale;
 
   bool any() const
   {
     return diff_drive_constraint || prefer_gyro_yaw_rate || zero_velocity_updates || gyro_bias_estimation ||
-           magnetic_disturbance_rejection || gps_bias_estimation;
+           magnetic_disturbance_rejection || gps_bias_estimation || odometry_scale_estimation;
   }
 };
 
@@ -85,6 +98,11 @@ struct ChairModelStatus
   double gps_bias_m[2] = { 0.0, 0.0 };
   std::uint64_t gps_fixes_gated = 0;
   std::uint64_t gps_fixes_restated = 0;
+  std::uint64_t odometry_restated = 0;
+  double odometry_scale = 1.0;
+  double odometry_scale_std = 0.0;
+  std::uint64_t odometry_scale_comparisons = 0;
+  std::uint64_t odometry_scale_rejected = 0;
 };
 
 class ChairModel : public filter::MeasurementAdjuster
@@ -100,7 +118,9 @@ public:
   const ChairModelOptions& options() const { return options_; }
 
 private:
-  void adjustOdometry(filter::Measurement& measurement);
+  void adjustOdometry(const filter::Ekf& predicted, filter::Measurement& measurement);
+  void observeGroundSpeed(const filter::Measurement& measurement);
+  bool bringOdometryForward(const filter::Measurement& measurement, double state_time_s);
   void adjustAngularVelocity(filter::Measurement& measurement);
   bool adjustOrientation(const filter::Ekf& predicted, filter::Measurement& measurement);
   bool adjustGps(const filter::Ekf& predicted, filter::Measurement& measurement);
@@ -110,9 +130,11 @@ private:
   GyroBiasEstimator gyro_bias_;
   YawConsistencyGate yaw_gate_;
   GpsBiasModel gps_bias_;
+  OdometryScaleEstimator odometry_scale_;
   std::uint64_t zero_velocity_updates_ = 0;
   std::uint64_t yaw_samples_skipped_ = 0;
   std::uint64_t gps_fixes_restated_ = 0;
+  std::uint64_t odometry_restated_ = 0;
   bool gps_pending_ = false;
   double last_compass_time_s_ = -1.0;
 };

@@ -4,7 +4,10 @@
 // fused as fix - bias with the white part of its variance plus the bias'
 // uncertainty, and the same innovation updates the bias, splitting it between
 // position and bias in proportion to their uncertainties (the augmented EKF's
-// gains with the position-bias cross-covariance left out). An innovation far
+// gains with the position-bias cross-covariance left out). The white part is
+// the rest of the fix's reported variance, more than a receiver's fix-to-fix
+// jitter: that keeps the left-out cross-covariance from making the filter
+// overconfident (with the jitter's 0.5 m the simulated quad came out worse). An innovation far
 // outside its uncertainty (a multipath jump) is not fused. ROS-free.
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_GPS_BIAS_MODEL_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_GPS_BIAS_MODEL_H

@@ -46,9 +46,10 @@ GpsErrors = namedtuple('GpsErrors', [
     'multipath_rate_per_s',       # jumps (more under obstruction: x4)
     'multipath_jump_m',           # (min, max) size
     'multipath_duration_s',       # (min, max)
+    'velocity_noise_std_mps',     # Doppler velocity, per horizontal axis (the BU-353 is specified to 0.1 m/s)
 ])
 DEFAULT_GPS_ERRORS = GpsErrors(2.0, 300.0, 0.5, 1.8, 0.9, 2.2, 1.0 / 40.0, (4.0, 12.0), 1.0 / 300.0, (4.0, 10.0),
-                               (3.0, 12.0))
+                               (3.0, 12.0), 0.05)
 
 
 def merge(defaults, overrides, where):

@@ -103,8 +103,11 @@ class Bu353Emulator(object):
         satellites = SATELLITES_OBSTRUCTED if obstructed else SATELLITES_OPEN
         vdop = 1.6 * hdop
         pdop = math.hypot(hdop, vdop)
-        speed = math.hypot(velocity_enu_mps[0], velocity_enu_mps[1]) + abs(self.rng.normal(0.0, 0.05))
-        course = math.degrees(math.atan2(velocity_enu_mps[0], velocity_enu_mps[1])) % 360.0
+        # Noise on the velocity vector, not on the speed: unbiased while moving, a small positive speed
+        # when still (a receiver's speed is the length of its Doppler velocity).
+        east_mps, north_mps = np.asarray(velocity_enu_mps[:2]) + self.rng.normal(0.0, self.errors.velocity_noise_std_mps, 2)
+        speed = math.hypot(east_mps, north_mps)
+        course = math.degrees(math.atan2(east_mps, north_mps)) % 360.0
         self.fixes += 1
         sats = ','.join('%02d' % s for s in satellites) + ',' * (12 - len(satellites))
         return ''.join(nmea_sentence(body) for body in (

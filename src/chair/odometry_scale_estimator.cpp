@@ -1,0 +1,175 @@
+#include "wheelchair_localization/chair/odometry_scale_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wheelchair_localization/filter/angles.h"
+
+namespace wheelchair_localization
+{
+namespace chair
+{
+
+namespace
+{
+// Odometry samples further apart than this are not integrated across (a dropout, a paused bag).
+constexpr double kMaxOdometryGapS = 1.0;
+}  // namespace
+
+OdometryScaleEstimator::OdometryScaleEstimator(const OdometryScaleOptions& options)
+  : options_(options), variance_(options.initial_std * options.initial_std)
+{
+}
+
+void OdometryScaleEstimator::predict(double time_s)
+{
+  if (time_s_ >= 0.0 && time_s > time_s_)
+  {
+    variance_ += options_.random_walk_per_sqrt_s * options_.random_walk_per_sqrt_s * (time_s - time_s_);
+  }
+  time_s_ = std::max(time_s_, time_s);
+}
+
+void OdometryScaleEstimator::addOdometry(double time_s, double forward_speed_mps, double yaw_rad)
+{
+  const double dt_s = time_s - last_odometry_time_s_;
+  if (last_odometry_time_s_ >= 0.0 && dt_s > 0.0 && dt_s <= kMaxOdometryGapS)
+  {
+    // Trapezoidal in speed, the mean heading of the step (unwrapped).
+    const double mean_speed = 0.5 * (forward_speed_mps + last_speed_mps_);
+    const double mean_yaw = last_yaw_rad_ + 0.5 * filter::wrapAngle(yaw_rad - last_yaw_rad_);
+    odometry_x_m_ += mean_speed * dt_s * std::cos(mean_yaw);
+    odometry_y_m_ += mean_speed * dt_s * std::sin(mean_yaw);
+  }
+  else if (last_odometry_time_s_ >= 0.0 && dt_s > kMaxOdometryGapS)
+  {
+    anchored_ = false;  // the odometry over the gap is unknown: start a new comparison
+  }
+  if (dt_s > 0.0 || last_odometry_time_s_ < 0.0)
+  {
+    last_odometry_time_s_ = time_s;
+    last_speed_mps_ = forward_speed_mps;
+    last_yaw_rad_ = yaw_rad;
+    recent_.push_back({ time_s, forward_speed_mps, yaw_rad });
+    while (recent_.front().time_s < time_s - 2.0 * options_.steady_window_s)
+    {
+      recent_.pop_front();
+    }
+  }
+}
+
+double OdometryScaleEstimator::steadySpeed(double time_s) const
+{
+  // Steady means the two halves of the window have the same mean speed: single samples jump by a
+  // count per period (3 mm in 20 ms is 0.15 m/s), their means over a second do not.
+  const double start_s = time_s - options_.steady_window_s, middle_s = time_s - 0.5 * options_.steady_window_s;
+  double sums[2] = { 0.0, 0.0 };
+  int counts[2] = { 0, 0 };
+  double first_s = -1.0, last_s = -1.0, first_yaw = 0.0, last_yaw = 0.0;
+  for (const OdometrySample& sample : recent_)
+  {
+    if (sample.time_s < start_s || sample.time_s > time_s)
+    {
+      continue;
+    }
+    if (last_s >= 0.0 && sample.time_s - last_s > kMaxOdometryGapS)
+    {
+      return -1.0;
+    }
+    if (first_s < 0.0)
+    {
+      first_s = sample.time_s;
+      first_yaw = sample.yaw_rad;
+    }
+    last_s = sample.time_s;
+    last_yaw = sample.yaw_rad;
+    const int half = sample.time_s < middle_s ? 0 : 1;
+    sums[half] += sample.speed_mps;
+    ++counts[half];
+  }
+  // The samples must cover most of the window (and reach up to the stamp).
+  if (counts[0] == 0 || counts[1] == 0 || last_s - first_s < 0.8 * options_.steady_window_s ||
+      time_s - last_s > kMaxOdometryGapS)
+  {
+    return -1.0;
+  }
+  const double first_half = sums[0] / counts[0], second_half = sums[1] / counts[1];
+  const double mean = (sums[0] + sums[1]) / (counts[0] + counts[1]);
+  const double yaw_rate = std::abs(filter::wrapAngle(last_yaw - first_yaw)) / (last_s - first_s);
+  if (mean < options_.min_speed_mps || std::abs(second_half - first_half) > options_.steady_speed_band_mps ||
+      yaw_rate > options_.max_yaw_rate_radps)
+  {
+    return -1.0;
+  }
+  return mean;
+}
+
+void OdometryScaleEstimator::update(double hh, double hy, double yy, double r, double gate_chi_square)
+{
+  // S = P h h^T + r I; its inverse by Sherman-Morrison: (I - P h h^T / (r + P h^T h)) / r.
+  const double denominator = r + variance_ * hh;
+  const double nis = (yy - variance_ * hy * hy / denominator) / r;
+  ++comparisons_;
+  if (!(nis <= gate_chi_square))
+  {
+    ++rejected_;
+    return;
+  }
+  // K = P h^T S^-1 = P h^T / (r + P h^T h).
+  scale_ += variance_ * hy / denominator;
+  variance_ *= r / denominator;
+}
+
+void OdometryScaleEstimator::addGroundSpeed(double time_s, double speed_mps, double variance_m2ps2)
+{
+  if (std::abs(time_s - last_ground_speed_time_s_) < options_.min_speed_interval_s)
+  {
+    return;
+  }
+  last_ground_speed_time_s_ = time_s;
+  const double odometry_speed = steadySpeed(time_s);
+  if (odometry_speed <= 0.0 || !std::isfinite(speed_mps) || !(variance_m2ps2 > 0.0))
+  {
+    return;
+  }
+  predict(time_s);
+  const double y = speed_mps - scale_ * odometry_speed;
+  update(odometry_speed * odometry_speed, odometry_speed * y, y * y, variance_m2ps2, options_.speed_gate_chi_square);
+}
+
+void OdometryScaleEstimator::addFix(double time_s, double x_m, double y_m, double reported_variance_m2)
+{
+  predict(time_s);
+  const double white_std2 = options_.gps_white_noise_std_m * options_.gps_white_noise_std_m;
+  const double white_variance_m2 =
+      reported_variance_m2 * white_std2 / (white_std2 + options_.gps_bias_std_m * options_.gps_bias_std_m);
+  const Anchor here{ time_s, x_m, y_m, white_variance_m2, odometry_x_m_, odometry_y_m_ };
+  if (!anchored_ || last_odometry_time_s_ < 0.0 || time_s - last_odometry_time_s_ > kMaxOdometryGapS)
+  {
+    anchor_ = here;
+    anchored_ = last_odometry_time_s_ >= 0.0;
+    return;
+  }
+  const double interval_s = time_s - anchor_.time_s;
+  if (interval_s < options_.window_s)
+  {
+    return;
+  }
+  const double h[2] = { odometry_x_m_ - anchor_.odometry_x_m, odometry_y_m_ - anchor_.odometry_y_m };
+  const double z[2] = { x_m - anchor_.x_m, y_m - anchor_.y_m };
+  anchor_ = here;
+  const double hh = h[0] * h[0] + h[1] * h[1];
+  if (hh < options_.min_displacement_m * options_.min_displacement_m)
+  {
+    return;
+  }
+  // z = scale h + e, e per axis: the bias' change over the interval and the two fixes' white errors.
+  const double bias_change_variance = 2.0 * options_.gps_bias_std_m * options_.gps_bias_std_m *
+                                      (1.0 - std::exp(-interval_s / options_.gps_bias_time_constant_s));
+  const double r = bias_change_variance + white_variance_m2 + here.white_variance_m2;
+  const double y[2] = { z[0] - scale_ * h[0], z[1] - scale_ * h[1] };
+  update(hh, h[0] * y[0] + h[1] * y[1], y[0] * y[0] + y[1] * y[1], r, options_.gate_chi_square);
+}
+
+}  // namespace chair
+}  // namespace wheelchair_localization
