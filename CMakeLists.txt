@@ -16,6 +16,7 @@ find_package(catkin REQUIRED COMPONENTS
   message_generation
   nav_msgs
   roscpp
+  rosgraph_msgs
   rospy
   sensor_msgs
   std_srvs
@@ -37,7 +38,7 @@ generate_messages(DEPENDENCIES geometry_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_navsat
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp rospy
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs rospy
                  sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
   DEPENDS EIGEN3 GeographicLib
 )
@@ -69,7 +70,6 @@ target_link_libraries(${PROJECT_NAME}_chair ${PROJECT_NAME}_filter)
 # ROS wrapper pieces shared by the node and its tests.
 add_library(${PROJECT_NAME}_ros
   src/ros/chair_model_parameters.cpp
-  src/ros/cycle_pacer.cpp
   src/ros/ekf_diagnostics.cpp
   src/ros/ekf_node.cpp
   src/ros/ekf_parameters.cpp
@@ -122,7 +122,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_fusion_scheduler.cpp
   )
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
-  catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp test/gtest/test_cycle_pacer.cpp)
+  catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
 
   catkin_add_gtest(test_chair_model test/gtest/test_chair_model.cpp)

@@ -12,6 +12,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <depend>roscpp</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>rospy</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>

@@ -105,7 +105,7 @@ UpdateResult Ekf::correct(const Measurement& measurement_in)
   StateVector state = state_;
   state.noalias() += gain * innovation.residual;
   StateMatrix covariance = covariance_;
-  josephCovarianceUpdate(covariance, gain, measurement);
+  josephCovarianceUpdate(covariance, gain, innovation);
   if (!state.allFinite() || !covariance.allFinite())
   {
     result.outcome = UpdateOutcome::kRejectedNumerical;

@@ -130,29 +130,25 @@ GainMatrix kalmanGain(const Innovation& innovation, const Eigen::LLT<Measurement
   return innovation_covariance_llt.solve(innovation.state_cross_covariance.transpose()).transpose();
 }
 
-void josephCovarianceUpdate(StateMatrix& covariance, const GainMatrix& gain, const Measurement& measurement)
+void josephCovarianceUpdate(StateMatrix& covariance, const GainMatrix& gain, const Innovation& innovation)
 {
-  const int m = measurement.size();
-  const auto& idx = measurement.state_indices;
-
-  // A = (I - K H) P = P - K (H P); H P is the measured rows of P.
-  Eigen::Matrix<double, Eigen::Dynamic, kStateSize, 0, kStateSize, kStateSize> measured_rows(m, kStateSize);
-  for (int r = 0; r < m; ++r)
+  // (I - K H) P (I - K H)^T + K R K^T = P - K C^T - C K^T + K S K^T with C = P H^T, S = H P H^T + R
+  // (both from the innovation): exact for any K, which is the Joseph form's point, and written as
+  // P + [K S - C, -K] [K, C]^T it is a single 15 x 2m x 15 product.
+  const int m = static_cast<int>(gain.cols());
+  const GainMatrix& c = innovation.state_cross_covariance;
+  Eigen::Matrix<double, kStateSize, Eigen::Dynamic, 0, kStateSize, 2 * kStateSize> left(kStateSize, 2 * m);
+  Eigen::Matrix<double, kStateSize, Eigen::Dynamic, 0, kStateSize, 2 * kStateSize> right(kStateSize, 2 * m);
+  left.leftCols(m).noalias() = gain.lazyProduct(innovation.covariance);
+  left.leftCols(m) -= c;
+  left.rightCols(m) = -gain;
+  right.leftCols(m) = gain;
+  right.rightCols(m) = c;
+  // As 2m fixed-size rank-one updates: for these sizes faster than a general product.
+  for (int k = 0; k < 2 * m; ++k)
   {
-    measured_rows.row(r) = covariance.row(idx[r]);
+    covariance.noalias() += left.col(k) * right.col(k).transpose();
   }
-  StateMatrix a = covariance;
-  a.noalias() -= gain * measured_rows;
-
-  // A (I - K H)^T = A - (A H^T) K^T; A H^T is the measured columns of A.
-  GainMatrix measured_columns(kStateSize, m);
-  for (int c = 0; c < m; ++c)
-  {
-    measured_columns.col(c) = a.col(idx[c]);
-  }
-  covariance = a;
-  covariance.noalias() -= measured_columns * gain.transpose();
-  covariance.noalias() += gain * measurement.covariance * gain.transpose();
 }
 
 }  // namespace filter

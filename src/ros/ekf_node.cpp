@@ -5,7 +5,6 @@
 #include <ros/callback_queue.h>
 #include <tf2_eigen/tf2_eigen.h>
 
-#include "wheelchair_localization/ros/cycle_pacer.h"
 #include "wheelchair_localization/ros/filter_output.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 
@@ -52,6 +51,13 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   {
     transforms_.listen();  // map -> odom needs odom -> base_link from the start
   }
+  if (ros::Time::isSimTime())
+  {
+    // roscpp serves /clock on its internal queue, which never wakes ours: without this the loop
+    // would have to guess when the next tick comes and poll for it (a wake-up per guess).
+    clock_subscriber_ = nh.subscribe<rosgraph_msgs::Clock>(
+        "/clock", 1, [this](const rosgraph_msgs::Clock::ConstPtr& tick) { latest_clock_ = tick->clock; });
+  }
 }
 
 void EkfNode::enqueue(const filter::Measurement& measurement)
@@ -62,16 +68,21 @@ void EkfNode::enqueue(const filter::Measurement& measurement)
   }
 }
 
+namespace
+{
+// The longest the loop sleeps, so that a shutdown (or a paused clock's resumption) is noticed.
+constexpr double kMaximumWaitS = 0.1;
+}  // namespace
+
 void EkfNode::spin()
 {
   ros::CallbackQueue& queue = *ros::getGlobalCallbackQueue();
   const ros::Duration period(1.0 / parameters_.frequency_hz);
   ros::Time next_cycle;
-  CyclePacer pacer;
   while (ros::ok())
   {
-    const ros::Time now = ros::Time::now();
-    const ros::WallTime wall_now = ros::WallTime::now();
+    // Our /clock callback may run before roscpp's own has moved the clock: take the later of the two.
+    const ros::Time now = std::max(ros::Time::now(), latest_clock_);
     const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
     if (!now.isZero() && (next_cycle.isZero() || now >= next_cycle || time_jumped_back))
     {
@@ -81,10 +92,11 @@ void EkfNode::spin()
       const bool behind = next_cycle.isZero() || time_jumped_back || now - next_cycle > period;
       next_cycle = behind ? now + period : next_cycle + period;
     }
-    const double wait_s = next_cycle.isZero() ?
-                              CyclePacer::kMinimumWaitS :
-                              pacer.wallWaitS(wall_now.toSec(), now.toSec(), (next_cycle - now).toSec(),
-                                              ros::Time::isSimTime());
+    // Under simulated time a /clock tick wakes the loop (see the constructor); under wall time it
+    // sleeps until the next cycle is due.
+    const double wait_s = clock_subscriber_ || next_cycle.isZero() ?
+                              kMaximumWaitS :
+                              std::min(kMaximumWaitS, std::max(0.0, (next_cycle - ros::Time::now()).toSec()));
     queue.callAvailable(ros::WallDuration(wait_s));
   }
 }

@@ -48,11 +48,11 @@ def input_topics(config):
 
 
 def clock_hz(rate, filter_frequency_hz):
-    """rosbag publishes /clock at a wall-clock rate (100 Hz unless told): scale it with the
+    """rosbag publishes /clock at a wall-clock rate (ROSBAG_DEFAULT_CLOCK_HZ unless told): scale it with the
     playback rate so that simulated time advances in half filter periods. Steps of a
     whole period would skip a cycle whenever a tick comes a little early; shorter steps
     cost CPU, since every /clock message wakes every node."""
-    return max(100.0, 2.0 * rate * filter_frequency_hz)
+    return max(ROSBAG_DEFAULT_CLOCK_HZ, 2.0 * rate * filter_frequency_hz)
 
 
 def free_port():
@@ -111,8 +111,12 @@ def wait_for_subscriptions(node_name, topics, master_uri=None, timeout_s=30.0):
     return False
 
 
-def replay_bag(bag_path, config_path, rate=2.0, progress=None):
-    """Plays `bag_path` (with its clock) into ekf_node configured by `config_path`."""
+ROSBAG_DEFAULT_CLOCK_HZ = 100.0
+
+
+def replay_bag(bag_path, config_path, rate=2.0, progress=None, clock_rate_hz=None):
+    """Plays `bag_path` (with its clock, at `clock_rate_hz` wall ticks per second, by default
+    clock_hz()'s) into ekf_node configured by `config_path`."""
     with open(config_path) as config_file:
         config = yaml.safe_load(config_file)
     topics = input_topics(config)
@@ -138,8 +142,8 @@ def replay_bag(bag_path, config_path, rate=2.0, progress=None):
             raise RuntimeError('ekf_node did not subscribe to %s' % ', '.join(topics))
         cpu_before = process_cpu_s(node.pid)
         wall_before = time.time()
-        player = subprocess.Popen(['rosbag', 'play', '--clock', '--hz', str(clock_hz(rate, float(config.get('frequency', 30.0)))), '-q', '-r', str(rate),
-                                   bag_path],
+        ticks_hz = clock_rate_hz or clock_hz(rate, float(config.get('frequency', 30.0)))
+        player = subprocess.Popen(['rosbag', 'play', '--clock', '--hz', str(ticks_hz), '-q', '-r', str(rate), bag_path],
                                   env=master.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                   universal_newlines=True)
         while player.poll() is None:

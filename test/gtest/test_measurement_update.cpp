@@ -67,7 +67,7 @@ TEST(MeasurementUpdate, ScalarGainAndJosephMatchTextbook)
   const GainMatrix k = kalmanGain(innovation, llt);
   EXPECT_DOUBLE_EQ(k(kX, 0), 0.8);
   EXPECT_DOUBLE_EQ(k(kY, 0), 0.0);
-  josephCovarianceUpdate(p, k, m);
+  josephCovarianceUpdate(p, k, innovation);
   EXPECT_NEAR(p(kX, kX), 0.8, 1e-12);
   EXPECT_NEAR(p(kY, kY), 1.0, 1e-12);
 }
@@ -92,8 +92,18 @@ TEST(MeasurementUpdate, JosephEqualsDenseFormWithCorrelations)
   const Eigen::MatrixXd i_kh = Eigen::MatrixXd::Identity(kStateSize, kStateSize) - k_dense * h;
   const Eigen::MatrixXd expected =
       i_kh * p * i_kh.transpose() + k_dense * Eigen::MatrixXd(m.covariance) * k_dense.transpose();
-  josephCovarianceUpdate(p, k, m);
-  EXPECT_LT((Eigen::MatrixXd(p) - expected).cwiseAbs().maxCoeff(), 1e-10);
+  StateMatrix p_optimal = p;
+  josephCovarianceUpdate(p_optimal, k, innovation);
+  EXPECT_LT((Eigen::MatrixXd(p_optimal) - expected).cwiseAbs().maxCoeff(), 1e-10);
+
+  // The Joseph form holds for any gain, not only the optimal one (that is what it is for).
+  const GainMatrix k_off = k * 0.7;
+  const Eigen::MatrixXd i_kh_off = Eigen::MatrixXd::Identity(kStateSize, kStateSize) - Eigen::MatrixXd(k_off) * h;
+  const Eigen::MatrixXd expected_off = i_kh_off * p * i_kh_off.transpose() +
+                                       Eigen::MatrixXd(k_off) * Eigen::MatrixXd(m.covariance) *
+                                           Eigen::MatrixXd(k_off).transpose();
+  josephCovarianceUpdate(p, k_off, innovation);
+  EXPECT_LT((Eigen::MatrixXd(p) - expected_off).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 TEST(MeasurementUpdate, AngleResidualTakesShortWay)

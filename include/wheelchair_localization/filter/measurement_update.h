@@ -61,8 +61,9 @@ bool passesMahalanobisGate(double squared_distance, double threshold);
 // K = P H^T S^-1.
 GainMatrix kalmanGain(const Innovation& innovation, const Eigen::LLT<MeasurementMatrix>& innovation_covariance_llt);
 
-// P = (I - K H) P (I - K H)^T + K R K^T, in O(n^2 m) using H's selection structure.
-void josephCovarianceUpdate(StateMatrix& covariance, const GainMatrix& gain, const Measurement& measurement);
+// P = (I - K H) P (I - K H)^T + K R K^T, in O(n^2 m) from the innovation's P H^T and S
+// (computed from the same P).
+void josephCovarianceUpdate(StateMatrix& covariance, const GainMatrix& gain, const Innovation& innovation);
 
 }  // namespace filter
 }  // namespace wheelchair_localization

@@ -10,6 +10,7 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -62,6 +63,9 @@ private:
   ros::Publisher odometry_publisher_;
   ros::Publisher acceleration_publisher_;
   ros::Subscriber set_pose_subscriber_;
+  // Under simulated time: /clock on our own queue too, so a tick wakes the loop (see spin()).
+  ros::Subscriber clock_subscriber_;
+  ros::Time latest_clock_;
   ros::ServiceServer set_pose_service_;
   ros::ServiceServer toggle_service_;
   ros::ServiceServer enable_service_;
