@@ -354,6 +354,7 @@ ChairModelStatus ChairModel::status() const
   status.compass_disturbed = yaw_gate_.disturbed();
   status.compass_disturbances = yaw_gate_.disturbances();
   status.yaw_samples_skipped = yaw_samples_skipped_;
+  status.gyro_gaps = yaw_gate_.rateGaps();
   status.gps_bias_m[0] = gps_bias_.bias(0);
   status.gps_bias_m[1] = gps_bias_.bias(1);
   status.gps_fixes_gated = gps_bias_.rejected();

@@ -15,9 +15,21 @@ YawConsistencyGate::YawConsistencyGate(double window_s, double threshold, double
 {
 }
 
+namespace
+{
+// Rate samples further apart than this (a dropout, a burst of late samples) are not integrated
+// across: a turn begun or ended in the gap would look like a disturbed compass. The window restarts.
+constexpr double kMaxRateGapS = 0.1;
+}  // namespace
+
 void YawConsistencyGate::addRate(double time_s, double yaw_rate_radps)
 {
-  if (last_rate_time_s_ >= 0.0 && time_s > last_rate_time_s_)
+  if (last_rate_time_s_ >= 0.0 && time_s > last_rate_time_s_ + kMaxRateGapS)
+  {
+    samples_.clear();
+    ++rate_gaps_;
+  }
+  else if (last_rate_time_s_ >= 0.0 && time_s > last_rate_time_s_)
   {
     // Trapezoidal integration between samples.
     integrated_rad_ += 0.5 * (yaw_rate_radps + last_rate_) * (time_s - last_rate_time_s_);

@@ -115,6 +115,28 @@ TEST(YawConsistencyGate, AcceptsAYawThatFollowsTheGyroAndStopsADriftingOne)
   EXPECT_FALSE(gate.disturbed());
 }
 
+TEST(YawConsistencyGate, AGapInTheGyroRatesRestartsTheWindowInsteadOfFlaggingTheCompass)
+{
+  chair::YawConsistencyGate gate(2.0, 10.83, 1.2e-7, 2.0);
+  const double variance = std::pow(0.2 * M_PI / 180.0, 2);
+  // Still for 3 s, then a 0.3 s gap in the rates (a dropout) in which the chair turned 20 degrees;
+  // the compass saw the turn. Integrating across the gap would miss it and flag the compass.
+  for (int i = 0; i <= 300; ++i)
+  {
+    gate.addRate(i * 0.01, 0.0);
+    EXPECT_TRUE(gate.accept(i * 0.01, 0.0, variance, variance, 0.0, 1e-4));
+  }
+  const double turned = 20.0 * M_PI / 180.0;
+  for (int i = 0; i <= 200; ++i)
+  {
+    const double t = 3.3 + i * 0.01;
+    gate.addRate(t, 0.0);
+    EXPECT_TRUE(gate.accept(t, turned, variance, variance, turned, 1e-4)) << t;
+  }
+  EXPECT_EQ(gate.rateGaps(), 1u);
+  EXPECT_EQ(gate.disturbances(), 0u);
+}
+
 TEST(GpsBiasModel, AConstantOffsetBecomesBiasNotMotionAndJumpsAreGated)
 {
   chair::GpsBiasModel model(300.0, 2.0, 4.0);

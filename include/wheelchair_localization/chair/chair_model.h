@@ -95,6 +95,7 @@ struct ChairModelStatus
   bool compass_disturbed = false;
   std::uint64_t compass_disturbances = 0;
   std::uint64_t yaw_samples_skipped = 0;  // skipped or down-weighted
+  std::uint64_t gyro_gaps = 0;            // the compass window restarted after a gap in the gyro's rates
   double gps_bias_m[2] = { 0.0, 0.0 };
   std::uint64_t gps_fixes_gated = 0;
   std::uint64_t gps_fixes_restated = 0;

@@ -33,6 +33,7 @@ public:
   bool disturbed() const { return disturbed_; }
   double lastWindowStatistic() const { return last_statistic_; }
   std::uint64_t disturbances() const { return disturbances_; }
+  std::uint64_t rateGaps() const { return rate_gaps_; }  // the window restarted after a gap in the rates
 
 private:
   struct Sample
@@ -50,6 +51,7 @@ private:
   double disturbed_since_s_ = 0.0;
   double last_statistic_ = 0.0;
   std::uint64_t disturbances_ = 0;
+  std::uint64_t rate_gaps_ = 0;
 };
 
 }  // namespace chair
