@@ -124,6 +124,7 @@ void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::Diagnos
   status.add("rejected: numerical", counters.rejected_numerical);
   status.add("rejected: older than filter state", counters.rejected_late);
   status.add("dropped: no transform", sensor.dropped_no_transform());
+  status.add("dropped by the wheelchair model", counters.dropped_by_model);
   status.add("last NIS", counters.last_nis);
   status.add("mean NIS", counters.nis_count > 0 ? counters.nis_sum / counters.nis_count : 0.0);
 }

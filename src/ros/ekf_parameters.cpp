@@ -1,9 +1,8 @@
 #include "wheelchair_localization/ros/ekf_parameters.h"
 
-#include <algorithm>
-
 #include "wheelchair_localization/ros/chair_model_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <set>

@@ -161,16 +161,23 @@ def test_orientus_over_range_on_brick_is_flagged_and_the_driver_drops_it():
     assert assembler.samples == 0 and assembler.dropped_over_range >= 40
 
 
+def drive_gps_east(seed, seconds, start_east_m, speed_mps, record_type):
+    """The BU-353 emulator (in the open, one epoch a second) on an antenna driving east at 5 m north,
+    and its decoded records of one type."""
+    gps = Bu353Emulator(error_models.DEFAULT_GPS_ERRORS, np.random.default_rng(seed), route('outdoor_quad').origin)
+    parser, assembler = NmeaStreamParser(), FixAssembler()
+    records = []
+    for second in range(1, seconds + 1):
+        gps.update(1.0, obstructed=False)
+        antenna = np.array([start_east_m + speed_mps * second, 5.0, 1.1])
+        for sentence in parser.feed(gps.output(float(second), antenna, (speed_mps, 0.0), False)):
+            records += [r for r in assembler.feed(sentence) if isinstance(r, record_type)]
+    return gps, parser, assembler, records
+
+
 def test_gps_emulator_sentences_parse_to_fixes_near_the_truth_and_outages_to_no_fix():
     origin = route('outdoor_quad').origin
-    gps = Bu353Emulator(error_models.DEFAULT_GPS_ERRORS, np.random.default_rng(3), origin)
-    parser, assembler = NmeaStreamParser(), FixAssembler()
-    fixes = []
-    for second in range(1, 61):
-        gps.update(1.0, obstructed=False)
-        data = gps.output(float(second), np.array([10.0 + second, 5.0, 1.1]), (1.0, 0.0), False)
-        for sentence in parser.feed(data):
-            fixes += [r for r in assembler.feed(sentence) if isinstance(r, Fix)]
+    gps, parser, assembler, fixes = drive_gps_east(3, 60, 10.0, 1.0, Fix)
     assert len(fixes) == 60 and parser.bad_checksums == 0 and parser.parse_errors == 0
     for second, fix in zip(range(1, 61), fixes):
         inverse = Geodesic.WGS84.Inverse(origin.latitude_deg, origin.longitude_deg, fix.latitude_deg,
@@ -186,14 +193,8 @@ def test_gps_emulator_sentences_parse_to_fixes_near_the_truth_and_outages_to_no_
 
 
 def test_gps_emulator_ground_speed_is_unbiased_while_moving():
-    origin = route('outdoor_quad').origin
-    gps = Bu353Emulator(error_models.DEFAULT_GPS_ERRORS, np.random.default_rng(5), origin)
-    parser, assembler = NmeaStreamParser(), FixAssembler()
-    speeds = []
-    for second in range(1, 401):
-        gps.update(1.0, obstructed=False)
-        for sentence in parser.feed(gps.output(float(second), np.array([1.5 * second, 0.0, 1.1]), (1.5, 0.0), False)):
-            speeds += [r.speed_mps for r in assembler.feed(sentence) if isinstance(r, Velocity)]
+    _, _, _, velocities = drive_gps_east(5, 400, 0.0, 1.5, Velocity)
+    speeds = [v.speed_mps for v in velocities]
     assert len(speeds) >= 390
     # 0.05 m/s per axis: the mean of 400 speeds is within 0.01 m/s of the truth (it was 0.04 m/s high
     # when the noise was added to the speed's magnitude).
