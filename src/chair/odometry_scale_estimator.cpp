@@ -155,9 +155,10 @@ void OdometryScaleEstimator::addFix(double time_s, double x_m, double y_m, doubl
   {
     return;
   }
-  const double h[2] = { odometry_x_m_ - anchor_.odometry_x_m, odometry_y_m_ - anchor_.odometry_y_m };
-  const double z[2] = { x_m - anchor_.x_m, y_m - anchor_.y_m };
-  anchor_ = here;
+  const Anchor start = anchor_;
+  anchor_ = here;  // comparisons do not overlap
+  const double h[2] = { odometry_x_m_ - start.odometry_x_m, odometry_y_m_ - start.odometry_y_m };
+  const double z[2] = { x_m - start.x_m, y_m - start.y_m };
   const double hh = h[0] * h[0] + h[1] * h[1];
   if (hh < options_.min_displacement_m * options_.min_displacement_m)
   {
@@ -166,7 +167,7 @@ void OdometryScaleEstimator::addFix(double time_s, double x_m, double y_m, doubl
   // z = scale h + e, e per axis: the bias' change over the interval and the two fixes' white errors.
   const double bias_change_variance = 2.0 * options_.gps_bias_std_m * options_.gps_bias_std_m *
                                       (1.0 - std::exp(-interval_s / options_.gps_bias_time_constant_s));
-  const double r = bias_change_variance + white_variance_m2 + here.white_variance_m2;
+  const double r = bias_change_variance + start.white_variance_m2 + here.white_variance_m2;
   const double y[2] = { z[0] - scale_ * h[0], z[1] - scale_ * h[1] };
   update(hh, h[0] * y[0] + h[1] * y[1], y[0] * y[0] + y[1] * y[1], r, options_.gate_chi_square);
 }
