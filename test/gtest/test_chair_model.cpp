@@ -205,6 +205,28 @@ TEST(OdometryScaleEstimator, LearnsTheTyresScaleFromCorrelatedGpsAndGatesAJump)
   EXPECT_LE(estimator.rejected(), 3u);
 }
 
+TEST(OdometryScaleEstimator, AComparisonWeighsTheBiasChangeAndBothFixesJitter)
+{
+  // 60 s east at 1 m/s; a fix at each end, the first with a poor DOP (reported 40 m^2), the second a
+  // good one (4.25 m^2), both exactly on the odometry's track.
+  const chair::OdometryScaleOptions options;
+  chair::OdometryScaleEstimator estimator(options);
+  estimator.addOdometry(0.0, 1.0, 0.0);
+  estimator.addFix(0.0, 0.0, 0.0, 40.0);
+  for (int step = 1; step <= 600; ++step)
+  {
+    estimator.addOdometry(0.1 * step, 1.0, 0.0);
+  }
+  estimator.addFix(60.0, 60.0, 0.0, 4.25);
+  ASSERT_EQ(estimator.comparisons(), 1u);
+  const double share = 0.25 / 4.25;  // jitter : bias = 0.5^2 : 2^2
+  const double r = 2.0 * 4.0 * (1.0 - std::exp(-60.0 / 300.0)) + share * 40.0 + share * 4.25;
+  const double prior = 0.02 * 0.02 + 1e-10 * 60.0;
+  const double hh = 60.0 * 60.0;
+  EXPECT_NEAR(estimator.variance(), prior * r / (r + prior * hh), 1e-12);
+  EXPECT_NEAR(estimator.scale(), 1.0, 1e-12);
+}
+
 TEST(OdometryScaleEstimator, LearnsFromGroundSpeedOnlyWhileDrivingSteadilyStraight)
 {
   const double true_scale = 0.988;
