@@ -32,29 +32,31 @@ void OdometryScaleEstimator::predict(double time_s)
 
 void OdometryScaleEstimator::addOdometry(double time_s, double forward_speed_mps, double yaw_rad)
 {
-  const double dt_s = time_s - last_odometry_time_s_;
-  if (last_odometry_time_s_ >= 0.0 && dt_s > 0.0 && dt_s <= kMaxOdometryGapS)
+  if (!recent_.empty())
   {
-    // Trapezoidal in speed, the mean heading of the step (unwrapped).
-    const double mean_speed = 0.5 * (forward_speed_mps + last_speed_mps_);
-    const double mean_yaw = last_yaw_rad_ + 0.5 * filter::wrapAngle(yaw_rad - last_yaw_rad_);
-    odometry_x_m_ += mean_speed * dt_s * std::cos(mean_yaw);
-    odometry_y_m_ += mean_speed * dt_s * std::sin(mean_yaw);
-  }
-  else if (last_odometry_time_s_ >= 0.0 && dt_s > kMaxOdometryGapS)
-  {
-    anchored_ = false;  // the odometry over the gap is unknown: start a new comparison
-  }
-  if (dt_s > 0.0 || last_odometry_time_s_ < 0.0)
-  {
-    last_odometry_time_s_ = time_s;
-    last_speed_mps_ = forward_speed_mps;
-    last_yaw_rad_ = yaw_rad;
-    recent_.push_back({ time_s, forward_speed_mps, yaw_rad });
-    while (recent_.front().time_s < time_s - 2.0 * options_.steady_window_s)
+    const OdometrySample& last = recent_.back();
+    const double dt_s = time_s - last.time_s;
+    if (dt_s <= 0.0)
     {
-      recent_.pop_front();
+      return;
     }
+    if (dt_s <= kMaxOdometryGapS)
+    {
+      // Trapezoidal in speed, the mean heading of the step (unwrapped).
+      const double mean_speed = 0.5 * (forward_speed_mps + last.speed_mps);
+      const double mean_yaw = last.yaw_rad + 0.5 * filter::wrapAngle(yaw_rad - last.yaw_rad);
+      odometry_x_m_ += mean_speed * dt_s * std::cos(mean_yaw);
+      odometry_y_m_ += mean_speed * dt_s * std::sin(mean_yaw);
+    }
+    else
+    {
+      anchored_ = false;  // the odometry over the gap is unknown: start a new comparison
+    }
+  }
+  recent_.push_back({ time_s, forward_speed_mps, yaw_rad });
+  while (recent_.front().time_s < time_s - 2.0 * options_.steady_window_s)
+  {
+    recent_.pop_front();
   }
 }
 
@@ -144,10 +146,10 @@ void OdometryScaleEstimator::addFix(double time_s, double x_m, double y_m, doubl
   const double white_variance_m2 =
       reported_variance_m2 * white_std2 / (white_std2 + options_.gps_bias_std_m * options_.gps_bias_std_m);
   const Anchor here{ time_s, x_m, y_m, white_variance_m2, odometry_x_m_, odometry_y_m_ };
-  if (!anchored_ || last_odometry_time_s_ < 0.0 || time_s - last_odometry_time_s_ > kMaxOdometryGapS)
+  if (!anchored_ || recent_.empty() || time_s - recent_.back().time_s > kMaxOdometryGapS)
   {
     anchor_ = here;
-    anchored_ = last_odometry_time_s_ >= 0.0;
+    anchored_ = !recent_.empty();
     return;
   }
   const double interval_s = time_s - anchor_.time_s;

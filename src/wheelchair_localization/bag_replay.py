@@ -47,6 +47,9 @@ def input_topics(config):
     return topics
 
 
+ROSBAG_DEFAULT_CLOCK_HZ = 100.0
+
+
 def clock_hz(rate, filter_frequency_hz):
     """rosbag publishes /clock at a wall-clock rate (ROSBAG_DEFAULT_CLOCK_HZ unless told): scale it with the
     playback rate so that simulated time advances in half filter periods. Steps of a
@@ -109,9 +112,6 @@ def wait_for_subscriptions(node_name, topics, master_uri=None, timeout_s=30.0):
             return True
         time.sleep(0.1)
     return False
-
-
-ROSBAG_DEFAULT_CLOCK_HZ = 100.0
 
 
 def replay_bag(bag_path, config_path, rate=2.0, progress=None, clock_rate_hz=None):

@@ -87,9 +87,9 @@ private:
   double scale_ = 1.0;
   double variance_;
   double time_s_ = -1.0;
-  // The unscaled odometry integrated in the world frame since the start, and its last sample.
+  // The unscaled odometry integrated in the world frame since the start.
   double odometry_x_m_ = 0.0, odometry_y_m_ = 0.0;
-  double last_odometry_time_s_ = -1.0, last_speed_mps_ = 0.0, last_yaw_rad_ = 0.0;
+  // The last seconds of odometry samples (the steadiness test); back() is the latest.
   std::deque<OdometrySample> recent_;
   double last_ground_speed_time_s_ = -1e300;
   bool anchored_ = false;

@@ -105,7 +105,8 @@ class Bu353Emulator(object):
         pdop = math.hypot(hdop, vdop)
         # Noise on the velocity vector, not on the speed: unbiased while moving, a small positive speed
         # when still (a receiver's speed is the length of its Doppler velocity).
-        east_mps, north_mps = np.asarray(velocity_enu_mps[:2]) + self.rng.normal(0.0, self.errors.velocity_noise_std_mps, 2)
+        noise = self.rng.normal(0.0, self.errors.velocity_noise_std_mps, 2)
+        east_mps, north_mps = np.asarray(velocity_enu_mps[:2]) + noise
         speed = math.hypot(east_mps, north_mps)
         course = math.degrees(math.atan2(east_mps, north_mps)) % 360.0
         self.fixes += 1
