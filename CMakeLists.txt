@@ -70,11 +70,13 @@ target_link_libraries(${PROJECT_NAME}_chair ${PROJECT_NAME}_filter)
 # ROS wrapper pieces shared by the node and its tests.
 add_library(${PROJECT_NAME}_ros
   src/ros/chair_model_parameters.cpp
+  src/ros/cycle_sleep_policy.cpp
   src/ros/ekf_diagnostics.cpp
   src/ros/ekf_node.cpp
   src/ros/ekf_parameters.cpp
   src/ros/filter_output.cpp
   src/ros/measurement_conversion.cpp
+  src/ros/network_thread_cycles.cpp
   src/ros/parameter_reading.cpp
   src/ros/sensor_subscriber.cpp
   src/ros/transform_lookup.cpp
@@ -112,6 +114,8 @@ if(benchmark_FOUND)
   add_executable(ekf_core_bench EXCLUDE_FROM_ALL bench/ekf_core_bench.cpp)
   target_link_libraries(ekf_core_bench ${PROJECT_NAME}_filter benchmark::benchmark)
 endif()
+add_executable(roscpp_floor_node EXCLUDE_FROM_ALL bench/roscpp_floor_node.cpp)
+target_link_libraries(roscpp_floor_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -124,6 +128,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
   catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
+  catkin_add_gtest(test_cycle_sleep_policy test/gtest/test_cycle_sleep_policy.cpp)
+  target_link_libraries(test_cycle_sleep_policy ${PROJECT_NAME}_ros gtest_main)
 
   catkin_add_gtest(test_chair_model test/gtest/test_chair_model.cpp)
   target_link_libraries(test_chair_model ${PROJECT_NAME}_chair gtest_main)

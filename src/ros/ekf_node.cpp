@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include <ros/callback_queue.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "wheelchair_localization/ros/filter_output.h"
@@ -16,7 +15,8 @@ namespace ros_interface
 EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   : parameters_(parameters)
   , scheduler_(parameters.ekfOptions(), parameters.schedulerOptions())
-  , transforms_(parameters.transform_timeout_s)
+  , cycles_(nh, parameters.frequency_hz, [this](const ros::Time& now) { cycle(now); })
+  , transforms_(&cycles_.queue())
   , enabled_(!parameters.disabled_at_startup)
 {
   if (parameters_.chair_model.any())
@@ -25,12 +25,13 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
     scheduler_.setAdjuster(chair_model_.get());
   }
   const FrameNames frames{ parameters_.world_frame, parameters_.base_link_frame };
-  ros::NodeHandle sensor_nh(nh);  // sensor callbacks wait for the cycle (see spin())
-  sensor_nh.setCallbackQueue(&sensor_queue_);
+  // Every callback of ours runs in the network thread, between its reads (see spin()).
+  ros::NodeHandle node_nh(nh);
+  node_nh.setCallbackQueue(&cycles_.queue());
   for (std::size_t i = 0; i < parameters_.sensors.size(); ++i)
   {
     sensors_.emplace_back(new SensorSubscriber(
-        sensor_nh, parameters_.sensors[i], static_cast<int>(i), frames, parameters_.gravitational_acceleration_mps2,
+        node_nh, parameters_.sensors[i], static_cast<int>(i), frames, parameters_.gravitational_acceleration_mps2,
         transforms_, scheduler_.filter(), [this](const filter::Measurement& m) { enqueue(m); }));
     ROS_INFO_STREAM("ekf_node: " << parameters_.sensors[i].name << " <- " << nh.resolveName(parameters_.sensors[i].topic));
   }
@@ -43,20 +44,13 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   {
     acceleration_publisher_ = nh.advertise<geometry_msgs::AccelWithCovarianceStamped>("accel/filtered", 20);
   }
-  set_pose_subscriber_ = nh.subscribe("set_pose", 1, &EkfNode::onSetPoseTopic, this);
-  set_pose_service_ = nh.advertiseService("set_pose", &EkfNode::onSetPose, this);
-  toggle_service_ = nh.advertiseService("toggle", &EkfNode::onToggle, this);
-  enable_service_ = nh.advertiseService("enable", &EkfNode::onEnable, this);
+  set_pose_subscriber_ = node_nh.subscribe("set_pose", 1, &EkfNode::onSetPoseTopic, this);
+  set_pose_service_ = node_nh.advertiseService("set_pose", &EkfNode::onSetPose, this);
+  toggle_service_ = node_nh.advertiseService("toggle", &EkfNode::onToggle, this);
+  enable_service_ = node_nh.advertiseService("enable", &EkfNode::onEnable, this);
   if (parameters_.world_frame == parameters_.map_frame)
   {
     transforms_.listen();  // map -> odom needs odom -> base_link from the start
-  }
-  if (ros::Time::isSimTime())
-  {
-    // roscpp serves /clock on its internal queue, which never wakes ours: without this the loop
-    // would have to guess when the next tick comes and poll for it (a wake-up per guess).
-    clock_subscriber_ = nh.subscribe<rosgraph_msgs::Clock>(
-        "/clock", 1, [this](const rosgraph_msgs::Clock::ConstPtr& tick) { latest_clock_ = tick->clock; });
   }
 }
 
@@ -68,37 +62,9 @@ void EkfNode::enqueue(const filter::Measurement& measurement)
   }
 }
 
-namespace
-{
-// The longest the loop sleeps, so that a shutdown (or a paused clock's resumption) is noticed.
-constexpr double kMaximumWaitS = 0.1;
-}  // namespace
-
 void EkfNode::spin()
 {
-  ros::CallbackQueue& queue = *ros::getGlobalCallbackQueue();
-  const ros::Duration period(1.0 / parameters_.frequency_hz);
-  ros::Time next_cycle;
-  while (ros::ok())
-  {
-    // Our /clock callback may run before roscpp's own has moved the clock: take the later of the two.
-    const ros::Time now = std::max(ros::Time::now(), latest_clock_);
-    const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
-    if (!now.isZero() && (next_cycle.isZero() || now >= next_cycle || time_jumped_back))
-    {
-      sensor_queue_.callAvailable();
-      cycle(now);
-      // Keep the phase, but never try to catch up on missed cycles.
-      const bool behind = next_cycle.isZero() || time_jumped_back || now - next_cycle > period;
-      next_cycle = behind ? now + period : next_cycle + period;
-    }
-    // Under simulated time a /clock tick wakes the loop (see the constructor); under wall time it
-    // sleeps until the next cycle is due.
-    const double wait_s = clock_subscriber_ || next_cycle.isZero() ?
-                              kMaximumWaitS :
-                              std::min(kMaximumWaitS, std::max(0.0, (next_cycle - ros::Time::now()).toSec()));
-    queue.callAvailable(ros::WallDuration(wait_s));
-  }
+  cycles_.spin();
 }
 
 void EkfNode::cycle(const ros::Time& now)

@@ -11,6 +11,7 @@
 #include <ros/param.h>
 
 #include "wheelchair_localization/ros/parameter_reading.h"
+#include "wheelchair_localization/ros/transform_lookup.h"
 
 namespace wheelchair_localization
 {
@@ -305,6 +306,10 @@ EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<s
   }
   p.chair_model = loadChairModelOptions(nh, p.sensors, p.smooth_lagged_data);
   findIgnored(nh, p, ignored);
+  if (p.transform_timeout_s > 0.0)
+  {
+    ignored.push_back(kTransformTimeoutNotice);
+  }
   return p;
 }
 

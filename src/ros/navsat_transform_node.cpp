@@ -43,7 +43,7 @@ Eigen::Isometry3d poseOf(const nav_msgs::Odometry& odometry)
 
 NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
                                          const NavSatParameters& parameters)
-  : parameters_(parameters), transforms_(parameters.transform_timeout_s)
+  : parameters_(parameters)
 {
   start_time_ = ros::Time::now();
   imu_subscriber_ = nh.subscribe("imu/data", 10, &NavSatTransformNode::onImu, this);
@@ -370,6 +370,10 @@ int runNavSatTransformNode(int argc, char** argv)
   {
     ROS_FATAL_STREAM("navsat_transform_node: " << error.what());
     return 2;
+  }
+  if (parameters.transform_timeout_s > 0.0)
+  {
+    ROS_WARN_STREAM("navsat_transform_node: " << kTransformTimeoutNotice);
   }
   NavSatTransformNode node(nh, private_nh, parameters);
   ros::spin();

@@ -8,6 +8,10 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
+const char* const kTransformTimeoutNotice =
+    "transform_timeout: accepted, but tf lookups do not wait (no tf thread); a lookup at a message's time "
+    "that fails uses the latest transform";
+
 std::string stripLeadingSlash(const std::string& frame_id)
 {
   return !frame_id.empty() && frame_id[0] == '/' ? frame_id.substr(1) : frame_id;
@@ -17,7 +21,9 @@ void TransformLookup::listen()
 {
   if (!listener_)
   {
-    listener_.reset(new tf2_ros::TransformListener(buffer_, ros::NodeHandle(), false));
+    ros::NodeHandle nh;
+    nh.setCallbackQueue(queue_);  // null: the global queue
+    listener_.reset(new tf2_ros::TransformListener(buffer_, nh, false));
   }
 }
 
@@ -32,9 +38,7 @@ bool TransformLookup::lookup(const std::string& target, const std::string& sourc
   listen();
   try
   {
-    // tf2 logs an error for any non-zero timeout without a dedicated tf thread; zero means "no wait".
-    target_from_source = tf2::transformToEigen(timeout_.isZero() ? buffer_.lookupTransform(target, source, time)
-                                                                 : buffer_.lookupTransform(target, source, time, timeout_));
+    target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, time));
     return true;
   }
   catch (const tf2::TransformException&)

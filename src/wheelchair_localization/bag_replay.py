@@ -5,8 +5,10 @@ message). The node runs as a separate process, exactly as on the robot; its CPU
 time is read from /proc, so the figure is the node's own cost, not the player's.
 """
 import collections
+import json
 import os
 import re
+import shlex
 import socket
 import subprocess
 import sys
@@ -114,9 +116,13 @@ def wait_for_subscriptions(node_name, topics, master_uri=None, timeout_s=30.0):
     return False
 
 
-def replay_bag(bag_path, config_path, rate=2.0, progress=None, clock_rate_hz=None):
+EKF_NODE_COMMAND = ('rosrun', 'wheelchair_localization', 'ekf_node')
+
+
+def replay_bag(bag_path, config_path, rate=2.0, progress=None, clock_rate_hz=None, node_command=EKF_NODE_COMMAND):
     """Plays `bag_path` (with its clock, at `clock_rate_hz` wall ticks per second, by default
-    clock_hz()'s) into ekf_node configured by `config_path`."""
+    clock_hz()'s) into ekf_node configured by `config_path`. `node_command` runs another node in
+    ekf_node's place (bench/replay's baselines); it is named ekf_node and gets the same parameters."""
     with open(config_path) as config_file:
         config = yaml.safe_load(config_file)
     topics = input_topics(config)
@@ -126,11 +132,16 @@ def replay_bag(bag_path, config_path, rate=2.0, progress=None, clock_rate_hz=Non
         os.environ.update(ROS_MASTER_URI=master.uri, ROS_HOSTNAME='127.0.0.1')
         subprocess.check_call(['rosparam', 'set', '/use_sim_time', 'true'], env=master.env)
         subprocess.check_call(['rosparam', 'load', config_path, '/ekf_node'], env=master.env)
-        node = subprocess.Popen(['rosrun', 'wheelchair_localization', 'ekf_node', '__name:=ekf_node'],
+        node = subprocess.Popen(list(node_command) + ['__name:=ekf_node'],
                                 env=master.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                 universal_newlines=True)
         import rospy
         from nav_msgs.msg import Odometry
+        if rospy.core.is_initialized():
+            # rospy cannot move to another master: the observer would never see an output, and
+            # the node, having no subscriber, would not even send them (its CPU would look low).
+            raise RuntimeError('replay_bag runs once per process (rospy is tied to the first private master); '
+                               'run further replays in new processes (python3 -m wheelchair_localization.bag_replay)')
         rospy.init_node('replay_observer', anonymous=True, disable_signals=True)
         outputs = {'count': 0, 'last': None}
 
@@ -187,13 +198,29 @@ def main(argv=None):
     parser.add_argument('bag')
     parser.add_argument('config', help='ekf_node parameters (robot_localization YAML)')
     parser.add_argument('--rate', type=float, default=2.0, help='playback rate (default 2x)')
+    parser.add_argument('--clock-hz', type=float, default=None,
+                        help='/clock ticks per wall second (default: enough for two per filter period)')
+    parser.add_argument('--node', default=' '.join(EKF_NODE_COMMAND),
+                        help='command that runs the node in ekf_node\'s place (default: %(default)s)')
+    parser.add_argument('--json', action='store_true', help='print the figures as one JSON object')
     args = parser.parse_args(argv)
+    if args.json:
+        result = replay_bag(args.bag, args.config, args.rate, clock_rate_hz=args.clock_hz,
+                            node_command=shlex.split(args.node))
+        print(json.dumps({'input_messages': result.input_messages, 'output_messages': result.output_messages,
+                          'cpu_s': result.cpu_s, 'wall_s': result.wall_s}))
+        return result
 
     def progress(count):
         sys.stdout.write('\r  %d filtered outputs so far' % count)
         sys.stdout.flush()
-    result = replay_bag(args.bag, args.config, args.rate, progress if sys.stdout.isatty() else None)
+    result = replay_bag(args.bag, args.config, args.rate, progress if sys.stdout.isatty() else None,
+                        clock_rate_hz=args.clock_hz, node_command=shlex.split(args.node))
     if sys.stdout.isatty():
         sys.stdout.write('\n')
     print(format_result(result))
     return result
+
+
+if __name__ == '__main__':
+    main()

@@ -66,12 +66,14 @@ class EkfNodeBadParameters(unittest.TestCase):
 
     def test_unsupported_and_unknown_parameters_are_named(self):
         parameters = dict(VALID)
-        parameters.update({'use_control': True, 'odom0_nodlay': True, 'twist3': 'x', 'frequencyy': 3})
+        parameters.update({'use_control': True, 'odom0_nodlay': True, 'twist3': 'x', 'frequencyy': 3,
+                           'transform_timeout': 0.2})
         code, output = run_ekf_node('reports_ignored', parameters, run_for_s=3.0)
         self.assertIn('use_control: a robot_localization parameter ekf_node does not support yet', output)
         self.assertIn('odom0_nodlay: not a parameter of ekf_node', output)
         self.assertIn('twist3: sensor numbering must be contiguous', output)
         self.assertIn('frequencyy: not a parameter of ekf_node', output)
+        self.assertIn('transform_timeout: accepted, but tf lookups do not wait', output)
 
 
 if __name__ == '__main__':

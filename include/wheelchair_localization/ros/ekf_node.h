@@ -8,9 +8,7 @@
 #include <vector>
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Clock.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -19,6 +17,7 @@
 #include "wheelchair_localization/filter/fusion_scheduler.h"
 #include "wheelchair_localization/ros/ekf_diagnostics.h"
 #include "wheelchair_localization/ros/ekf_parameters.h"
+#include "wheelchair_localization/ros/network_thread_cycles.h"
 #include "wheelchair_localization/ros/sensor_subscriber.h"
 #include "wheelchair_localization/ros/transform_lookup.h"
 
@@ -32,12 +31,7 @@ class EkfNode
 public:
   EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters);
 
-  // Serves callbacks and runs a filter cycle every 1/frequency seconds of ROS
-  // time until shutdown. Replaces ros::Timer, whose manager thread polls at
-  // 1 kHz under simulated time. Sensor messages wait in their own queue and are
-  // taken in a batch just before each cycle: the filter only fuses at cycle
-  // times anyway, and one wakeup per cycle instead of one per message is most
-  // of the CPU a message costs.
+  // Runs the filter until shutdown, in roscpp's network thread (NetworkThreadCycles).
   void spin();
 
 private:
@@ -53,19 +47,16 @@ private:
   void reset();
 
   EkfNodeParameters parameters_;
-  ros::CallbackQueue sensor_queue_;
   filter::FusionScheduler scheduler_;
   std::unique_ptr<chair::ChairModel> chair_model_;  // only when a wheelchair option is on
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  NetworkThreadCycles cycles_;  // before everything that registers callbacks on its queue
   TransformLookup transforms_;
   std::vector<std::unique_ptr<SensorSubscriber>> sensors_;
   std::unique_ptr<EkfDiagnostics> diagnostics_;
   ros::Publisher odometry_publisher_;
   ros::Publisher acceleration_publisher_;
   ros::Subscriber set_pose_subscriber_;
-  // Under simulated time: /clock on our own queue too, so a tick wakes the loop (see spin()).
-  ros::Subscriber clock_subscriber_;
-  ros::Time latest_clock_;
   ros::ServiceServer set_pose_service_;
   ros::ServiceServer toggle_service_;
   ros::ServiceServer enable_service_;

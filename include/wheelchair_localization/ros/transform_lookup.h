@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <ros/callback_queue.h>
 #include <ros/time.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -19,13 +20,16 @@ namespace ros_interface
 // only subscribed to once a lookup between different frames is first needed
 // (or listen() is called): a node whose sensors all report in base_link never
 // deserialises the tf traffic, its own broadcasts included. The listener runs
-// on the global callback queue, not a thread of its own. A lookup at the
+// on the given callback queue (the global one by default), not a thread of its
+// own, so a lookup cannot wait for a transform to arrive (the thread that would
+// receive it is the one waiting): robot_localization's transform_timeout is
+// accepted by name, and reported at start-up, but lookups never wait. A lookup at the
 // message's time that fails falls back to the latest transform, as
 // robot_localization does, so a static mount published once still works.
 class TransformLookup
 {
 public:
-  explicit TransformLookup(double timeout_s) : timeout_(timeout_s) {}
+  explicit TransformLookup(ros::CallbackQueue* queue = nullptr) : queue_(queue) {}
 
   void listen();
   void clear() { buffer_.clear(); }
@@ -39,9 +43,12 @@ public:
 private:
   tf2_ros::Buffer buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
-  ros::Duration timeout_;
+  ros::CallbackQueue* queue_;
   std::uint64_t failures_ = 0;
 };
+
+// What a node reports at start-up for a non-zero transform_timeout.
+extern const char* const kTransformTimeoutNotice;
 
 // tf2 rejects frame ids with a leading slash; ROS 1 messages still carry them.
 std::string stripLeadingSlash(const std::string& frame_id);

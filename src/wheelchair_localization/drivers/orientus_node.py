@@ -96,8 +96,11 @@ class OrientusDriver(object):
             math.radians(parameters.roll_pitch_std_dev_deg), math.radians(parameters.heading_std_dev_deg),
             parameters.angular_velocity_std_dev_radps, parameters.linear_acceleration_std_dev_mps2,
             parameters.magnetic_field_std_dev_tesla, parameters.use_device_std_dev)
-        self.imu_publisher = rospy.Publisher('imu/data', Imu, queue_size=100)
-        self.mag_publisher = rospy.Publisher('imu/mag', MagneticField, queue_size=100)
+        # A second of samples at the device's 1 kHz: one serial read can carry a burst of them, and rospy
+        # drops the oldest beyond the queue while its sending thread is held up (a loaded machine lost 6 of
+        # 282 with 100).
+        self.imu_publisher = rospy.Publisher('imu/data', Imu, queue_size=1000)
+        self.mag_publisher = rospy.Publisher('imu/mag', MagneticField, queue_size=1000)
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
         self.device_information = None
         self.published = 0

@@ -1,0 +1,62 @@
+// Runs a node's periodic work ("cycles", every 1/frequency seconds of ROS time)
+// in roscpp's network thread instead of a spinner and a timer thread.
+//
+// That thread reads every socket; between two reads it calls us. We take the
+// node's callbacks (sensors, /clock, services: everything the node registers
+// on queue()) from their own queue, run a cycle when one is due, and then sleep
+// until shortly before the next one (CycleSleepPolicy), so that the messages of
+// one period are read in one wake-up. The usual design (a spinner thread woken
+// per message, a timer thread, the network thread woken again by every publish)
+// spends most of a message's CPU on those hand-offs, and ros::Timer polls at
+// 1 kHz under simulated time.
+//
+// Since everything runs in one thread, the node needs no locks; in exchange a
+// cycle must not block (tf lookups here never wait), and the node's other
+// traffic waits at most one sleep (kMaximumSleepS).
+#ifndef WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H
+#define WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H
+
+#include <functional>
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include "wheelchair_localization/ros/cycle_sleep_policy.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+class NetworkThreadCycles
+{
+public:
+  using Cycle = std::function<void(const ros::Time& now)>;
+
+  NetworkThreadCycles(const ros::NodeHandle& nh, double frequency_hz, Cycle cycle);
+
+  // The queue the node's callbacks go on (ros::NodeHandle::setCallbackQueue).
+  ros::CallbackQueue& queue() { return queue_; }
+
+  // Until shutdown. The calling thread only serves the global queue, on which
+  // a well-behaved node has nothing.
+  void spin();
+
+private:
+  void runBetweenReads();
+
+  ros::CallbackQueue queue_;
+  ros::Duration period_;
+  Cycle cycle_;
+  CycleSleepPolicy sleep_policy_;
+  ros::Subscriber clock_subscriber_;  // under simulated time only
+  ros::Time latest_clock_;
+  ros::Time last_cycle_time_;
+  ros::Time next_cycle_;
+  ros::WallTime sleep_until_;  // under simulated time: the sleep after a cycle
+};
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H

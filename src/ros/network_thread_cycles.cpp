@@ -1,0 +1,88 @@
+#include "wheelchair_localization/ros/network_thread_cycles.h"
+
+#include <algorithm>
+#include <utility>
+
+#include <ros/poll_manager.h>
+#include <rosgraph_msgs/Clock.h>
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+namespace
+{
+// The longest the network thread sleeps: what other traffic (a service call, a new
+// connection, tf) may have to wait for, and how late a shutdown is noticed.
+constexpr double kMaximumSleepS = 0.05;
+}  // namespace
+
+NetworkThreadCycles::NetworkThreadCycles(const ros::NodeHandle& nh, double frequency_hz, Cycle cycle)
+  : period_(1.0 / frequency_hz), cycle_(std::move(cycle)), sleep_policy_(1.0 / frequency_hz, kMaximumSleepS)
+{
+  if (ros::Time::isSimTime())
+  {
+    // roscpp moves ros::Time on its own thread, which may not have run yet when the network
+    // thread calls us after reading a tick: the tick itself, on our queue, is what makes a cycle due.
+    ros::NodeHandle clock_nh(nh);
+    clock_nh.setCallbackQueue(&queue_);
+    clock_subscriber_ = clock_nh.subscribe<rosgraph_msgs::Clock>(
+        "/clock", 1, [this](const rosgraph_msgs::Clock::ConstPtr& tick) { latest_clock_ = tick->clock; });
+  }
+}
+
+void NetworkThreadCycles::spin()
+{
+  const boost::signals2::connection network_thread =
+      ros::PollManager::instance()->addPollThreadListener([this]() { runBetweenReads(); });
+  while (ros::ok())
+  {
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.1));
+  }
+  ros::PollManager::instance()->removePollThreadListener(network_thread);
+}
+
+void NetworkThreadCycles::runBetweenReads()
+{
+  if (!ros::ok())
+  {
+    return;  // shutting down: publishers and the clock are going away
+  }
+  queue_.callAvailable();
+  // Under simulated time our tick may be newer than roscpp's clock: take the later of the two.
+  const ros::Time now = clock_subscriber_ ? std::max(ros::Time::now(), latest_clock_) : ros::Time::now();
+  const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
+  if (!now.isZero() && (next_cycle_.isZero() || now >= next_cycle_ || time_jumped_back))
+  {
+    cycle_(now);
+    last_cycle_time_ = now;
+    // Keep the phase, but never try to catch up on missed cycles.
+    const bool behind = next_cycle_.isZero() || time_jumped_back || now - next_cycle_ > period_;
+    next_cycle_ = behind ? now + period_ : next_cycle_ + period_;
+    if (clock_subscriber_)
+    {
+      const ros::WallTime wall_now = ros::WallTime::now();
+      sleep_policy_.recordSimulatedCycle(now.toSec(), wall_now.toSec());
+      sleep_until_ = wall_now + ros::WallDuration(sleep_policy_.sleepBeforeTick());
+    }
+    return;  // no sleep yet: the network thread first sends what the cycle published
+  }
+  if (clock_subscriber_)
+  {
+    // The due tick has to be read off its socket: sleep only through most of the wait for it.
+    const ros::WallTime wall_now = ros::WallTime::now();
+    if (wall_now < sleep_until_)
+    {
+      (sleep_until_ - wall_now).sleep();
+    }
+    return;
+  }
+  ros::WallDuration(sleep_policy_.sleepUntilCycle(now.toSec(), next_cycle_.toSec())).sleep();
+  // Without this the read that follows would wait for traffic (up to 0.1 s) instead of
+  // taking what arrived during the sleep and handing the due cycle back to us at once.
+  ros::PollManager::instance()->getPollSet().signal();
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization
