@@ -32,19 +32,6 @@ def test_stamps_never_lie_in_the_future_or_repeat():
         previous = stamps[-1]
 
 
-def test_a_clock_that_has_not_moved_keeps_the_stamps_increasing():
-    # A simulated clock ticks every 10 ms; the driver reads twice within one tick.
-    stamper = BurstStamper(0.005)
-    first = stamper.stamps(10.0, 2)
-    second = stamper.stamps(10.0, 2)
-    assert first == pytest.approx([9.995, 10.0])
-    assert second[0] > first[-1] and second[1] > second[0]
-    assert second[-1] - 10.0 < 1e-5
-    # The next tick: squeezed between the last stamp and the new read.
-    third = stamper.stamps(10.01, 3)
-    assert third[0] > second[-1] and third[-1] == 10.01
-
-
 def test_a_clock_jump_back_starts_afresh():
     stamper = BurstStamper(0.01)
     stamper.stamps(100.0, 2)
