@@ -12,7 +12,6 @@ from sensor_msgs.msg import Imu, MagneticField
 from wheelchair_localization.calibration import magcal, magcal_tool
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.parameters import ParameterError
-from wheelchair_localization.imu.burst_stamps import BurstStamper
 from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
 from wheelchair_localization.protocols import anpp
 
@@ -102,7 +101,6 @@ class OrientusDriver(object):
         # 282 with 100).
         self.imu_publisher = rospy.Publisher('imu/data', Imu, queue_size=1000)
         self.mag_publisher = rospy.Publisher('imu/mag', MagneticField, queue_size=1000)
-        self.stamper = BurstStamper(1.0 / parameters.rate_hz)
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
         self.device_information = None
         self.published = 0
@@ -115,8 +113,7 @@ class OrientusDriver(object):
                 link.write(packet)
 
     def on_bytes(self, data):
-        receive_time = rospy.Time.now()
-        samples = []  # (imu sample or None, magnetic field or None), one per raw sensors packet
+        stamp = rospy.Time.now()
         for packet in self.decoder.feed(data):
             record = self.interpreter.interpret(packet)
             if record is None:
@@ -128,10 +125,6 @@ class OrientusDriver(object):
                 rospy.logwarn('orientus refused packet %d (result %d)', record.packet_id, record.result)
                 continue
             sample, magnetic = self.assembler.feed(record)
-            if sample is not None or magnetic is not None:
-                samples.append((sample, magnetic))
-        for (sample, magnetic), stamp_s in zip(samples, self.stamper.stamps(receive_time.to_sec(), len(samples))):
-            stamp = rospy.Time.from_sec(stamp_s)
             if sample is not None:
                 self._publish_imu(sample, stamp)
             if magnetic is not None:
