@@ -66,6 +66,11 @@ void NetworkThreadCycles::runBetweenReads()
       sleep_policy_.recordSimulatedCycle(now.toSec(), wall_now.toSec());
       sleep_until_ = wall_now + ros::WallDuration(sleep_policy_.sleepBeforeTick());
     }
+    else
+    {
+      // A cycle that published nothing would otherwise leave the read waiting for traffic, not for us.
+      ros::PollManager::instance()->getPollSet().signal();
+    }
     return;  // no sleep yet: the network thread first sends what the cycle published
   }
   if (clock_subscriber_)

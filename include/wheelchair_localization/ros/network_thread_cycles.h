@@ -12,7 +12,7 @@
 //
 // Since everything runs in one thread, the node needs no locks; in exchange a
 // cycle must not block (tf lookups here never wait), and the node's other
-// traffic waits at most one sleep (kMaximumSleepS).
+// traffic waits at most one sleep (0.05 s).
 #ifndef WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H
 #define WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H
 
