@@ -109,7 +109,8 @@ int main(int argc, char** argv)
   if (design == "network_thread")
   {
     std::unique_ptr<FloorNode> node;
-    NetworkThreadCycles cycles(nh, frequency_hz, [&node](const ros::Time& now) { node->cycle(now); });
+    NetworkThreadCycles cycles(nh, frequency_hz,
+                               [&node](const ros::Time& now, const ros::Time&) { node->cycle(now); });
     node.reset(new FloorNode(nh, private_nh, &cycles.queue(), frequency_hz));
     cycles.spin();
     return 0;

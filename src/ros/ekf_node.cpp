@@ -15,7 +15,8 @@ namespace ros_interface
 EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   : parameters_(parameters)
   , scheduler_(parameters.ekfOptions(), parameters.schedulerOptions())
-  , cycles_(nh, parameters.frequency_hz, [this](const ros::Time& now) { cycle(now); })
+  , cycles_(nh, parameters.frequency_hz,
+            [this](const ros::Time& now, const ros::Time& previous_cycle) { cycle(now, previous_cycle); })
   , transforms_(&cycles_.queue())
   , enabled_(!parameters.disabled_at_startup)
 {
@@ -67,17 +68,13 @@ void EkfNode::spin()
   cycles_.spin();
 }
 
-void EkfNode::cycle(const ros::Time& now)
+void EkfNode::cycle(const ros::Time& now, const ros::Time& previous_cycle)
 {
-  if (!last_cycle_time_.isZero() && now < last_cycle_time_)
+  if (parameters_.reset_on_time_jump && !previous_cycle.isZero() && now < previous_cycle)
   {
-    if (parameters_.reset_on_time_jump)
-    {
-      ROS_WARN_STREAM("ekf_node: time jumped back by " << (last_cycle_time_ - now).toSec() << " s; resetting");
-      reset();
-    }
+    ROS_WARN_STREAM("ekf_node: time jumped back by " << (previous_cycle - now).toSec() << " s; resetting");
+    reset();
   }
-  last_cycle_time_ = now;
   if (enabled_)
   {
     scheduler_.integrateUpTo(now.toSec());

@@ -55,7 +55,7 @@ void NetworkThreadCycles::runBetweenReads()
   const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
   if (!now.isZero() && (next_cycle_.isZero() || now >= next_cycle_ || time_jumped_back))
   {
-    cycle_(now);
+    cycle_(now, last_cycle_time_);
     last_cycle_time_ = now;
     // Keep the phase, but never try to catch up on missed cycles.
     const bool behind = next_cycle_.isZero() || time_jumped_back || now - next_cycle_ > period_;

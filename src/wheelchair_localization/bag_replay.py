@@ -204,21 +204,20 @@ def main(argv=None):
                         help='command that runs the node in ekf_node\'s place (default: %(default)s)')
     parser.add_argument('--json', action='store_true', help='print the figures as one JSON object')
     args = parser.parse_args(argv)
-    if args.json:
-        result = replay_bag(args.bag, args.config, args.rate, clock_rate_hz=args.clock_hz,
-                            node_command=shlex.split(args.node))
-        print(json.dumps({'input_messages': result.input_messages, 'output_messages': result.output_messages,
-                          'cpu_s': result.cpu_s, 'wall_s': result.wall_s}))
-        return result
+    show_progress = sys.stdout.isatty() and not args.json
 
     def progress(count):
         sys.stdout.write('\r  %d filtered outputs so far' % count)
         sys.stdout.flush()
-    result = replay_bag(args.bag, args.config, args.rate, progress if sys.stdout.isatty() else None,
+    result = replay_bag(args.bag, args.config, args.rate, progress if show_progress else None,
                         clock_rate_hz=args.clock_hz, node_command=shlex.split(args.node))
-    if sys.stdout.isatty():
+    if show_progress:
         sys.stdout.write('\n')
-    print(format_result(result))
+    if args.json:
+        print(json.dumps({'input_messages': result.input_messages, 'output_messages': result.output_messages,
+                          'cpu_s': result.cpu_s, 'wall_s': result.wall_s}))
+    else:
+        print(format_result(result))
     return result
 
 

@@ -35,7 +35,7 @@ public:
   void spin();
 
 private:
-  void cycle(const ros::Time& now);
+  void cycle(const ros::Time& now, const ros::Time& previous_cycle);
   void enqueue(const filter::Measurement& measurement);
   void publish(const ros::Time& now);
   void publishTransform(const filter::StateVector& state, const ros::Time& stamp);
@@ -61,7 +61,6 @@ private:
   ros::ServiceServer toggle_service_;
   ros::ServiceServer enable_service_;
   bool enabled_ = true;
-  ros::Time last_cycle_time_;
   double last_published_state_time_s_ = -1.0;
 };
 

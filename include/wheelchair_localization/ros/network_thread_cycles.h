@@ -31,7 +31,9 @@ namespace ros_interface
 class NetworkThreadCycles
 {
 public:
-  using Cycle = std::function<void(const ros::Time& now)>;
+  // previous_cycle: the time of the cycle before (zero before the first); later
+  // than `now` after the clock jumped back.
+  using Cycle = std::function<void(const ros::Time& now, const ros::Time& previous_cycle)>;
 
   NetworkThreadCycles(const ros::NodeHandle& nh, double frequency_hz, Cycle cycle);
 
