@@ -76,6 +76,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ekf_parameters.cpp
   src/ros/filter_output.cpp
   src/ros/measurement_conversion.cpp
+  src/ros/network_thread_clock.cpp
   src/ros/network_thread_cycles.cpp
   src/ros/parameter_reading.cpp
   src/ros/sensor_subscriber.cpp
@@ -130,6 +131,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
   catkin_add_gtest(test_cycle_sleep_policy test/gtest/test_cycle_sleep_policy.cpp)
   target_link_libraries(test_cycle_sleep_policy ${PROJECT_NAME}_ros gtest_main)
+  catkin_add_gtest(test_network_thread_clock test/gtest/test_network_thread_clock.cpp)
+  target_link_libraries(test_network_thread_clock ${PROJECT_NAME}_ros gtest_main)
 
   catkin_add_gtest(test_chair_model test/gtest/test_chair_model.cpp)
   target_link_libraries(test_chair_model ${PROJECT_NAME}_chair gtest_main)
@@ -144,6 +147,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/ekf_node_interfaces.test)
   add_rostest(test/rostest/ekf_node_jackal_bag.test)
   add_rostest(test/rostest/ekf_node_bad_parameters.test)
+  add_rostest(test/rostest/ekf_node_simulated_clock.test)
   add_rostest(test/rostest/encoder_odometry_pty.test)
   add_rostest(test/rostest/orientus_driver_pty.test)
   add_rostest(test/rostest/nmea_gps_driver_pty.test)

@@ -8,6 +8,7 @@
 //   _design:=network_thread  ekf_node's own loop (NetworkThreadCycles).
 // Topics come from the same parameters as ekf_node's (odomN, imuN, poseN,
 // twistN) and `frequency`, so it runs from an ekf_node configuration.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -94,7 +95,15 @@ private:
 
 int main(int argc, char** argv)
 {
-  ros::init(argc, argv, "roscpp_floor_node");
+  // ekf_node's loop comes with its start-up (network_thread_clock.h); the usual node with ros::init.
+  if (std::find(argv, argv + argc, std::string("_design:=network_thread")) != argv + argc)
+  {
+    wheelchair_localization::ros_interface::initRosWithNetworkThreadClock(argc, argv, "roscpp_floor_node");
+  }
+  else
+  {
+    ros::init(argc, argv, "roscpp_floor_node");
+  }
   ros::NodeHandle nh;
   ros::NodeHandle private_nh("~");
   double frequency_hz = 30.0;

@@ -209,7 +209,7 @@ void EkfNode::reset()
 
 int runEkfNode(int argc, char** argv)
 {
-  ros::init(argc, argv, "ekf_node");
+  initRosWithNetworkThreadClock(argc, argv, "ekf_node");
   ros::NodeHandle nh;
   ros::NodeHandle private_nh("~");
   EkfNodeParameters parameters;

@@ -4,7 +4,6 @@
 #include <utility>
 
 #include <ros/poll_manager.h>
-#include <rosgraph_msgs/Clock.h>
 
 namespace wheelchair_localization
 {
@@ -23,12 +22,8 @@ NetworkThreadCycles::NetworkThreadCycles(const ros::NodeHandle& nh, double frequ
 {
   if (ros::Time::isSimTime())
   {
-    // roscpp moves ros::Time on its own thread, which may not have run yet when the network
-    // thread calls us after reading a tick: the tick itself, on our queue, is what makes a cycle due.
-    ros::NodeHandle clock_nh(nh);
-    clock_nh.setCallbackQueue(&queue_);
-    clock_subscriber_ = clock_nh.subscribe<rosgraph_msgs::Clock>(
-        "/clock", 1, [this](const rosgraph_msgs::Clock::ConstPtr& tick) { latest_clock_ = tick->clock; });
+    // The tick itself, read on our queue, is what makes a cycle due.
+    clock_.reset(new NetworkThreadClock(nh, &queue_));
   }
 }
 
@@ -50,8 +45,8 @@ void NetworkThreadCycles::runBetweenReads()
     return;  // shutting down: publishers and the clock are going away
   }
   queue_.callAvailable();
-  // Under simulated time our tick may be newer than roscpp's clock: take the later of the two.
-  const ros::Time now = clock_subscriber_ ? std::max(ros::Time::now(), latest_clock_) : ros::Time::now();
+  // Where roscpp moves ros::Time on its own thread, our tick may be the newer: take the later of the two.
+  const ros::Time now = clock_ ? std::max(ros::Time::now(), clock_->latest()) : ros::Time::now();
   const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
   if (!now.isZero() && (next_cycle_.isZero() || now >= next_cycle_ || time_jumped_back))
   {
@@ -60,7 +55,7 @@ void NetworkThreadCycles::runBetweenReads()
     // Keep the phase, but never try to catch up on missed cycles.
     const bool behind = next_cycle_.isZero() || time_jumped_back || now - next_cycle_ > period_;
     next_cycle_ = behind ? now + period_ : next_cycle_ + period_;
-    if (clock_subscriber_)
+    if (clock_)
     {
       const ros::WallTime wall_now = ros::WallTime::now();
       sleep_policy_.recordSimulatedCycle(now.toSec(), wall_now.toSec());
@@ -73,7 +68,7 @@ void NetworkThreadCycles::runBetweenReads()
     }
     return;  // no sleep yet: the network thread first sends what the cycle published
   }
-  if (clock_subscriber_)
+  if (clock_)
   {
     // The due tick has to be read off its socket: sleep only through most of the wait for it.
     const ros::WallTime wall_now = ros::WallTime::now();

@@ -17,11 +17,13 @@
 #define WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H
 
 #include <functional>
+#include <memory>
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include "wheelchair_localization/ros/cycle_sleep_policy.h"
+#include "wheelchair_localization/ros/network_thread_clock.h"
 
 namespace wheelchair_localization
 {
@@ -51,8 +53,7 @@ private:
   ros::Duration period_;
   Cycle cycle_;
   CycleSleepPolicy sleep_policy_;
-  ros::Subscriber clock_subscriber_;  // under simulated time only
-  ros::Time latest_clock_;
+  std::unique_ptr<NetworkThreadClock> clock_;  // under simulated time only
   ros::Time last_cycle_time_;
   ros::Time next_cycle_;
   ros::WallTime sleep_until_;  // under simulated time: the sleep after a cycle
