@@ -54,12 +54,14 @@ void NetworkThreadCycles::runBetweenReads()
     last_cycle_time_ = now;
     // Keep the phase, but never try to catch up on missed cycles.
     const bool behind = next_cycle_.isZero() || time_jumped_back || now - next_cycle_ > period_;
+    const ros::Time due = next_cycle_.isZero() || time_jumped_back ? now : next_cycle_;
     next_cycle_ = behind ? now + period_ : next_cycle_ + period_;
     if (clock_)
     {
-      const ros::WallTime wall_now = ros::WallTime::now();
-      sleep_policy_.recordSimulatedCycle(now.toSec(), wall_now.toSec());
-      sleep_until_ = wall_now + ros::WallDuration(sleep_policy_.sleepBeforeTick());
+      const double wall_now_s = ros::WallTime::now().toSec();
+      sleep_policy_.recordSimulatedCycle(due.toSec(), now.toSec(), wall_now_s, tick_seen_);
+      sleep_until_.fromSec(sleep_policy_.wakeBeforeTick(next_cycle_.toSec(), wall_now_s));
+      tick_seen_ = TickSeen::kWithoutSleep;
     }
     else
     {
@@ -70,11 +72,17 @@ void NetworkThreadCycles::runBetweenReads()
   }
   if (clock_)
   {
-    // The due tick has to be read off its socket: sleep only through most of the wait for it.
+    // The due tick has to be read off its socket: whether it was there when the sleep
+    // ended, or is waited for from here, tells the policy when it arrived.
     const ros::WallTime wall_now = ros::WallTime::now();
     if (wall_now < sleep_until_)
     {
       (sleep_until_ - wall_now).sleep();
+      tick_seen_ = TickSeen::kOnWaking;
+    }
+    else if (tick_seen_ == TickSeen::kOnWaking || tick_seen_ == TickSeen::kWithoutSleep)
+    {
+      tick_seen_ = TickSeen::kAfterWaiting;
     }
     return;
   }

@@ -1,79 +1,226 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "wheelchair_localization/ros/cycle_sleep_policy.h"
 
 using wheelchair_localization::ros_interface::CycleSleepPolicy;
+using wheelchair_localization::ros_interface::TickSeen;
+
+namespace
+{
+
+// 20 ms cycles (50 Hz) played at 2x: 10 ms of wall time per period.
+constexpr double kPeriodS = 0.02;
+constexpr double kWallPeriodS = 0.01;
+constexpr double kMaximumSleepS = 0.05;
+constexpr double kLateMarginS = 0.1 * kWallPeriodS;
+
+// Cycles on the grid 1.00, 1.02, ... whose ticks arrive at 100.003 + 0.01 k wall seconds.
+double dueS(int k) { return 1.0 + kPeriodS * k; }
+double arrivalS(int k) { return 100.003 + kWallPeriodS * k; }
+
+double sleepS(CycleSleepPolicy& policy, double next_due_s, double wall_now_s)
+{
+  return policy.wakeBeforeTick(next_due_s, wall_now_s) - wall_now_s;
+}
+
+// Cycles 0..count-1 whose ticks were waited for, as at a start: the rate and an arrival are known.
+void startWithArrivals(CycleSleepPolicy& policy, int count = 7)
+{
+  for (int k = 0; k < count; ++k)
+  {
+    policy.recordSimulatedCycle(dueS(k), dueS(k), arrivalS(k), TickSeen::kAfterWaiting);
+    policy.wakeBeforeTick(dueS(k + 1), arrivalS(k));
+  }
+}
+
+// What the network thread sees over cycles first..last whose ticks arrive at
+// arrival_s(k): it wakes when the policy says; a tick not there yet is waited for.
+struct TickRun
+{
+  int waited = 0;            // woke before the tick: a second wake-up when it came
+  int found_waiting = 0;     // woke after it: one wake-up for the cycle
+  int skipped = 0;           // cycles slept through: woke after the next cycle's tick too
+  double max_delay_s = 0.0;  // of a cycle after its tick's arrival
+};
+
+template <typename ArrivalS>
+TickRun simulate(CycleSleepPolicy& policy, int first, int last, ArrivalS arrival_s)
+{
+  TickRun run;
+  double wake_s = policy.wakeBeforeTick(dueS(first), arrival_s(first - 1));
+  for (int k = first; k <= last; ++k)
+  {
+    double cycle_s = arrival_s(k);
+    if (wake_s < arrival_s(k))
+    {
+      ++run.waited;
+      policy.recordSimulatedCycle(dueS(k), dueS(k), cycle_s, TickSeen::kAfterWaiting);
+    }
+    else
+    {
+      ++run.found_waiting;
+      cycle_s = wake_s;
+      run.max_delay_s = std::max(run.max_delay_s, wake_s - arrival_s(k));
+      // The newest tick read is the cycle's time; the grid goes on from it.
+      int newest = k;
+      while (arrival_s(newest + 1) <= wake_s)
+      {
+        ++newest;
+      }
+      policy.recordSimulatedCycle(dueS(k), dueS(newest), cycle_s, TickSeen::kOnWaking);
+      run.skipped += newest - k;
+      k = newest;
+    }
+    wake_s = policy.wakeBeforeTick(dueS(k + 1), cycle_s);
+  }
+  return run;
+}
+
+}  // namespace
 
 TEST(CycleSleepPolicy, WallClockSleepsUntilTheCycleWithinTheBound)
 {
-  const CycleSleepPolicy policy(0.02, 0.05);
+  const CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
   EXPECT_NEAR(policy.sleepUntilCycle(10.0, 10.015), 0.015, 1e-12);
   EXPECT_DOUBLE_EQ(policy.sleepUntilCycle(10.0, 9.99), 0.0);  // overdue: no sleep
   EXPECT_DOUBLE_EQ(policy.sleepUntilCycle(10.0, 11.0), 0.05);  // a slow filter: bounded
 }
 
-TEST(CycleSleepPolicy, SimulatedClockHasNoEstimateUntilEnoughCycles)
+TEST(CycleSleepPolicy, SimulatedClockWaitsOnTheSocketUntilEnoughArrivals)
 {
-  CycleSleepPolicy policy(0.02, 0.05);
-  EXPECT_EQ(policy.sleepBeforeTick(), 0.0);
-  policy.recordSimulatedCycle(1.00, 100.00);
-  policy.recordSimulatedCycle(1.02, 100.01);
-  policy.recordSimulatedCycle(1.04, 100.02);
-  EXPECT_EQ(policy.sleepBeforeTick(), 0.0);
-  policy.recordSimulatedCycle(1.06, 100.03);
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  EXPECT_EQ(sleepS(policy, dueS(1), 100.0), 0.0);
+  for (int k = 0; k < 3; ++k)
+  {
+    policy.recordSimulatedCycle(dueS(k), dueS(k), arrivalS(k), TickSeen::kAfterWaiting);
+    EXPECT_EQ(sleepS(policy, dueS(k + 1), arrivalS(k)), 0.0) << "cycle " << k;
+  }
+  policy.recordSimulatedCycle(dueS(3), dueS(3), arrivalS(3), TickSeen::kAfterWaiting);
   EXPECT_NEAR(policy.wallPerRosSecond(), 0.5, 1e-9);  // playing at 2x
-  // Four fifths of the 10 ms of wall time one 20 ms period takes at 2x.
-  EXPECT_NEAR(policy.sleepBeforeTick(), 0.008, 1e-9);
+  // The next tick is due 10 ms of wall time after the last one arrived: wake a tenth of that later.
+  EXPECT_NEAR(policy.wakeBeforeTick(dueS(4), arrivalS(3) + 0.0002), arrivalS(4) + kLateMarginS, 1e-9);
 }
 
 TEST(CycleSleepPolicy, RateComesFromSimulatedTimeSoSkippedCyclesDoNotStretchIt)
 {
-  // Cycles at every other period (a late wake-up skipped one) take twice the wall time
-  // for twice the simulated time: the rate, and the sleep, are unchanged.
-  CycleSleepPolicy policy(0.02, 0.05);
-  const double ros_s[] = { 1.00, 1.02, 1.06, 1.08, 1.12, 1.14 };
-  for (double t : ros_s)
+  // Cycles at every other period take twice the wall time for twice the simulated time.
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  for (int k : { 0, 1, 3, 4, 6, 7 })
   {
-    policy.recordSimulatedCycle(t, 100.0 + (t - 1.0) * 0.5);
+    policy.recordSimulatedCycle(dueS(k), dueS(k), arrivalS(k), TickSeen::kAfterWaiting);
   }
-  EXPECT_NEAR(policy.sleepBeforeTick(), 0.008, 1e-9);
+  EXPECT_NEAR(policy.wallPerRosSecond(), 0.5, 1e-9);
+  EXPECT_NEAR(policy.wakeBeforeTick(dueS(8), arrivalS(7)), arrivalS(8) + kLateMarginS, 1e-9);
 }
 
-TEST(CycleSleepPolicy, PausedClockForgetsTheRate)
+TEST(CycleSleepPolicy, OneWakeUpPerCycleButForAnEarlyOneEveryEighth)
 {
-  CycleSleepPolicy policy(0.02, 0.05);
-  for (int i = 0; i < 8; ++i)
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  startWithArrivals(policy);
+  const TickRun run = simulate(policy, 7, 7 + 63, arrivalS);
+  EXPECT_EQ(8, run.waited);
+  EXPECT_EQ(56, run.found_waiting);
+  // Late wake-ups say only that the tick had come: were their times taken for arrivals,
+  // each would be a margin later than the one before.
+  EXPECT_NEAR(run.max_delay_s, kLateMarginS, 1e-9);
+}
+
+TEST(CycleSleepPolicy, FollowsTicksThatComeEarlier)
+{
+  // From cycle 20 on the ticks come 5 ms of wall time earlier than the last one seen
+  // arriving implies (the last one was read late, or the clock sped up): late wake-ups
+  // cannot tell, the early ones find the tick waiting and move the prediction back.
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  startWithArrivals(policy);
+  const auto arrival_s = [](int k) { return arrivalS(k) - (k >= 20 ? 0.005 : 0.0); };
+  simulate(policy, 7, 19, arrival_s);
+  const TickRun catching_up = simulate(policy, 20, 20 + 12, arrival_s);
+  EXPECT_LE(catching_up.max_delay_s, 0.005 + kLateMarginS + 1e-9);
+  // The step stays in the rate's window of arrivals for a while: a little off, then exact.
+  const TickRun after = simulate(policy, 33, 33 + 63, arrival_s);
+  EXPECT_LE(after.max_delay_s, kLateMarginS + 0.0005);
+  EXPECT_GE(after.found_waiting, 50) << after.waited << " waited";
+  simulate(policy, 33 + 64, 199, arrival_s);
+  const TickRun settled = simulate(policy, 200, 200 + 63, arrival_s);
+  EXPECT_NEAR(settled.max_delay_s, kLateMarginS, 1e-6);
+  EXPECT_EQ(8, settled.waited);
+}
+
+TEST(CycleSleepPolicy, FollowsTicksThatComeLater)
+{
+  // Ticks 5 ms later than predicted: the next wake-up is early, and that tick is seen arriving.
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  startWithArrivals(policy);
+  const auto arrival_s = [](int k) { return arrivalS(k) + (k >= 20 ? 0.005 : 0.0); };
+  simulate(policy, 7, 19, arrival_s);
+  const TickRun run = simulate(policy, 20, 20 + 63, arrival_s);
+  EXPECT_LE(run.max_delay_s, kLateMarginS + 0.002);
+  EXPECT_GE(run.found_waiting, 50) << run.waited << " waited";
+  simulate(policy, 20 + 64, 199, arrival_s);
+  const TickRun settled = simulate(policy, 200, 200 + 63, arrival_s);
+  EXPECT_NEAR(settled.max_delay_s, kLateMarginS, 1e-6);
+  EXPECT_EQ(8, settled.waited);
+}
+
+TEST(CycleSleepPolicy, RecoversFromARateLearntWhileTheClockWasStarting)
+{
+  // The first ticks came at a quarter of the playback rate: the wake-ups predicted from
+  // them sleep through cycles, which makes the policy learn the rate again.
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  const auto arrival_s = [](int k) { return k < 7 ? 100.0 + 4.0 * kWallPeriodS * k : 100.24 + kWallPeriodS * (k - 6); };
+  for (int k = 0; k < 7; ++k)
   {
-    policy.recordSimulatedCycle(1.0 + 0.02 * i, 100.0 + 0.01 * i);
+    policy.recordSimulatedCycle(dueS(k), dueS(k), arrival_s(k), TickSeen::kAfterWaiting);
   }
-  ASSERT_GT(policy.sleepBeforeTick(), 0.0);
+  ASSERT_NEAR(policy.wallPerRosSecond(), 2.0, 1e-9);
+  const TickRun recovering = simulate(policy, 7, 7 + 31, arrival_s);
+  EXPECT_LE(recovering.skipped, 8);
+  EXPECT_NEAR(policy.wallPerRosSecond(), 0.5, 1e-9);
+  const TickRun settled = simulate(policy, 40, 40 + 63, arrival_s);
+  EXPECT_EQ(0, settled.skipped);
+  EXPECT_NEAR(settled.max_delay_s, kLateMarginS, 1e-6);
+}
+
+TEST(CycleSleepPolicy, NeverWakesBeforeNowNorSleepsPastTheBound)
+{
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  startWithArrivals(policy, 8);
+  // Late already (the cycle took long): no sleep.
+  EXPECT_DOUBLE_EQ(policy.wakeBeforeTick(dueS(8), arrivalS(9)), arrivalS(9));
+  // A next cycle far ahead (the grid restarted after a pause): bounded.
+  EXPECT_NEAR(sleepS(policy, dueS(8) + 10.0, arrivalS(7)), kMaximumSleepS, 1e-9);
+}
+
+TEST(CycleSleepPolicy, PausedClockForgetsTheRateAndTheArrival)
+{
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  startWithArrivals(policy, 8);
+  ASSERT_GT(sleepS(policy, dueS(8), arrivalS(7)), 0.0);
   // Paused for 5 s of wall time, then one more period: not a rate of 250 wall s per ros s.
-  policy.recordSimulatedCycle(1.16, 105.08);
-  EXPECT_EQ(policy.sleepBeforeTick(), 0.0);
+  policy.recordSimulatedCycle(dueS(8), dueS(8), arrivalS(8) + 5.0, TickSeen::kAfterWaiting);
+  EXPECT_EQ(sleepS(policy, dueS(9), arrivalS(8) + 5.0), 0.0);
 }
 
-TEST(CycleSleepPolicy, ClockJumpBackForgetsTheRate)
+TEST(CycleSleepPolicy, ClockJumpBackForgetsTheRateAndTheArrival)
 {
-  CycleSleepPolicy policy(0.02, 0.05);
-  for (int i = 0; i < 8; ++i)
-  {
-    policy.recordSimulatedCycle(1.0 + 0.02 * i, 100.0 + 0.01 * i);
-  }
-  policy.recordSimulatedCycle(0.5, 100.09);  // a bag restarted with --loop
-  EXPECT_EQ(policy.sleepBeforeTick(), 0.0);
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  startWithArrivals(policy, 8);
+  policy.recordSimulatedCycle(0.5, 0.5, arrivalS(8), TickSeen::kAfterWaiting);  // a bag restarted with --loop
+  EXPECT_EQ(sleepS(policy, 0.52, arrivalS(8)), 0.0);
 }
 
 TEST(CycleSleepPolicy, SlowSimulationIsBounded)
 {
   // A simulation at a tenth of real time: one period takes 0.2 s of wall time.
-  CycleSleepPolicy policy(0.02, 0.05);
-  for (int i = 0; i < 8; ++i)
+  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
+  for (int k = 0; k < 8; ++k)
   {
-    policy.recordSimulatedCycle(1.0 + 0.02 * i, 100.0 + 0.2 * i);
+    policy.recordSimulatedCycle(dueS(k), dueS(k), 100.0 + 0.2 * k, TickSeen::kAfterWaiting);
   }
-  EXPECT_DOUBLE_EQ(policy.sleepBeforeTick(), 0.05);
+  EXPECT_NEAR(sleepS(policy, dueS(8), 101.4), kMaximumSleepS, 1e-9);
 }
 
 TEST(CycleSleepPolicy, RejectsANonPositivePeriod)

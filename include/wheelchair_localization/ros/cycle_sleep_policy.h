@@ -15,6 +15,14 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
+// Under simulated time, how the tick that made a cycle due was found.
+enum class TickSeen
+{
+  kAfterWaiting,  // the thread woke, found no tick, and waited on the socket: read as it arrived
+  kOnWaking,      // already in the socket when the thread woke: it arrived during the sleep
+  kWithoutSleep,  // no sleep since the cycle before (start-up, or catching up a late cycle)
+};
+
 class CycleSleepPolicy
 {
 public:
@@ -25,14 +33,24 @@ public:
   // Wall-clock ROS time: the next cycle's time is known, so sleep until it.
   double sleepUntilCycle(double now_s, double next_cycle_s) const;
 
-  // Simulated time: the tick that makes the next cycle due arrives on a socket
-  // and has to be waited for there. Sleep a safe fraction of the wall time the
-  // clock takes to advance one period, learnt from the cycles recorded here;
-  // zero while there is no estimate (start, or just after a pause or a jump).
-  void recordSimulatedCycle(double ros_time_s, double wall_time_s);
-  double sleepBeforeTick() const;
+  // Simulated time: the tick that makes the next cycle due arrives on a socket.
+  // Waking before it and waiting on the socket costs a second wake-up per
+  // cycle, so the thread sleeps until just after the tick is expected: its
+  // arrival is predicted from the last tick that was waited for (an arrival time
+  // seen as it happened) and the playback rate, learnt from such arrivals.
+  // Every few cycles the thread wakes early on purpose to see a tick arrive
+  // again, so the prediction follows the clock without relying on late
+  // wake-ups, whose times say only that the tick had come before.
+  //
+  // A cycle ran at wall_time_s on a tick stamped ros_time_s; it was due at
+  // due_s (the cycle grid's time, or the tick's when the grid restarted).
+  void recordSimulatedCycle(double due_s, double ros_time_s, double wall_time_s, TickSeen seen);
+  // The wall time to sleep until before the cycle due at next_due_s: at least
+  // wall_now_s, at most maximum_sleep_s later; wall_now_s while the rate is
+  // unknown (start, or just after a pause or a jump).
+  double wakeBeforeTick(double next_due_s, double wall_now_s);
 
-  // Wall seconds per simulated second over the recent cycles; 0 while unknown.
+  // Wall seconds per simulated second over the recent arrivals; 0 while unknown.
   double wallPerRosSecond() const;
 
 private:
@@ -41,10 +59,22 @@ private:
     double ros_time_s;
     double wall_time_s;
   };
+  struct Arrival
+  {
+    double due_s;
+    double wall_time_s;
+  };
+
+  void learnRate(double ros_time_s, double wall_time_s);
 
   double period_s_;
   double maximum_sleep_s_;
   std::deque<Cycle> recent_;
+  bool has_arrival_ = false;
+  Arrival arrival_{ 0.0, 0.0 };  // the last tick seen arriving, or a correction of it
+  int wakes_since_probe_ = 0;
+  bool probing_ = false;          // the current sleep ends early to see the tick arrive
+  bool probe_again_ = false;
 };
 
 }  // namespace ros_interface

@@ -57,6 +57,7 @@ private:
   ros::Time last_cycle_time_;
   ros::Time next_cycle_;
   ros::WallTime sleep_until_;  // under simulated time: the sleep after a cycle
+  TickSeen tick_seen_ = TickSeen::kWithoutSleep;  // how the next due tick is being looked for
 };
 
 }  // namespace ros_interface
