@@ -10,9 +10,9 @@ namespace ros_interface
 
 namespace
 {
-// Enough cycles to average out the jitter of single tick arrivals.
-constexpr std::size_t kRecentCycles = 16;
-constexpr std::size_t kMinimumCycles = 4;
+// Enough arrivals to average out the jitter of single ones.
+constexpr std::size_t kRecentArrivals = 16;
+constexpr std::size_t kMinimumArrivals = 4;
 // Wake this long (in wall periods) after the predicted arrival: enough for the
 // jitter of tick arrivals, little added delay for the cycle (1 ms at 2x, 50 Hz).
 constexpr double kLateMargin = 0.1;
@@ -44,7 +44,7 @@ double CycleSleepPolicy::sleepUntilCycle(double now_s, double next_cycle_s) cons
 
 double CycleSleepPolicy::wallPerRosSecond() const
 {
-  if (recent_.size() < kMinimumCycles)
+  if (recent_.size() < kMinimumArrivals)
   {
     return 0.0;
   }
@@ -98,7 +98,7 @@ void CycleSleepPolicy::learnRate(double ros_time_s, double wall_time_s)
 {
   if (!recent_.empty())
   {
-    const Cycle& last = recent_.back();
+    const SeenTick& last = recent_.back();
     const double expected_wall_s = (ros_time_s - last.ros_time_s) * wallPerRosSecond();
     const bool paused = expected_wall_s > 0.0 && wall_time_s - last.wall_time_s > kPauseFactor * expected_wall_s;
     if (ros_time_s <= last.ros_time_s || wall_time_s < last.wall_time_s || paused)
@@ -106,8 +106,8 @@ void CycleSleepPolicy::learnRate(double ros_time_s, double wall_time_s)
       recent_.clear();
     }
   }
-  recent_.push_back(Cycle{ ros_time_s, wall_time_s });
-  if (recent_.size() > kRecentCycles)
+  recent_.push_back(SeenTick{ ros_time_s, wall_time_s });
+  if (recent_.size() > kRecentArrivals)
   {
     recent_.pop_front();
   }

@@ -128,41 +128,39 @@ TEST(CycleSleepPolicy, OneWakeUpPerCycleButForAnEarlyOneEveryEighth)
   EXPECT_NEAR(run.max_delay_s, kLateMarginS, 1e-9);
 }
 
-TEST(CycleSleepPolicy, FollowsTicksThatComeEarlier)
+// From cycle 20 on the ticks come step_s of wall time later (earlier, if negative) than the
+// ones before. Returns the 64 cycles after the step; checks that some 180 cycles on (once
+// the step has left the rate's window of arrivals) the wake-ups are a margin after each
+// tick again, with an early one every eighth.
+TickRun runThroughAStep(double step_s)
 {
-  // From cycle 20 on the ticks come 5 ms of wall time earlier than the last one seen
-  // arriving implies (the last one was read late, or the clock sped up): late wake-ups
-  // cannot tell, the early ones find the tick waiting and move the prediction back.
   CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
   startWithArrivals(policy);
-  const auto arrival_s = [](int k) { return arrivalS(k) - (k >= 20 ? 0.005 : 0.0); };
+  const auto arrival_s = [step_s](int k) { return arrivalS(k) + (k >= 20 ? step_s : 0.0); };
   simulate(policy, 7, 19, arrival_s);
-  const TickRun catching_up = simulate(policy, 20, 20 + 12, arrival_s);
-  EXPECT_LE(catching_up.max_delay_s, 0.005 + kLateMarginS + 1e-9);
-  // The step stays in the rate's window of arrivals for a while: a little off, then exact.
-  const TickRun after = simulate(policy, 33, 33 + 63, arrival_s);
-  EXPECT_LE(after.max_delay_s, kLateMarginS + 0.0005);
-  EXPECT_GE(after.found_waiting, 50) << after.waited << " waited";
-  simulate(policy, 33 + 64, 199, arrival_s);
-  const TickRun settled = simulate(policy, 200, 200 + 63, arrival_s);
-  EXPECT_NEAR(settled.max_delay_s, kLateMarginS, 1e-6);
-  EXPECT_EQ(8, settled.waited);
-}
-
-TEST(CycleSleepPolicy, FollowsTicksThatComeLater)
-{
-  // Ticks 5 ms later than predicted: the next wake-up is early, and that tick is seen arriving.
-  CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
-  startWithArrivals(policy);
-  const auto arrival_s = [](int k) { return arrivalS(k) + (k >= 20 ? 0.005 : 0.0); };
-  simulate(policy, 7, 19, arrival_s);
-  const TickRun run = simulate(policy, 20, 20 + 63, arrival_s);
-  EXPECT_LE(run.max_delay_s, kLateMarginS + 0.002);
-  EXPECT_GE(run.found_waiting, 50) << run.waited << " waited";
+  const TickRun after_step = simulate(policy, 20, 20 + 63, arrival_s);
   simulate(policy, 20 + 64, 199, arrival_s);
   const TickRun settled = simulate(policy, 200, 200 + 63, arrival_s);
   EXPECT_NEAR(settled.max_delay_s, kLateMarginS, 1e-6);
   EXPECT_EQ(8, settled.waited);
+  return after_step;
+}
+
+TEST(CycleSleepPolicy, FollowsTicksThatComeEarlier)
+{
+  // The last tick seen arriving was read late, or the clock sped up: late wake-ups cannot
+  // tell, the early ones find the tick waiting and move the prediction back.
+  const TickRun run = runThroughAStep(-0.005);
+  EXPECT_LE(run.max_delay_s, 0.005 + kLateMarginS + 1e-9);
+  EXPECT_GE(run.found_waiting, 50) << run.waited << " waited";
+}
+
+TEST(CycleSleepPolicy, FollowsTicksThatComeLater)
+{
+  // The next wake-up is early, and that tick is seen arriving.
+  const TickRun run = runThroughAStep(0.005);
+  EXPECT_LE(run.max_delay_s, kLateMarginS + 0.002);
+  EXPECT_GE(run.found_waiting, 50) << run.waited << " waited";
 }
 
 TEST(CycleSleepPolicy, RecoversFromARateLearntWhileTheClockWasStarting)

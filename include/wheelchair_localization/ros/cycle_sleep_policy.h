@@ -54,7 +54,7 @@ public:
   double wallPerRosSecond() const;
 
 private:
-  struct Cycle
+  struct SeenTick  // a tick seen arriving
   {
     double ros_time_s;
     double wall_time_s;
@@ -69,7 +69,7 @@ private:
 
   double period_s_;
   double maximum_sleep_s_;
-  std::deque<Cycle> recent_;
+  std::deque<SeenTick> recent_;
   bool has_arrival_ = false;
   Arrival arrival_{ 0.0, 0.0 };  // the last tick seen arriving, or a correction of it
   int wakes_since_probe_ = 0;

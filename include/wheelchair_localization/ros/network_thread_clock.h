@@ -3,7 +3,7 @@
 // Under /use_sim_time roscpp subscribes /clock itself, on its internal callback
 // queue: every tick then wakes roscpp's internal thread, which moves ros::Time
 // while holding a lock the network thread also takes. At the 100-200 ticks per
-// second of a bag replay that hand-off costs about a tenth of ekf_node's CPU,
+// second of a bag replay that hand-off costs about 5% of ekf_node's CPU,
 // and NetworkThreadCycles reads every tick in the network thread anyway.
 //
 // initRosWithNetworkThreadClock() is ros::init(argc, argv, name) plus one

@@ -4,11 +4,14 @@
 // That thread reads every socket; between two reads it calls us. We take the
 // node's callbacks (sensors, /clock, services: everything the node registers
 // on queue()) from their own queue, run a cycle when one is due, and then sleep
-// until shortly before the next one (CycleSleepPolicy), so that the messages of
-// one period are read in one wake-up. The usual design (a spinner thread woken
+// until the next one (CycleSleepPolicy; under simulated time, until just after
+// the /clock tick that makes it due is expected), so that the messages of one
+// period are read in one wake-up. The usual design (a spinner thread woken
 // per message, a timer thread, the network thread woken again by every publish)
 // spends most of a message's CPU on those hand-offs, and ros::Timer polls at
-// 1 kHz under simulated time.
+// 1 kHz under simulated time. Under simulated time the node should be started
+// with initRosWithNetworkThreadClock() (network_thread_clock.h), so that roscpp's
+// own thread is not woken by every tick as well.
 //
 // Since everything runs in one thread, the node needs no locks; in exchange a
 // cycle must not block (tf lookups here never wait), and the node's other
