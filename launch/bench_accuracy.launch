@@ -9,6 +9,10 @@
   <arg name="record" default=""/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim_bench"/>
   <arg name="imu_dropouts" default="false"/>
+  <!-- The routes without GPS are the indoor ones: the chair gets its indoor compass floor there. -->
+  <arg if="$(arg gps)" name="chair_odom_overlay" value=""/>
+  <arg unless="$(arg gps)" name="chair_odom_overlay"
+       value="$(find wheelchair_localization)/config/ekf_odom_chair_indoor.yaml"/>
 
   <include file="$(find wheelchair_localization)/launch/include/chair_description.launch"/>
   <include file="$(find wheelchair_localization)/launch/include/devices.launch">
@@ -30,6 +34,7 @@
   <include file="$(find wheelchair_localization)/launch/include/bench_filters.launch" ns="chair">
     <arg name="gps" value="$(arg gps)"/>
     <arg name="odom_config" value="$(find wheelchair_localization)/config/ekf_odom_chair.yaml"/>
+    <arg name="odom_overlay" value="$(arg chair_odom_overlay)"/>
     <arg name="map_config" value="$(find wheelchair_localization)/config/ekf_map_chair.yaml"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="recorder"

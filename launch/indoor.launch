@@ -16,6 +16,8 @@
   <arg name="exit_when_done" default="true"/>
   <!-- The wheelchair model on; config/ekf_odom.yaml is the thesis' robot_localization configuration. -->
   <arg name="ekf_config" default="$(find wheelchair_localization)/config/ekf_odom_chair.yaml"/>
+  <!-- Indoor settings of the wheelchair model, loaded after ekf_config ("" for none). -->
+  <arg name="ekf_overlay" default="$(find wheelchair_localization)/config/ekf_odom_chair_indoor.yaml"/>
 
   <include file="$(find wheelchair_localization)/launch/include/chair_description.launch"/>
   <include file="$(find wheelchair_localization)/launch/include/devices.launch">
@@ -33,6 +35,7 @@
   </include>
   <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
     <rosparam command="load" file="$(arg ekf_config)"/>
+    <rosparam if="$(eval ekf_overlay != '')" command="load" file="$(arg ekf_overlay)"/>
   </node>
   <include file="$(find wheelchair_localization)/launch/include/visualization.launch">
     <arg name="rviz" value="$(arg rviz)"/>

@@ -4,8 +4,11 @@
   <arg name="gps" default="false"/>
   <arg name="odom_config"/>
   <arg name="map_config"/>
+  <!-- Loaded after odom_config when given (indoors: config/ekf_odom_chair_indoor.yaml). -->
+  <arg name="odom_overlay" default=""/>
   <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
     <rosparam command="load" file="$(arg odom_config)"/>
+    <rosparam if="$(eval odom_overlay != '')" command="load" file="$(arg odom_overlay)"/>
     <param name="publish_tf" value="false"/>
     <remap from="wheel/odom" to="/wheel/odom"/>
     <remap from="imu/data" to="/imu/data"/>

@@ -217,8 +217,13 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   {
     return true;
   }
-  // The gate judges the compass by its own accuracy, not by the correlation-inflated variance below.
+  // The gate judges the compass by its own accuracy, not by the floored and correlation-inflated variance below.
   const double compass_variance = measurement.covariance(row, row);
+  const double floor_variance = options_.compass_std_floor_rad * options_.compass_std_floor_rad;
+  if (compass_variance < floor_variance)
+  {
+    measurement.covariance(row, row) = floor_variance;  // a larger diagonal keeps R positive semi-definite
+  }
   if (options_.compass_correlation_time_s > 0.0)
   {
     const double interval_s = last_compass_time_s_ >= 0.0 ? measurement.time_s - last_compass_time_s_ : 0.0;

@@ -29,6 +29,7 @@ const std::set<std::string> kChairModelParameterNames = {
   "gyro_noise_density",
   "compass_yaw_noise",
   "compass_correlation_time",
+  "compass_std_floor",
   "disturbed_yaw_std",
   "gps_bias_estimation",
   "gps_bias_time_constant",
@@ -93,6 +94,7 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
   o.disturbed_yaw_std_rad = readDouble(nh, "disturbed_yaw_std", 1.0, 0.0, 10.0);
   o.magnetic_disturbance_recovery_s = readDouble(nh, "magnetic_disturbance_recovery", 10.0, 0.0, 3600.0);
   o.compass_correlation_time_s = readDouble(nh, "compass_correlation_time", 0.0, 0.0, 600.0);
+  o.compass_std_floor_rad = readDouble(nh, "compass_std_floor", 0.0, 0.0, 3.2);
   o.gps_bias_estimation = readBool(nh, "gps_bias_estimation", false);
   o.gps_bias_time_constant_s = readDouble(nh, "gps_bias_time_constant", 300.0, 1.0, 1e6);
   o.gps_bias_std_m = readDouble(nh, "gps_bias_std", 2.0, 0.0, 1000.0);

@@ -447,3 +447,24 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
     EXPECT_EQ(counters.rejected_late, limit > 0.0 ? 0u : 1u);
   }
 }
+
+TEST(ChairModel, TheCompassIsFusedWithAtLeastItsFloorButKeepsALargerVariance)
+{
+  ChairModelOptions options;
+  options.imu_sensor_id = kImu;
+  options.compass_std_floor_rad = 0.15;
+  ChairModel model(options);
+  filter::Ekf ekf(planarOptions());
+  ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
+  // The device's clean-field accuracy (0.5 degrees) is raised to the floor, the yaw itself is kept.
+  Measurement compass = scalarMeasurement(filter::kYaw, 0.3, std::pow(0.0087, 2), 0.0, kImu);
+  ASSERT_TRUE(model.adjust(ekf, compass));
+  const int row = chair::findRow(compass, filter::kYaw);
+  ASSERT_GE(row, 0);
+  EXPECT_DOUBLE_EQ(0.3, compass.values(row));
+  EXPECT_DOUBLE_EQ(0.15 * 0.15, compass.covariance(row, row));
+  // A device that already reports worse than the floor keeps its own variance.
+  Measurement poor = scalarMeasurement(filter::kYaw, 0.3, 0.04, 1.0, kImu);
+  ASSERT_TRUE(model.adjust(ekf, poor));
+  EXPECT_DOUBLE_EQ(0.04, poor.covariance(chair::findRow(poor, filter::kYaw), chair::findRow(poor, filter::kYaw)));
+}

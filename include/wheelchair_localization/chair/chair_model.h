@@ -62,6 +62,10 @@ struct ChairModelOptions
   // An AHRS's heading errors last about its filter's time constant (s): samples closer than that
   // are not independent, so each is fused with its variance times (this / sample interval).
   double compass_correlation_time_s = 0.0;
+  // The compass yaw is fused with at least this standard deviation (rad): what its device reports is its
+  // accuracy in a clean field, and a building's steel disturbs it by several degrees in ways a still
+  // chair cannot reveal (compass and gyro agree while nothing moves). 0: the device's own.
+  double compass_std_floor_rad = 0.0;
 
   bool gps_bias_estimation = false;
   double gps_bias_time_constant_s = 300.0;
