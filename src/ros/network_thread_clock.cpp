@@ -82,7 +82,6 @@ NetworkThreadClock::NetworkThreadClock(const ros::NodeHandle& nh, ros::CallbackQ
   {
     throw ros::Exception(std::string("could not subscribe ") + kClockTopic);
   }
-  own_subscription_topic_ = kClockTopic;
   own_subscription_ = options.helper;
 }
 
@@ -90,7 +89,7 @@ NetworkThreadClock::~NetworkThreadClock()
 {
   if (own_subscription_ && ros::TopicManager::instance())
   {
-    ros::TopicManager::instance()->unsubscribe(own_subscription_topic_, own_subscription_);
+    ros::TopicManager::instance()->unsubscribe(kClockTopic, own_subscription_);
   }
 }
 

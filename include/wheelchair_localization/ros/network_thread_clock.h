@@ -48,15 +48,14 @@ public:
   // The newest tick read (roscpp's own clock may not have moved to it yet).
   const ros::Time& latest() const { return latest_; }
   // False where roscpp reads /clock itself (plain ros::init, or /clock remapped by the user).
-  bool setsRosTime() const { return !own_subscription_topic_.empty(); }
+  bool setsRosTime() const { return own_subscription_ != nullptr; }
 
 private:
   void onTick(const rosgraph_msgs::Clock::ConstPtr& tick);
 
   ros::Time latest_;
   ros::Subscriber subscriber_;  // where roscpp also reads the clock
-  std::string own_subscription_topic_;  // where we read it for roscpp
-  ros::SubscriptionCallbackHelperPtr own_subscription_;
+  ros::SubscriptionCallbackHelperPtr own_subscription_;  // where we read /clock for roscpp
 };
 
 }  // namespace ros_interface
