@@ -9,7 +9,11 @@ ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 WS := $(ROOT)/catkin_ws
 CATKIN_ARGS := -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test demo bench bench-accuracy lint clean
+.PHONY: deps build test test-repeat test-loaded demo bench bench-accuracy soak lint clean
+
+# How many runs test-repeat and test-loaded make (make test-repeat RUNS=20).
+RUNS ?= 10
+LOADED_RUNS ?= 5
 
 deps:
 	@$(ROOT)/tools/install-deps
@@ -20,6 +24,14 @@ build: deps
 
 test: build
 	@$(ROOT)/tools/run-tests
+
+# The suite RUNS times in a row, each failure listed with its run and test name.
+test-repeat: build
+	@$(ROOT)/tools/run-tests --repeat $(RUNS)
+
+# The suite LOADED_RUNS times while two busy-loop processes keep both cores busy.
+test-loaded: build
+	@$(ROOT)/tools/run-tests --repeat $(LOADED_RUNS) --busy-cores 2
 
 demo: build
 	@$(ROOT)/tools/demo

@@ -14,17 +14,26 @@ import sys
 import xml.etree.ElementTree as ElementTree
 
 
-def count_cases(path, skip_reasons=None):
-    """Returns (passed, failed, skipped) for one JUnit file; appends skip reasons to `skip_reasons`."""
+def count_cases(path, skip_reasons=None, failure_reasons=None):
+    """Returns (passed, failed, skipped) for one JUnit file; appends skip reasons to `skip_reasons` and
+    failed cases (name: message) to `failure_reasons`."""
     try:
         root = ElementTree.parse(path).getroot()
     except ElementTree.ParseError:
+        if failure_reasons is not None:
+            failure_reasons.append('(the file is not valid JUnit XML)')
         return 0, 1, 0
     passed = failed = skipped = 0
     for case in root.iter('testcase'):
         skip = case.find('skipped')
-        if case.find('failure') is not None or case.find('error') is not None:
+        failure = case.find('failure')
+        if failure is None:
+            failure = case.find('error')
+        if failure is not None:
             failed += 1
+            if failure_reasons is not None:
+                message = (failure.get('message') or failure.text or '').strip().splitlines()
+                failure_reasons.append('%s: %s' % (case.get('name'), message[-1][:300] if message else ''))
         elif skip is not None or case.get('result') == 'skipped' or case.get('status') == 'notrun':
             skipped += 1
             if skip_reasons is not None:
@@ -42,8 +51,8 @@ def summarize(results_dir, extra_failures=()):
     lines = []
     for path in files:
         name = os.path.basename(path)
-        reasons = []
-        passed, failed, skipped = count_cases(path, reasons)
+        reasons, failures = [], []
+        passed, failed, skipped = count_cases(path, reasons, failures)
         if name.startswith('rostest-'):
             launch = name[len('rostest-test_rostest_'):] if name.startswith('rostest-test_rostest_') else name
             if failed == 0 or launch in inner and count_cases(
@@ -52,9 +61,11 @@ def summarize(results_dir, extra_failures=()):
             passed, failed, skipped = 0, 1, 0
         lines.append('%-60s %3d passed, %d failed, %d skipped' % (name, passed, failed, skipped))
         lines.extend('    skipped %s' % reason for reason in reasons)
+        lines.extend('    FAILED %s %s' % (name, failure) for failure in failures)
         totals = [totals[0] + passed, totals[1] + failed, totals[2] + skipped]
     for failure in extra_failures:
         lines.append('%-60s   0 passed, 1 failed, 0 skipped' % failure)
+        lines.append('    FAILED %s' % failure)
         totals[1] += 1
     return lines, totals
 
