@@ -128,20 +128,54 @@ def test_loop_report_cli_names_a_bag_without_the_topics(tmp_path, capsys):
 
 def test_chi_square_quantiles_match_the_tables():
     from wheelchair_localization.evaluation.consistency import chi_square_quantile
+    assert chi_square_quantile(0.999, 1) == pytest.approx(10.828, rel=1e-3)
+    assert chi_square_quantile(0.95, 1) == pytest.approx(3.841, rel=1e-3)
     assert chi_square_quantile(0.995, 10) == pytest.approx(25.188, rel=0.01)
     assert chi_square_quantile(0.005, 10) == pytest.approx(2.156, rel=0.03)
     assert chi_square_quantile(0.5, 50) == pytest.approx(49.335, rel=0.005)
 
 
-def test_heading_nees_of_a_consistent_estimate_is_within_its_bounds():
+def correlated_heading_runs(runs, samples, correlation, sigma, seed):
+    """Consistent heading errors: each run an AR(1) sequence of unit-variance steps scaled by sigma."""
+    rng = np.random.default_rng(seed)
+    errors = np.empty((runs, samples))
+    errors[:, 0] = rng.normal(size=runs)
+    innovation = math.sqrt(1.0 - correlation ** 2)
+    for i in range(1, samples):
+        errors[:, i] = correlation * errors[:, i - 1] + innovation * rng.normal(size=runs)
+    return sigma * errors
+
+
+def test_one_runs_bound_holds_for_correlated_errors_where_independent_bounds_do_not():
+    from wheelchair_localization.evaluation.consistency import independent_sample_bounds, single_run_upper_bound
+    # 4000 consistent runs of 60 NEES samples correlated as a compass error is over a run (0.95 per
+    # sample: a correlation length of 20 samples, 100 s at 5 s spacing). Fixed seed: the rates below are
+    # a property of this sample of runs, with margins of several binomial standard deviations.
+    runs, samples, sigma = 4000, 60, 0.05
+    errors = correlated_heading_runs(runs, samples, 0.95, sigma, seed=14)
+    means = np.mean(errors ** 2 / sigma ** 2, axis=1)
+    low, high = independent_sample_bounds(samples, 0.99)
+    bound = single_run_upper_bound(0.999)
+    # Promised 1% outside, seen far more often: these bounds assume independent samples.
+    assert np.mean((means < low) | (means > high)) > 0.2
+    # The single-run bound: at most 0.1% above it (binomial sd at 4000 runs: 0.05%).
+    assert np.mean(means > bound) <= 0.001 + 3 * math.sqrt(0.001 * 0.999 / runs)
+    # The price of honesty on one run: an overconfident filter is caught in most runs only when its
+    # sigma is a fifth of the error's (the indoor compass bug's NEES of 17 was a quarter); a third
+    # (NEES 9) is caught in a quarter of runs. Finer checks need independent runs.
+    assert np.mean(means * 25.0 > bound) > 0.7
+    assert np.mean(means * 9.0 > bound) > 0.2
+
+
+def test_heading_nees_of_a_run_against_its_truth():
     from wheelchair_localization.evaluation.consistency import heading_nees
     rng = np.random.default_rng(5)
     t = np.arange(0.0, 600.0, 0.1)
     truth = from_samples([(ti, 0.0, 0.0, 0.3) for ti in t])
     sigma = 0.02
     rows = np.column_stack([t, 0.3 + rng.normal(0.0, sigma, len(t)), np.full(len(t), sigma ** 2)])
-    mean, low, high, n = heading_nees(rows, truth)
-    assert n > 100 and low < mean < high
+    mean, bound, n = heading_nees(rows, truth)
+    assert n > 100 and 0.5 < mean < 2.0 and bound == pytest.approx(10.83, abs=0.01)
     overconfident = rows.copy()
-    overconfident[:, 2] = (sigma / 3) ** 2
-    assert heading_nees(overconfident, truth)[0] > high
+    overconfident[:, 2] = (sigma / 4) ** 2
+    assert heading_nees(overconfident, truth)[0] > bound

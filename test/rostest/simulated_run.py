@@ -54,16 +54,19 @@ class SimulatedRun(unittest.TestCase):
             worst = max(min(distance(g, t) for t in truth.messages[::10]) for g in gps.messages)
             self.assertLess(worst, rospy.get_param('~max_gps_error_m'))
         if rospy.get_param('~check_heading_nees', False):
-            # The filter's heading error against the truth, normalised by its own variance, sampled
-            # every 5 s: a consistent filter's mean lies within the chi-square bounds.
+            # The filter's heading error against the truth, normalised by its own variance, every 5 s.
+            # One run's samples are correlated, so only an upper bound holds for one run: a consistent
+            # filter's mean NEES exceeds 10.83 with at most 0.1% probability whatever the correlation
+            # (evaluation/consistency.py says why). It catches gross overconfidence, such as the
+            # indoor compass taken at its clean-field accuracy (NEES 17).
             truth_path = from_samples([(m.header.stamp.to_sec(), 0.0, 0.0, yaw_of(m.pose.pose.orientation))
                                        for m in truth.messages])
             rows = np.array([(m.header.stamp.to_sec(), yaw_of(m.pose.pose.orientation), m.pose.covariance[35])
                              for m in filtered.messages])
-            mean, low, high, samples = heading_nees(rows, truth_path)
-            rospy.loginfo('heading NEES %.2f over %d samples, 99%% bounds [%.2f, %.2f]', mean, samples, low, high)
-            self.assertTrue(low <= mean <= high, 'heading NEES %.2f outside [%.2f, %.2f]' % (mean, low, high))
-
+            mean, bound, samples = heading_nees(rows, truth_path)
+            rospy.loginfo('heading NEES %.2f over %d samples, one-run 99.9%% bound %.2f', mean, samples, bound)
+            self.assertLessEqual(mean, bound, 'heading NEES %.2f above %.2f: the filter is overconfident'
+                                 % (mean, bound))
 
 if __name__ == '__main__':
     rospy.init_node('simulated_run_test')
