@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace wheelchair_localization
 {
@@ -68,6 +69,11 @@ void removeRow(Measurement& measurement, int row)
 
 namespace
 {
+constexpr double kNever = -std::numeric_limits<double>::infinity();
+// A still chair's gyro reads its bias and noise: a rate further than this many standard deviations
+// (of the noise and the bias' own uncertainty) from the bias is motion, not bias.
+constexpr double kStillRateGateSigma = 5.0;
+
 OdometryScaleOptions withGpsBias(const ChairModelOptions& options)
 {
   OdometryScaleOptions scale = options.odometry_scale;
@@ -87,14 +93,70 @@ ChairModel::ChairModel(const ChairModelOptions& options)
               options.gyro_noise_density, options.magnetic_disturbance_recovery_s)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
   , odometry_scale_(withGpsBias(options))
+  , first_measurement_time_s_(kNever)
+  , last_gyro_time_s_(kNever)
+  , last_odometry_time_s_(kNever)
+  , last_gps_time_s_(kNever)
 {
+}
+
+void ChairModel::reset()
+{
+  *this = ChairModel(options_);
+}
+
+void ChairModel::restartClock()
+{
+  gyro_bias_.restartClock();
+  gps_bias_.restartClock();
+  yaw_gate_.restartClock();
+  odometry_scale_.restartClock();
+  zero_velocity_.forget();
+  gps_pending_ = false;
+  last_compass_time_s_ = -1.0;
+  first_measurement_time_s_ = last_gyro_time_s_ = last_odometry_time_s_ = last_gps_time_s_ = kNever;
+}
+
+bool ChairModel::heardWithin(double last_time_s, double now_s, double timeout_s)
+{
+  return now_s - last_time_s <= timeout_s;  // -inf (never) is never within
+}
+
+bool ChairModel::silentAt(double last_time_s, double now_s, double timeout_s) const
+{
+  if (last_time_s == kNever)
+  {
+    return first_measurement_time_s_ != kNever && now_s - first_measurement_time_s_ > timeout_s;
+  }
+  return now_s - last_time_s > timeout_s;
 }
 
 bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
 {
-  gyro_bias_.predict(measurement.time_s);
-  gps_bias_.predict(measurement.time_s);
+  const double time_s = measurement.time_s;
+  if (first_measurement_time_s_ == kNever)
+  {
+    first_measurement_time_s_ = time_s;
+  }
+  gyro_bias_.predict(time_s);
+  gps_bias_.predict(time_s);
   gps_pending_ = false;
+  if (measurement.sensor_id == options_.imu_sensor_id && findRow(measurement, filter::kVyaw) >= 0)
+  {
+    last_gyro_time_s_ = std::max(last_gyro_time_s_, time_s);
+  }
+  else if (measurement.sensor_id == options_.odometry_sensor_id)
+  {
+    if (!heardWithin(last_odometry_time_s_, time_s, options_.odometry_timeout_s))
+    {
+      zero_velocity_.forget();  // what the wheels did in the gap is unknown
+    }
+    last_odometry_time_s_ = std::max(last_odometry_time_s_, time_s);
+  }
+  else if (measurement.sensor_id == options_.gps_sensor_id)
+  {
+    last_gps_time_s_ = std::max(last_gps_time_s_, time_s);
+  }
   if (measurement.sensor_id == options_.gps_velocity_sensor_id)
   {
     observeGroundSpeed(measurement);
@@ -157,7 +219,14 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
   }
   if (options_.prefer_gyro_yaw_rate && yaw_rate_row >= 0)
   {
-    removeRow(measurement, yaw_rate_row);
+    if (heardWithin(last_gyro_time_s_, measurement.time_s, options_.imu_timeout_s))
+    {
+      removeRow(measurement, yaw_rate_row);
+    }
+    else
+    {
+      ++wheel_yaw_rates_for_silent_imu_;  // no gyro: the wheels' yaw rate is the only one there is
+    }
   }
   if (options_.diff_drive_constraint)
   {
@@ -196,9 +265,17 @@ void ChairModel::adjustAngularVelocity(Measurement& measurement)
     }
     if (options_.gyro_bias_estimation)
     {
-      if (zero_velocity_.stationary())
+      // Still by the wheels (and they spoke lately), and the rate itself no more than a bias could be:
+      // stillness is known only up to the wheels' last message, and a chair starting to turn meanwhile
+      // must not teach its turn rate as bias.
+      const double value = measurement.values(row), variance = measurement.covariance(row, row);
+      const double bias_gate = kStillRateGateSigma * kStillRateGateSigma * (variance + gyro_bias_.variance(axis));
+      const double offset = value - gyro_bias_.bias(axis);
+      if (zero_velocity_.stationary() &&
+          heardWithin(last_odometry_time_s_, measurement.time_s, options_.odometry_timeout_s) &&
+          offset * offset <= bias_gate)
       {
-        gyro_bias_.observeStill(axis, measurement.values(row), measurement.covariance(row, row));
+        gyro_bias_.observeStill(axis, value, variance);
       }
       measurement.values(row) -= gyro_bias_.bias(axis);
       measurement.covariance(row, row) += gyro_bias_.variance(axis);
@@ -347,10 +424,15 @@ bool ChairModel::bringOdometryForward(const Measurement& measurement, double sta
   return true;
 }
 
-ChairModelStatus ChairModel::status() const
+ChairModelStatus ChairModel::status(double now_s) const
 {
   ChairModelStatus status;
-  status.stationary = zero_velocity_.stationary();
+  status.imu_silent = options_.imu_sensor_id >= 0 && silentAt(last_gyro_time_s_, now_s, options_.imu_timeout_s);
+  status.odometry_silent =
+      options_.odometry_sensor_id >= 0 && silentAt(last_odometry_time_s_, now_s, options_.odometry_timeout_s);
+  status.gps_silent = options_.gps_sensor_id >= 0 && silentAt(last_gps_time_s_, now_s, options_.gps_timeout_s);
+  status.wheel_yaw_rates_fused_for_silent_imu = wheel_yaw_rates_for_silent_imu_;
+  status.stationary = zero_velocity_.stationary() && !status.odometry_silent;
   status.zero_velocity_updates = zero_velocity_updates_;
   for (int axis = 0; axis < 3; ++axis)
   {

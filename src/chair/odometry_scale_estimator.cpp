@@ -21,6 +21,14 @@ OdometryScaleEstimator::OdometryScaleEstimator(const OdometryScaleOptions& optio
 {
 }
 
+void OdometryScaleEstimator::restartClock()
+{
+  time_s_ = -1.0;
+  recent_.clear();
+  last_ground_speed_time_s_ = -1e300;
+  anchored_ = false;
+}
+
 void OdometryScaleEstimator::predict(double time_s)
 {
   if (time_s_ >= 0.0 && time_s > time_s_)

@@ -38,9 +38,21 @@ void YawConsistencyGate::addRate(double time_s, double yaw_rate_radps)
   last_rate_ = yaw_rate_radps;
 }
 
+void YawConsistencyGate::restartClock()
+{
+  samples_.clear();
+  last_rate_time_s_ = -1.0;
+  restart_recovery_ = disturbed_;
+}
+
 bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_variance, double jitter_variance,
                                 double predicted_yaw_rad, double predicted_variance)
 {
+  if (restart_recovery_)
+  {
+    disturbed_since_s_ = time_s;
+    restart_recovery_ = false;
+  }
   samples_.push_back(Sample{ time_s, yaw_rad, integrated_rad_ });
   while (samples_.size() > 2 && samples_[1].time_s <= time_s - window_s_)
   {

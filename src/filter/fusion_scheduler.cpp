@@ -1,6 +1,7 @@
 #include "wheelchair_localization/filter/fusion_scheduler.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace wheelchair_localization
 {
@@ -30,10 +31,12 @@ void adjustOutcomeCount(SensorCounters& counters, UpdateOutcome outcome, int del
   }
 }
 
+constexpr double kNever = -std::numeric_limits<double>::infinity();
+
 }  // namespace
 
 FusionScheduler::FusionScheduler(const EkfOptions& ekf_options, const SchedulerOptions& options)
-  : ekf_(ekf_options), options_(options)
+  : ekf_(ekf_options), options_(options), set_pose_time_s_(kNever)
 {
 }
 
@@ -42,14 +45,37 @@ SensorCounters& FusionScheduler::countersFor(int sensor_id)
   if (sensor_id >= static_cast<int>(sensors_.size()))
   {
     sensors_.resize(sensor_id + 1);
+    last_sensor_time_s_.resize(sensor_id + 1, kNever);
   }
   return sensors_[sensor_id];
+}
+
+bool FusionScheduler::admit(const Measurement& measurement)
+{
+  SensorCounters& counters = countersFor(measurement.sensor_id);
+  double& last_time_s = last_sensor_time_s_[measurement.sensor_id];
+  if (measurement.time_s < set_pose_time_s_)
+  {
+    ++counters.rejected_before_set_pose;
+    return false;
+  }
+  // Parts of one message share its time, so only an earlier time is out of order.
+  if (measurement.time_s < last_time_s)
+  {
+    ++counters.rejected_out_of_order;
+    return false;
+  }
+  last_time_s = measurement.time_s;
+  return true;
 }
 
 void FusionScheduler::enqueue(const Measurement& measurement)
 {
   ++countersFor(measurement.sensor_id).received;
-  queue_.push(measurement);
+  if (admit(measurement))
+  {
+    queue_.push(measurement);
+  }
 }
 
 int FusionScheduler::integrateUpTo(double now_s)
@@ -70,10 +96,20 @@ int FusionScheduler::integrateUpTo(double now_s)
       {
         measurement.time_s = state_time_s_;
       }
-      else if (!options_.smooth_lagged_data || !rewindTo(measurement.time_s))
+      else if (options_.smooth_lagged_data && rewindTo(measurement.time_s))
       {
-        ++countersFor(measurement.sensor_id).rejected_late;
-        continue;
+        // The filter is back before the measurement; it is fused in its place below.
+      }
+      else
+      {
+        // robot_localization: no prediction backwards, the correction applies to the current state.
+        if (options_.smooth_lagged_data)
+        {
+          // Recorded at the state's time, so that the history stays in time order for later rewinds.
+          ++rewinds_beyond_history_;
+          measurement.time_s = state_time_s_;
+        }
+        ++countersFor(measurement.sensor_id).corrected_late;
       }
     }
     if (process(measurement))
@@ -91,6 +127,7 @@ int FusionScheduler::integrateUpTo(double now_s)
     }
     ekf_.predict(now_s - state_time_s_);
     state_time_s_ = now_s;
+    ++revision_;
     ++timeout_predictions_;
   }
   trimHistory();
@@ -99,6 +136,7 @@ int FusionScheduler::integrateUpTo(double now_s)
 
 bool FusionScheduler::process(const Measurement& measurement)
 {
+  ++revision_;
   HistoryEntry entry{ measurement.time_s, true, measurement, UpdateOutcome::kFused, ekf_.state(),
                       ekf_.covariance(), state_time_s_, ekf_.isInitialized() };
   if (ekf_.isInitialized())
@@ -198,14 +236,39 @@ void FusionScheduler::trimHistory()
 
 void FusionScheduler::reset()
 {
+  if (adjuster_ != nullptr)
+  {
+    adjuster_->reset();
+  }
   ekf_.reset();
   queue_ = decltype(queue_)();
   history_.clear();
   state_time_s_ = 0.0;
+  ++revision_;
+  std::fill(last_sensor_time_s_.begin(), last_sensor_time_s_.end(), kNever);
+  set_pose_time_s_ = kNever;
+}
+
+void FusionScheduler::restampState(double time_s)
+{
+  if (adjuster_ != nullptr)
+  {
+    adjuster_->restartClock();
+  }
+  queue_ = decltype(queue_)();
+  history_.clear();
+  std::fill(last_sensor_time_s_.begin(), last_sensor_time_s_.end(), kNever);
+  set_pose_time_s_ = kNever;
+  state_time_s_ = time_s;
+  ++revision_;
 }
 
 void FusionScheduler::setState(const StateVector& state, const StateMatrix& covariance, double time_s)
 {
+  if (adjuster_ != nullptr)
+  {
+    adjuster_->reset();
+  }
   ekf_.setState(state, covariance);
   history_.clear();
   // Measurements older than the new pose would drag it back; drop them.
@@ -220,6 +283,8 @@ void FusionScheduler::setState(const StateVector& state, const StateMatrix& cova
   }
   queue_ = kept;
   state_time_s_ = time_s;
+  set_pose_time_s_ = time_s;
+  ++revision_;
 }
 
 }  // namespace filter

@@ -14,7 +14,8 @@ constexpr double kMinSilenceWarning_s = 1.0;
 
 std::uint64_t totalRejected(const filter::SensorCounters& c)
 {
-  return c.rejected_invalid + c.rejected_by_gate + c.rejected_numerical + c.rejected_late;
+  return c.rejected_invalid + c.rejected_by_gate + c.rejected_numerical + c.rejected_out_of_order +
+         c.rejected_before_set_pose;
 }
 
 }  // namespace
@@ -27,6 +28,7 @@ EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
   , chair_model_(chair_model)
   , silence_warning_s_(std::max(kMinSilenceWarning_s, sensor_timeout_s))
   , rejected_at_last_report_(sensors.size(), 0)
+  , no_transform_at_last_report_(sensors.size(), 0)
 {
   updater_.setHardwareID("none");
   updater_.add("filter", this, &EkfDiagnostics::filterStatus);
@@ -41,17 +43,46 @@ EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
   }
 }
 
+void EkfDiagnostics::clockJumpedBack(double jump_s)
+{
+  ++time_jumps_;
+  last_time_jump_s_ = jump_s;
+  updater_.force_update();
+}
+
 void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
 {
-  const chair::ChairModelStatus s = chair_model_->status();
+  const chair::ChairModelStatus s = chair_model_->status(ros::Time::now().toSec());
+  const chair::ChairModelOptions& options = chair_model_->options();
+  std::string degraded;
+  if (s.imu_silent)
+  {
+    degraded += options.prefer_gyro_yaw_rate ? "IMU silent: wheel yaw rate fused; " : "IMU silent; ";
+  }
+  if (s.odometry_silent)
+  {
+    degraded += "wheel odometry silent: zero-velocity updates paused, IMU keeps the heading; ";
+  }
+  if (s.gps_silent)
+  {
+    degraded += "GPS silent: position from wheels and IMU; ";
+  }
   if (s.compass_disturbed)
   {
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "compass disturbed: absolute yaw not fused");
+    degraded += "compass disturbed: absolute yaw not fused; ";
+  }
+  if (!degraded.empty())
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, degraded.substr(0, degraded.size() - 2));
   }
   else
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, s.stationary ? "still" : "moving");
   }
+  status.add("IMU silent", s.imu_silent);
+  status.add("wheel odometry silent", s.odometry_silent);
+  status.add("GPS silent", s.gps_silent);
+  status.add("wheel yaw rates fused while the gyro was silent", s.wheel_yaw_rates_fused_for_silent_imu);
   status.add("zero-velocity updates", s.zero_velocity_updates);
   status.add("gyro bias x (rad/s)", s.gyro_bias_radps[0]);
   status.add("gyro bias y (rad/s)", s.gyro_bias_radps[1]);
@@ -88,6 +119,9 @@ void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& s
   status.add("rewinds for lagged data", scheduler_.rewinds());
   status.add("covariance repairs", ekf.counters().covariance_repairs);
   status.add("queued measurements", scheduler_.queuedCount());
+  status.add("late measurements beyond the history", scheduler_.rewindsBeyondHistory());
+  status.add("clock jumps back", time_jumps_);
+  status.add("last clock jump back (s)", last_time_jump_s_);
 }
 
 void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::DiagnosticStatusWrapper& status)
@@ -97,7 +131,8 @@ void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::Diagnos
   const filter::SensorCounters counters =
       index < all.size() ? all[index] : filter::SensorCounters();
   const double silence_s = sensor.secondsSinceLastMessage(ros::Time::now());
-  const std::uint64_t rejected = totalRejected(counters) + sensor.dropped_no_transform();
+  const std::uint64_t rejected = totalRejected(counters);
+  const std::uint64_t no_transform = sensor.dropped_no_transform();
   if (sensor.messages() == 0)
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no messages yet");
@@ -105,6 +140,11 @@ void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::Diagnos
   else if (silence_s > silence_warning_s_)
   {
     status.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "silent for %.1f s (timed out)", silence_s);
+  }
+  else if (no_transform > no_transform_at_last_report_[index])
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "measurements dropped since last report: no transform " + sensor.missingTransform());
   }
   else if (rejected > rejected_at_last_report_[index])
   {
@@ -115,6 +155,7 @@ void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::Diagnos
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "fusing");
   }
   rejected_at_last_report_[index] = rejected;
+  no_transform_at_last_report_[index] = no_transform;
   status.add("messages", sensor.messages());
   status.add("seconds since last message", silence_s);
   status.add("measurements queued", counters.received);
@@ -122,8 +163,15 @@ void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::Diagnos
   status.add("rejected: invalid (NaN/Inf, bad covariance)", counters.rejected_invalid);
   status.add("rejected: Mahalanobis gate", counters.rejected_by_gate);
   status.add("rejected: numerical", counters.rejected_numerical);
-  status.add("rejected: older than filter state", counters.rejected_late);
-  status.add("dropped: no transform", sensor.dropped_no_transform());
+  status.add("rejected: older than this sensor's previous message", counters.rejected_out_of_order);
+  status.add("rejected: older than the last set_pose", counters.rejected_before_set_pose);
+  status.add("older than the filter state: corrected without prediction", counters.corrected_late);
+  status.add("dropped: no transform", no_transform);
+  status.add("waiting for a transform", sensor.waitingForTransform());
+  if (no_transform > 0)
+  {
+    status.add("missing transform", sensor.missingTransform());
+  }
   status.add("dropped by the wheelchair model", counters.dropped_by_model);
   status.add("last NIS", counters.last_nis);
   status.add("mean NIS", counters.nis_count > 0 ? counters.nis_sum / counters.nis_count : 0.0);

@@ -31,9 +31,10 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   node_nh.setCallbackQueue(&cycles_.queue());
   for (std::size_t i = 0; i < parameters_.sensors.size(); ++i)
   {
-    sensors_.emplace_back(new SensorSubscriber(
-        node_nh, parameters_.sensors[i], static_cast<int>(i), frames, parameters_.gravitational_acceleration_mps2,
-        transforms_, scheduler_.filter(), [this](const filter::Measurement& m) { enqueue(m); }));
+    sensors_.emplace_back(new SensorSubscriber(node_nh, parameters_.sensors[i], static_cast<int>(i), frames,
+                                               parameters_.gravitational_acceleration_mps2,
+                                               parameters_.transform_timeout_s, transforms_, scheduler_.filter(),
+                                               [this](const filter::Measurement& m) { enqueue(m); }));
     ROS_INFO_STREAM("ekf_node: " << parameters_.sensors[i].name << " <- " << nh.resolveName(parameters_.sensors[i].topic));
   }
   if (parameters_.print_diagnostics)
@@ -49,10 +50,9 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   set_pose_service_ = node_nh.advertiseService("set_pose", &EkfNode::onSetPose, this);
   toggle_service_ = node_nh.advertiseService("toggle", &EkfNode::onToggle, this);
   enable_service_ = node_nh.advertiseService("enable", &EkfNode::onEnable, this);
-  if (parameters_.world_frame == parameters_.map_frame)
-  {
-    transforms_.listen();  // map -> odom needs odom -> base_link from the start
-  }
+  // From the start, as robot_localization's listener: a transform published once and not latched
+  // (a bag's /tf_static) would be missed by a listener made at the first lookup.
+  transforms_.listen();
 }
 
 void EkfNode::enqueue(const filter::Measurement& measurement)
@@ -70,19 +70,79 @@ void EkfNode::spin()
 
 void EkfNode::cycle(const ros::Time& now, const ros::Time& previous_cycle)
 {
-  if (parameters_.reset_on_time_jump && !previous_cycle.isZero() && now < previous_cycle)
+  if (!previous_cycle.isZero() && now < previous_cycle)
   {
-    ROS_WARN_STREAM("ekf_node: time jumped back by " << (previous_cycle - now).toSec() << " s; resetting");
-    reset();
+    onTimeJumpedBack(now, previous_cycle);
+  }
+  for (auto& sensor : sensors_)
+  {
+    sensor->retryWaiting(now);
   }
   if (enabled_)
   {
     scheduler_.integrateUpTo(now.toSec());
     publish(now);
   }
+  if (chair_model_)
+  {
+    reportChairFallbacks(now);
+  }
   if (diagnostics_)
   {
     diagnostics_->update();
+  }
+}
+
+void EkfNode::onTimeJumpedBack(const ros::Time& now, const ros::Time& previous_cycle)
+{
+  ++time_jumps_;
+  const double jump_s = (previous_cycle - now).toSec();
+  if (parameters_.reset_on_time_jump)
+  {
+    ROS_WARN_STREAM("ekf_node: time jumped back by " << jump_s << " s; resetting (reset_on_time_jump)");
+    reset();
+  }
+  else
+  {
+    // robot_localization would now ignore every message until the clock caught up again (each older
+    // than its sensor's last): the chair has not moved with the clock, so its estimate is kept.
+    ROS_WARN_STREAM("ekf_node: time jumped back by " << jump_s << " s; the estimate is kept and now holds at "
+                                                      << now.toSec() << " (reset_on_time_jump would reset it)");
+    scheduler_.restampState(now.toSec());
+      for (auto& sensor : sensors_)
+    {
+      sensor->reset();
+    }
+  }
+  if (diagnostics_)
+  {
+    diagnostics_->clockJumpedBack(jump_s);
+  }
+}
+
+void EkfNode::reportChairFallbacks(const ros::Time& now)
+{
+  const chair::ChairModelStatus status = chair_model_->status(now.toSec());
+  const bool silent[3] = { status.imu_silent, status.odometry_silent, status.gps_silent };
+  const char* what[3] = { "no gyro (IMU silent): the wheels' yaw rate is fused (prefer_gyro_yaw_rate suspended)",
+                          "no wheel odometry: zero-velocity updates and gyro-bias learning paused, the IMU keeps "
+                          "the heading",
+                          "no GPS: position from the wheels and the IMU alone" };
+  for (int i = 0; i < 3; ++i)
+  {
+    if (silent[i] != chair_fallback_active_[i])
+    {
+      chair_fallback_active_[i] = silent[i];
+      if (silent[i])
+      {
+        ROS_WARN_STREAM("ekf_node: wheelchair model: " << what[i]);
+      }
+      else
+      {
+        ROS_INFO_STREAM("ekf_node: wheelchair model: " << (i == 0 ? "gyro" : i == 1 ? "wheel odometry" : "GPS")
+                                                        << " back");
+      }
+    }
   }
 }
 
@@ -101,12 +161,12 @@ void EkfNode::publish(const ros::Time& now)
     ekf.extrapolate(now.toSec() - scheduler_.stateTime(), state, covariance);
     stamp = now;
   }
-  else if (scheduler_.stateTime() == last_published_state_time_s_)
+  else if (scheduler_.stateRevision() == last_published_revision_)
   {
     // Nothing new since the last cycle: do not repeat the same message.
     return;
   }
-  last_published_state_time_s_ = scheduler_.stateTime();
+  last_published_revision_ = scheduler_.stateRevision();
   odometry_publisher_.publish(
       makeOdometry(state, covariance, stamp, parameters_.world_frame, parameters_.base_link_frame));
   if (parameters_.publish_acceleration)
@@ -133,6 +193,10 @@ void EkfNode::publishTransform(const filter::StateVector& state, const ros::Time
   Eigen::Isometry3d odom_from_base;
   if (!transforms_.lookup(parameters_.odom_frame, parameters_.base_link_frame, stamp, odom_from_base))
   {
+    ROS_WARN_STREAM_THROTTLE(5.0, "ekf_node: no transform " << parameters_.base_link_frame << " -> "
+                                                           << parameters_.odom_frame << ": "
+                                                           << parameters_.map_frame << " -> "
+                                                           << parameters_.odom_frame << " not published");
     return;
   }
   tf_broadcaster_.sendTransform(makeTransform(world_from_base * odom_from_base.inverse(), tf_stamp,
@@ -164,7 +228,6 @@ void EkfNode::applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose)
     sensor->reset();
   }
   scheduler_.setState(state, covariance, time_s);
-  last_published_state_time_s_ = -1.0;
   ROS_INFO_STREAM("ekf_node: pose set to " << state.head<6>().transpose());
 }
 
@@ -204,7 +267,6 @@ void EkfNode::reset()
   {
     sensor->reset();
   }
-  last_published_state_time_s_ = -1.0;
 }
 
 int runEkfNode(int argc, char** argv)

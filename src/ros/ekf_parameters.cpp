@@ -306,10 +306,6 @@ EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<s
   }
   p.chair_model = loadChairModelOptions(nh, p.sensors, p.smooth_lagged_data);
   findIgnored(nh, p, ignored);
-  if (p.transform_timeout_s > 0.0)
-  {
-    ignored.push_back(kTransformTimeoutNotice);
-  }
   return p;
 }
 

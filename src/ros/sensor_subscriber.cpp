@@ -19,6 +19,10 @@ using filter::kOrientationOffset;
 using filter::kPositionOffset;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A sensor's drops for a missing transform are logged at most this often (wall time).
+constexpr double kDropWarningInterval_s = 5.0;
+// A sensor stuck without its transform keeps at most this many messages waiting (a second at 1 kHz).
+constexpr std::size_t kMaxWaitingMessages = 1000;
 
 // sensor_msgs/Imu marks an absent quantity with -1 in its covariance's first element.
 bool imuQuantityPresent(const boost::array<double, 9>& covariance)
@@ -64,12 +68,13 @@ filter::UpdateVector maskRange(const filter::UpdateVector& update_vector, int fi
 }  // namespace
 
 SensorSubscriber::SensorSubscriber(ros::NodeHandle& nh, const SensorParameters& sensor, int sensor_id,
-                                   const FrameNames& frames, double gravity_mps2, TransformLookup& transforms,
-                                   const filter::Ekf& ekf, Sink sink)
+                                   const FrameNames& frames, double gravity_mps2, double transform_timeout_s,
+                                   TransformLookup& transforms, const filter::Ekf& ekf, Sink sink)
   : sensor_(sensor)
   , sensor_id_(sensor_id)
   , frames_(frames)
   , gravity_mps2_(gravity_mps2)
+  , transform_timeout_(transform_timeout_s)
   , transforms_(transforms)
   , ekf_(ekf)
   , sink_(std::move(sink))
@@ -122,38 +127,134 @@ double SensorSubscriber::stampSeconds(const ros::Time& stamp)
   return stamp.isZero() ? last_message_time_.toSec() : stamp.toSec();
 }
 
+bool SensorSubscriber::lookup(const std::string& target, const std::string& frame_id, const ros::Time& stamp,
+                              Eigen::Isometry3d& target_from_source)
+{
+  const std::string source = stripLeadingSlash(frame_id);
+  if (transforms_.lookup(target, source, stamp, target_from_source))
+  {
+    return true;
+  }
+  missing_transform_ = source + " -> " + target;
+  return false;
+}
+
+template <typename F>
+void SensorSubscriber::convertOrWait(F convert)
+{
+  if (waiting_.empty() && convert())
+  {
+    return;
+  }
+  if (waiting_.size() >= kMaxWaitingMessages)
+  {
+    dropWaiting(last_message_time_);  // the oldest gives way
+  }
+  waiting_.push_back(Waiting{ last_message_time_, false, Conversion(std::move(convert)) });
+}
+
+void SensorSubscriber::retryWaiting(const ros::Time& now)
+{
+  while (!waiting_.empty())
+  {
+    Waiting& oldest = waiting_.front();
+    if (oldest.convert())
+    {
+      waiting_.pop_front();
+      continue;
+    }
+    const bool expired = oldest.retried && (now - oldest.received > transform_timeout_ || now < oldest.received);
+    oldest.retried = true;
+    if (!expired)
+    {
+      return;  // the later ones wait behind it
+    }
+    dropWaiting(now);
+  }
+}
+
+void SensorSubscriber::dropWaiting(const ros::Time& now)
+{
+  const double waited_s = (now - waiting_.front().received).toSec();
+  waiting_.pop_front();
+  ++dropped_no_transform_;
+  const ros::WallTime wall_now = ros::WallTime::now();
+  if (last_drop_warning_.isZero() || (wall_now - last_drop_warning_).toSec() >= kDropWarningInterval_s)
+  {
+    last_drop_warning_ = wall_now;
+    ROS_WARN_STREAM("ekf_node: " << sensor_.name << " (" << sensor_.topic << "): no transform " << missing_transform_
+                                 << " after waiting " << waited_s << " s (transform_timeout "
+                                 << transform_timeout_.toSec() << " s): measurement dropped ("
+                                 << dropped_no_transform_ << " so far)");
+  }
+}
+
 void SensorSubscriber::onOdometry(const nav_msgs::Odometry::ConstPtr& message)
 {
   const double time_s = stampSeconds(message->header.stamp);
-  handlePose(time_s, message->header.stamp, message->header.frame_id, message->pose);
-  handleTwist(time_s, message->header.stamp, message->child_frame_id, message->twist);
+  convertOrWait([this, message, time_s]() { return convertOdometry(*message, time_s); });
+}
+
+bool SensorSubscriber::convertOdometry(const nav_msgs::Odometry& message, double time_s)
+{
+  // Both transforms first, so that a message is converted whole or not at all.
+  const bool pose = wantsAny(kPositionOffset, 6), twist = wantsAny(kLinearVelocityOffset, 6);
+  Eigen::Isometry3d world_from_frame, base_from_child;
+  if ((pose && !lookup(frames_.world, message.header.frame_id, message.header.stamp, world_from_frame)) ||
+      (twist && !lookup(frames_.base_link, message.child_frame_id, message.header.stamp, base_from_child)))
+  {
+    return false;
+  }
+  if (pose)
+  {
+    handlePose(time_s, world_from_frame, message.pose);
+  }
+  if (twist)
+  {
+    handleTwist(time_s, base_from_child, message.twist);
+  }
+  return true;
 }
 
 void SensorSubscriber::onPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& message)
 {
   const double time_s = stampSeconds(message->header.stamp);
-  handlePose(time_s, message->header.stamp, message->header.frame_id, message->pose);
+  convertOrWait([this, message, time_s]() {
+    Eigen::Isometry3d world_from_frame;
+    if (!wantsAny(kPositionOffset, 6))
+    {
+      return true;
+    }
+    if (!lookup(frames_.world, message->header.frame_id, message->header.stamp, world_from_frame))
+    {
+      return false;
+    }
+    handlePose(time_s, world_from_frame, message->pose);
+    return true;
+  });
 }
 
 void SensorSubscriber::onTwist(const geometry_msgs::TwistWithCovarianceStamped::ConstPtr& message)
 {
   const double time_s = stampSeconds(message->header.stamp);
-  handleTwist(time_s, message->header.stamp, message->header.frame_id, message->twist);
+  convertOrWait([this, message, time_s]() {
+    Eigen::Isometry3d base_from_sensor;
+    if (!wantsAny(kLinearVelocityOffset, 6))
+    {
+      return true;
+    }
+    if (!lookup(frames_.base_link, message->header.frame_id, message->header.stamp, base_from_sensor))
+    {
+      return false;
+    }
+    handleTwist(time_s, base_from_sensor, message->twist);
+    return true;
+  });
 }
 
-void SensorSubscriber::handlePose(double time_s, const ros::Time& stamp, const std::string& frame_id,
+void SensorSubscriber::handlePose(double time_s, const Eigen::Isometry3d& world_from_frame,
                                   const geometry_msgs::PoseWithCovariance& pose)
 {
-  if (!wantsAny(kPositionOffset, 6))
-  {
-    return;
-  }
-  Eigen::Isometry3d world_from_frame;
-  if (!transforms_.lookup(frames_.world, stripLeadingSlash(frame_id), stamp, world_from_frame))
-  {
-    ++dropped_no_transform_;
-    return;
-  }
   Eigen::Quaterniond orientation;
   Eigen::Isometry3d pose_world = Eigen::Isometry3d::Identity();
   Matrix6d covariance = rotateCovariance(matrix6(pose.covariance), world_from_frame.rotation());
@@ -180,7 +281,7 @@ void SensorSubscriber::handlePose(double time_s, const ros::Time& stamp, const s
         shifted[kLinearVelocityOffset + i] = sensor_.update_vector[kPositionOffset + i];
       }
       sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, twist_covariance, shifted,
-                             sensor_.pose_rejection_threshold));
+                                      sensor_.pose_rejection_threshold));
     }
     return;
   }
@@ -189,22 +290,12 @@ void SensorSubscriber::handlePose(double time_s, const ros::Time& stamp, const s
     pose_world = pose_state_.makeRelative(pose_world);
   }
   sink_(filter::selectMeasurement(time_s, sensor_id_, kPositionOffset, poseVector(pose_world), covariance,
-                         sensor_.update_vector, sensor_.pose_rejection_threshold));
+                                  sensor_.update_vector, sensor_.pose_rejection_threshold));
 }
 
-void SensorSubscriber::handleTwist(double time_s, const ros::Time& stamp, const std::string& frame_id,
+void SensorSubscriber::handleTwist(double time_s, const Eigen::Isometry3d& base_from_sensor,
                                    const geometry_msgs::TwistWithCovariance& twist)
 {
-  if (!wantsAny(kLinearVelocityOffset, 6))
-  {
-    return;
-  }
-  Eigen::Isometry3d base_from_sensor;
-  if (!transforms_.lookup(frames_.base_link, stripLeadingSlash(frame_id), stamp, base_from_sensor))
-  {
-    ++dropped_no_transform_;
-    return;
-  }
   Vector6d twist_sensor;
   twist_sensor << twist.twist.linear.x, twist.twist.linear.y, twist.twist.linear.z, twist.twist.angular.x,
       twist.twist.angular.y, twist.twist.angular.z;
@@ -212,26 +303,29 @@ void SensorSubscriber::handleTwist(double time_s, const ros::Time& stamp, const 
   Matrix6d covariance_base;
   twistInBaseFrame(base_from_sensor, twist_sensor, matrix6(twist.covariance), twist_base, covariance_base);
   sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist_base, covariance_base,
-                         sensor_.update_vector, sensor_.twist_rejection_threshold));
+                                  sensor_.update_vector, sensor_.twist_rejection_threshold));
 }
 
 void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
 {
   const double time_s = stampSeconds(message->header.stamp);
+  convertOrWait([this, message, time_s]() { return convertImu(*message, time_s); });
+}
+
+bool SensorSubscriber::convertImu(const sensor_msgs::Imu& message, double time_s)
+{
   Eigen::Isometry3d base_from_imu;
-  if (!transforms_.lookup(frames_.base_link, stripLeadingSlash(message->header.frame_id), message->header.stamp,
-                          base_from_imu))
+  if (!lookup(frames_.base_link, message.header.frame_id, message.header.stamp, base_from_imu))
   {
-    ++dropped_no_transform_;
-    return;
+    return false;
   }
   const Eigen::Matrix3d r = base_from_imu.rotation();
   const Eigen::Quaterniond base_from_imu_q(r);
   Eigen::Quaterniond world_from_imu;
-  const bool orientation_valid = imuQuantityPresent(message->orientation_covariance) &&
-                                 orientationFromMessage(message->orientation, world_from_imu);
+  const bool orientation_valid = imuQuantityPresent(message.orientation_covariance) &&
+                                 orientationFromMessage(message.orientation, world_from_imu);
 
-  if (wantsAny(kOrientationOffset, 3) && imuQuantityPresent(message->orientation_covariance))
+  if (wantsAny(kOrientationOffset, 3) && imuQuantityPresent(message.orientation_covariance))
   {
     Vector6d pose = Vector6d::Constant(kNaN);
     Matrix6d covariance = Matrix6d::Zero();
@@ -241,27 +335,28 @@ void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
       const Eigen::Quaterniond world_from_base = world_from_imu * base_from_imu_q.conjugate();
       pose = poseVector(Eigen::Isometry3d(world_from_base));
     }
-    covariance.bottomRightCorner<3, 3>() = r * matrix3(message->orientation_covariance) * r.transpose();
+    covariance.bottomRightCorner<3, 3>() = r * matrix3(message.orientation_covariance) * r.transpose();
     sink_(filter::selectMeasurement(time_s, sensor_id_, kPositionOffset, pose, covariance,
-                           maskRange(sensor_.update_vector, kOrientationOffset, 3), sensor_.pose_rejection_threshold));
+                                    maskRange(sensor_.update_vector, kOrientationOffset, 3),
+                                    sensor_.pose_rejection_threshold));
   }
 
-  if (wantsAny(kAngularVelocityOffset, 3) && imuQuantityPresent(message->angular_velocity_covariance))
+  if (wantsAny(kAngularVelocityOffset, 3) && imuQuantityPresent(message.angular_velocity_covariance))
   {
     Vector6d twist = Vector6d::Zero();
     Matrix6d covariance = Matrix6d::Zero();
-    twist.tail<3>() = r * Eigen::Vector3d(message->angular_velocity.x, message->angular_velocity.y,
-                                          message->angular_velocity.z);
-    covariance.bottomRightCorner<3, 3>() = r * matrix3(message->angular_velocity_covariance) * r.transpose();
+    twist.tail<3>() =
+        r * Eigen::Vector3d(message.angular_velocity.x, message.angular_velocity.y, message.angular_velocity.z);
+    covariance.bottomRightCorner<3, 3>() = r * matrix3(message.angular_velocity_covariance) * r.transpose();
     sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, covariance,
-                           maskRange(sensor_.update_vector, kAngularVelocityOffset, 3),
-                           sensor_.twist_rejection_threshold));
+                                    maskRange(sensor_.update_vector, kAngularVelocityOffset, 3),
+                                    sensor_.twist_rejection_threshold));
   }
 
-  if (wantsAny(kLinearAccelerationOffset, 3) && imuQuantityPresent(message->linear_acceleration_covariance))
+  if (wantsAny(kLinearAccelerationOffset, 3) && imuQuantityPresent(message.linear_acceleration_covariance))
   {
-    Eigen::Vector3d acceleration(message->linear_acceleration.x, message->linear_acceleration.y,
-                                 message->linear_acceleration.z);
+    Eigen::Vector3d acceleration(message.linear_acceleration.x, message.linear_acceleration.y,
+                                 message.linear_acceleration.z);
     if (sensor_.remove_gravitational_acceleration)
     {
       // Without a usable orientation in the message, the filter's own attitude
@@ -274,10 +369,11 @@ void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
       acceleration = removeGravity(acceleration, attitude, gravity_mps2_);
     }
     const Eigen::Vector3d acceleration_base = r * acceleration;
-    const Eigen::Matrix3d covariance = r * matrix3(message->linear_acceleration_covariance) * r.transpose();
+    const Eigen::Matrix3d covariance = r * matrix3(message.linear_acceleration_covariance) * r.transpose();
     sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearAccelerationOffset, acceleration_base, covariance,
-                           sensor_.update_vector, sensor_.linear_acceleration_rejection_threshold));
+                                    sensor_.update_vector, sensor_.linear_acceleration_rejection_threshold));
   }
+  return true;
 }
 
 }  // namespace ros_interface

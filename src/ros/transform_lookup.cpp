@@ -1,6 +1,5 @@
 #include "wheelchair_localization/ros/transform_lookup.h"
 
-#include <ros/console.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 namespace wheelchair_localization
@@ -49,11 +48,9 @@ bool TransformLookup::lookup(const std::string& target, const std::string& sourc
     target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, ros::Time(0)));
     return true;
   }
-  catch (const tf2::TransformException& error)
+  catch (const tf2::TransformException&)
   {
-    ++failures_;
-    ROS_WARN_STREAM_THROTTLE(5.0, "no transform " << source << " -> " << target << ": " << error.what()
-                                                  << " (measurement dropped and counted)");
+    ++failures_;  // the caller decides whether to wait, drop or report
     return false;
   }
 }

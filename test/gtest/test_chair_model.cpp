@@ -6,49 +6,17 @@
 
 #include <gtest/gtest.h>
 
+#include "chair_test_support.h"
 #include "scalar_measurement.h"
 #include "wheelchair_localization/chair/chair_model.h"
 #include "wheelchair_localization/filter/fusion_scheduler.h"
 
 using namespace wheelchair_localization;
+using namespace wheelchair_localization::chair_test;
 using chair::ChairModel;
 using chair::ChairModelOptions;
 using filter::Measurement;
 
-namespace
-{
-constexpr int kOdometry = 0;
-constexpr int kImu = 1;
-constexpr int kGps = 2;
-constexpr int kGpsVelocity = 3;
-
-Measurement twoRows(int index_a, double a, int index_b, double b, double variance, double time_s, int sensor)
-{
-  Measurement m = scalarMeasurement(index_a, a, variance, time_s, sensor);
-  chair::setRow(m, index_b, b, variance);
-  return m;
-}
-
-filter::EkfOptions planarOptions()
-{
-  filter::EkfOptions options;
-  options.process_noise.covariance_per_s = filter::StateMatrix::Identity() * 0.01;
-  options.initial_covariance = filter::StateMatrix::Identity() * 1e-6;
-  options.two_d_mode = true;
-  return options;
-}
-
-ChairModelOptions allOn()
-{
-  ChairModelOptions options;
-  options.odometry_sensor_id = kOdometry;
-  options.imu_sensor_id = kImu;
-  options.gps_sensor_id = kGps;
-  options.diff_drive_constraint = options.zero_velocity_updates = options.gyro_bias_estimation = true;
-  options.magnetic_disturbance_rejection = options.gps_bias_estimation = true;
-  return options;
-}
-}  // namespace
 
 TEST(ZeroVelocityDetector, StillOnlyAfterAWholeWindowOfNoMotion)
 {
@@ -293,7 +261,7 @@ TEST(ChairModel, TheLearntScaleIsAppliedToTheWheelsSpeed)
     }
     scheduler.integrateUpTo(time_s);
   }
-  const chair::ChairModelStatus status = model.status();
+  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
   // Six comparisons of 60 m, each allowing for 1.2 m of bias change, against a 2% prior: the
   // estimate is most of the way there (a Kalman filter shrinks towards its prior).
   EXPECT_GE(status.odometry_scale_comparisons, 6u);
@@ -331,9 +299,9 @@ TEST(ChairModel, OdometryGetsTheNonHolonomicRowsAndZeroVelocityWhenStill)
     still = twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-3, 1.0 + 0.1 * i, kOdometry);
     ASSERT_TRUE(model.adjust(ekf, still));
   }
-  EXPECT_TRUE(model.status().stationary);
+  EXPECT_TRUE(model.status(1.6).stationary);
   EXPECT_EQ(still.covariance(chair::findRow(still, filter::kVyaw), chair::findRow(still, filter::kVyaw)), 1e-6);
-  EXPECT_EQ(model.status().zero_velocity_updates, 2u);  // at 1.5 s and 1.6 s, a window after 1.0 s
+  EXPECT_EQ(model.status(1.6).zero_velocity_updates, 2u);  // at 1.5 s and 1.6 s, a window after 1.0 s
 }
 
 TEST(ChairModel, RowHelpersKeepTheOtherRowsAndTheirCovariance)
@@ -380,7 +348,7 @@ TEST(ChairModel, AParkedChairWithABiasedGyroKeepsItsHeading)
     if (with_model)
     {
       EXPECT_LT(std::abs(yaw), 0.01) << "heading drifted with the chair model";
-      EXPECT_NEAR(model.status().gyro_bias_radps[2], 0.01, 0.001);
+      EXPECT_NEAR(model.status(scheduler.stateTime()).gyro_bias_radps[2], 0.01, 0.001);
     }
     else
     {
@@ -399,12 +367,15 @@ TEST(ChairModel, TheGyroYawRateReplacesTheWheelsButStillnessIsStillSeen)
   // Turning on the spot: no forward speed, but a yaw rate: not still, and the wheels' yaw rate is dropped.
   for (int i = 0; i <= 10; ++i)
   {
+    Measurement gyro = scalarMeasurement(filter::kVyaw, 0.5, 1e-5, 0.1 * i, kImu);
+    ASSERT_TRUE(model.adjust(ekf, gyro));
     Measurement turning = twoRows(filter::kVx, 0.0, filter::kVyaw, 0.5, 1e-3, 0.1 * i, kOdometry);
     ASSERT_TRUE(model.adjust(ekf, turning));
     EXPECT_LT(chair::findRow(turning, filter::kVyaw), 0);
     EXPECT_GE(chair::findRow(turning, filter::kVx), 0);
   }
-  EXPECT_FALSE(model.status().stationary);
+  EXPECT_FALSE(model.status(1.0).stationary);
+  EXPECT_FALSE(model.status(1.0).imu_silent);
 }
 
 TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
@@ -427,11 +398,13 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
   EXPECT_FALSE(model.bringForward(scheduler.filter(), wheels, 10.0));
   wheels.time_s = 9.95;
   EXPECT_TRUE(model.bringForward(scheduler.filter(), wheels, 10.0));
-  EXPECT_EQ(model.status().odometry_restated, 1u);
+  EXPECT_EQ(model.status(10.0).odometry_restated, 1u);
   Measurement imu = scalarMeasurement(filter::kVyaw, 0.1, 1e-3, 9.95, kImu);
   EXPECT_FALSE(model.bringForward(scheduler.filter(), imu, 10.0));
 
-  // Through the scheduler: with a limit, the late fix is fused; without one, it is rejected as late.
+  // Through the scheduler: with a limit, the late fix is moved along and fused; without one it is
+  // corrected without prediction, as robot_localization does, where it pulls the chair back south.
+  double north_m[2];
   for (double limit : { 0.0, 0.5 })
   {
     filter::SchedulerOptions scheduler_options;
@@ -439,13 +412,18 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
     filter::FusionScheduler late(planarOptions(), scheduler_options);
     ChairModel fresh(options);
     late.setAdjuster(&fresh);
-    late.setState(state, filter::StateMatrix::Identity() * 1e-4, 10.0);
+    late.setState(state, filter::StateMatrix::Identity() * 1e-4, 9.5);
+    late.enqueue(scalarMeasurement(filter::kVx, 1.5, 1e-4, 10.0, kOdometry));
+    late.integrateUpTo(10.0);
     late.enqueue(twoRows(filter::kX, 0.0, filter::kY, 0.0, 4.0, 9.8, kGps));
     late.integrateUpTo(10.0);
     const filter::SensorCounters& counters = late.sensorCounters()[kGps];
-    EXPECT_EQ(counters.fused, limit > 0.0 ? 1u : 0u);
-    EXPECT_EQ(counters.rejected_late, limit > 0.0 ? 0u : 1u);
+    EXPECT_EQ(counters.fused, 1u);
+    EXPECT_EQ(counters.corrected_late, limit > 0.0 ? 0u : 1u);
+    EXPECT_DOUBLE_EQ(late.stateTime(), 10.0);
+    north_m[limit > 0.0 ? 1 : 0] = late.filter().state()(filter::kY);
   }
+  EXPECT_LT(north_m[0], north_m[1]);
 }
 
 TEST(ChairModel, TheCompassIsFusedWithAtLeastItsFloorButKeepsALargerVariance)

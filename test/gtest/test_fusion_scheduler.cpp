@@ -26,9 +26,10 @@ EkfOptions options()
 TEST(FusionScheduler, ProcessesInTimeOrderAndHoldsFutureMeasurements)
 {
   FusionScheduler scheduler(options(), SchedulerOptions());
+  // Three sensors, each in order on its own, arriving out of order with each other.
   scheduler.enqueue(scalar(2.0, 0, kVx, 1.0, 0.01));
-  scheduler.enqueue(scalar(1.0, 0, kVx, 1.0, 0.01));
-  scheduler.enqueue(scalar(5.0, 0, kVx, 1.0, 0.01));
+  scheduler.enqueue(scalar(1.0, 1, kVx, 1.0, 0.01));
+  scheduler.enqueue(scalar(5.0, 2, kVx, 1.0, 0.01));
   EXPECT_EQ(scheduler.integrateUpTo(3.0), 2);
   EXPECT_DOUBLE_EQ(scheduler.stateTime(), 2.0);
   EXPECT_EQ(scheduler.queuedCount(), 1u);
@@ -36,16 +37,69 @@ TEST(FusionScheduler, ProcessesInTimeOrderAndHoldsFutureMeasurements)
   EXPECT_NEAR(scheduler.filter().state()(kX), 1.0, 1e-3);
 }
 
-TEST(FusionScheduler, LateMeasurementIsRejectedAndCountedWithoutSmoothing)
+TEST(FusionScheduler, LateMeasurementIsCorrectedWithoutPredictionAsRobotLocalizationDoes)
+{
+  // robot_localization's FilterBase::processMeasurement: a measurement older than the state
+  // predicts nothing (time does not run backwards) and corrects the current state.
+  FusionScheduler scheduler(options(), SchedulerOptions());
+  scheduler.enqueue(scalar(1.0, 0, kVx, 1.0, 0.01));
+  scheduler.enqueue(scalar(2.0, 0, kVx, 1.0, 0.01));
+  scheduler.integrateUpTo(2.0);
+  Ekf expected = scheduler.filter();
+  const Measurement late = scalar(1.5, 1, kX, 5.0, 0.01);
+  expected.correct(late);
+
+  scheduler.enqueue(late);
+  EXPECT_EQ(scheduler.integrateUpTo(2.1), 1);
+  ASSERT_GE(scheduler.sensorCounters().size(), 2u);
+  EXPECT_EQ(scheduler.sensorCounters()[1].fused, 1u);
+  EXPECT_EQ(scheduler.sensorCounters()[1].corrected_late, 1u);
+  EXPECT_DOUBLE_EQ(scheduler.stateTime(), 2.0);  // the state's time stays where it was
+  EXPECT_LT((scheduler.filter().state() - expected.state()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((scheduler.filter().covariance() - expected.covariance()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_GT(scheduler.filter().state()(kX), 2.0);  // pulled towards 5 m
+}
+
+TEST(FusionScheduler, AMeasurementOlderThanItsOwnSensorsPreviousIsRejected)
 {
   FusionScheduler scheduler(options(), SchedulerOptions());
   scheduler.enqueue(scalar(2.0, 0, kVx, 1.0, 0.01));
-  scheduler.integrateUpTo(2.0);
-  scheduler.enqueue(scalar(1.5, 1, kX, 5.0, 0.01));
-  EXPECT_EQ(scheduler.integrateUpTo(2.1), 0);
-  ASSERT_GE(scheduler.sensorCounters().size(), 2u);
-  EXPECT_EQ(scheduler.sensorCounters()[1].rejected_late, 1u);
-  EXPECT_EQ(scheduler.sensorCounters()[1].fused, 0u);
+  scheduler.enqueue(scalar(2.0, 0, kVyaw, 0.1, 0.01));  // another part of the same message: kept
+  scheduler.enqueue(scalar(1.0, 0, kVx, 9.0, 0.01));    // out of order on its own topic: dropped
+  scheduler.enqueue(scalar(1.0, 1, kX, 0.0, 0.01));     // another sensor may be behind
+  EXPECT_EQ(scheduler.sensorCounters()[0].received, 3u);
+  EXPECT_EQ(scheduler.sensorCounters()[0].rejected_out_of_order, 1u);
+  EXPECT_EQ(scheduler.sensorCounters()[1].rejected_out_of_order, 0u);
+  EXPECT_EQ(scheduler.queuedCount(), 3u);
+}
+
+TEST(FusionScheduler, MeasurementsOlderThanTheLastSetPoseAreRejected)
+{
+  FusionScheduler scheduler(options(), SchedulerOptions());
+  scheduler.setState(StateVector::Zero(), StateMatrix::Identity(), 5.0);
+  scheduler.enqueue(scalar(4.0, 0, kX, 9.0, 0.01));
+  scheduler.enqueue(scalar(5.5, 0, kX, 1.0, 0.01));
+  EXPECT_EQ(scheduler.sensorCounters()[0].rejected_before_set_pose, 1u);
+  EXPECT_EQ(scheduler.integrateUpTo(6.0), 1);
+}
+
+TEST(FusionScheduler, AfterTheClockJumpsBackTheEstimateIsKeptAtTheNewTime)
+{
+  FusionScheduler scheduler(options(), SchedulerOptions());
+  scheduler.enqueue(scalar(100.0, 0, kVx, 1.0, 0.01));
+  scheduler.enqueue(scalar(101.0, 0, kVx, 1.0, 0.01));
+  scheduler.enqueue(scalar(102.0, 0, kVx, 1.0, 0.01));  // queued beyond now, from the old times
+  scheduler.integrateUpTo(101.0);
+  const double x_m = scheduler.filter().state()(kX);
+  scheduler.restampState(50.0);
+  EXPECT_DOUBLE_EQ(scheduler.stateTime(), 50.0);
+  EXPECT_EQ(scheduler.queuedCount(), 0u);
+  EXPECT_DOUBLE_EQ(scheduler.filter().state()(kX), x_m);
+  // The same sensor at the new times is in order again, and the chair moves on from where it was.
+  scheduler.enqueue(scalar(51.0, 0, kVx, 1.0, 0.01));
+  EXPECT_EQ(scheduler.integrateUpTo(51.0), 1);
+  EXPECT_EQ(scheduler.sensorCounters()[0].rejected_out_of_order, 0u);
+  EXPECT_NEAR(scheduler.filter().state()(kX), x_m + 1.0, 1e-3);
 }
 
 TEST(FusionScheduler, SmoothingFusesLateMeasurementAsIfOnTime)
@@ -77,7 +131,7 @@ TEST(FusionScheduler, SmoothingFusesLateMeasurementAsIfOnTime)
   EXPECT_EQ(late.sensorCounters()[1].fused, 1u);
 }
 
-TEST(FusionScheduler, SmoothingStillRejectsBeyondHistory)
+TEST(FusionScheduler, SmoothingBeyondTheHistoryCorrectsWithoutPrediction)
 {
   SchedulerOptions smoothing;
   smoothing.smooth_lagged_data = true;
@@ -86,9 +140,19 @@ TEST(FusionScheduler, SmoothingStillRejectsBeyondHistory)
   scheduler.enqueue(scalar(1.0, 0, kVx, 1.0, 0.01));
   scheduler.enqueue(scalar(3.0, 0, kVx, 1.0, 0.01));
   scheduler.integrateUpTo(3.0);
-  scheduler.enqueue(scalar(0.5, 0, kX, 1.0, 0.01));
-  scheduler.integrateUpTo(3.0);
-  EXPECT_EQ(scheduler.sensorCounters()[0].rejected_late, 1u);
+  scheduler.enqueue(scalar(0.5, 1, kX, 1.0, 0.01));
+  EXPECT_EQ(scheduler.integrateUpTo(3.0), 1);
+  EXPECT_EQ(scheduler.rewinds(), 0u);
+  EXPECT_EQ(scheduler.rewindsBeyondHistory(), 1u);
+  EXPECT_EQ(scheduler.sensorCounters()[1].corrected_late, 1u);
+  EXPECT_DOUBLE_EQ(scheduler.stateTime(), 3.0);
+  // Recorded at the state's time: a later rewind still finds its history in time order.
+  scheduler.enqueue(scalar(3.5, 0, kVx, 1.0, 0.01));
+  scheduler.integrateUpTo(3.5);
+  scheduler.enqueue(scalar(3.2, 1, kX, 3.2, 0.01));
+  scheduler.integrateUpTo(3.5);
+  EXPECT_EQ(scheduler.rewinds(), 1u);
+  EXPECT_EQ(scheduler.sensorCounters()[1].fused, 2u);
 }
 
 TEST(FusionScheduler, SensorTimeoutPredictsToNow)

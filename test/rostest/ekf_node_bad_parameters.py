@@ -73,7 +73,8 @@ class EkfNodeBadParameters(unittest.TestCase):
         self.assertIn('odom0_nodlay: not a parameter of ekf_node', output)
         self.assertIn('twist3: sensor numbering must be contiguous', output)
         self.assertIn('frequencyy: not a parameter of ekf_node', output)
-        self.assertIn('transform_timeout: accepted, but tf lookups do not wait', output)
+        # transform_timeout is honoured (a measurement waits that long for its transform): not reported.
+        self.assertNotIn('transform_timeout', output)
 
 
 if __name__ == '__main__':

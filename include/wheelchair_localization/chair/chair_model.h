@@ -84,6 +84,19 @@ struct ChairModelOptions
   bool odometry_scale_estimation = false;
   OdometryScaleOptions odometry_scale;
 
+  // A sensor the model relies on that has said nothing for this long (s, in measurement time), or
+  // never spoke, is given up on until it speaks again, and the model degrades instead of going
+  // blind: without the gyro's yaw rate the wheels' is fused again (prefer_gyro_yaw_rate suspended);
+  // without wheel odometry the chair is not known to be still (no zero-velocity updates, no
+  // gyro-bias learning); without GPS the map filter carries on with the wheels and the IMU.
+  // The IMU and wheel defaults are 25 and 12 sample periods of the Orientus at 100 Hz and the
+  // encoder board at 50 Hz: far beyond scheduling jitter, and short enough that predicting the
+  // heading through the gap at the last yaw rate errs by at most 0.5 * 1 rad/s^2 * (0.25 s)^2 =
+  // 0.03 rad at the chair's largest yaw acceleration. The GPS default is three missed 1 Hz fixes.
+  double imu_timeout_s = 0.25;
+  double odometry_timeout_s = 0.25;
+  double gps_timeout_s = 3.0;
+
   bool any() const
   {
     return diff_drive_constraint || prefer_gyro_yaw_rate || zero_velocity_updates || gyro_bias_estimation ||
@@ -93,6 +106,11 @@ struct ChairModelOptions
 
 struct ChairModelStatus
 {
+  // Which relied-on sensors are silent past their timeouts (see ChairModelOptions), as of the time asked.
+  bool imu_silent = false;       // the wheels' yaw rate is fused (prefer_gyro_yaw_rate suspended)
+  bool odometry_silent = false;  // no zero-velocity updates, no gyro-bias learning
+  bool gps_silent = false;       // the map filter runs on the wheels and the IMU alone
+  std::uint64_t wheel_yaw_rates_fused_for_silent_imu = 0;
   bool stationary = false;
   std::uint64_t zero_velocity_updates = 0;
   double gyro_bias_radps[3] = { 0.0, 0.0, 0.0 };
@@ -118,8 +136,11 @@ public:
   bool adjust(const filter::Ekf& predicted, filter::Measurement& measurement) override;
   void afterUpdate(const filter::Measurement& measurement, const filter::UpdateResult& result) override;
   bool bringForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s) override;
+  void reset() override;
+  void restartClock() override;
 
-  ChairModelStatus status() const;
+  // As of now_s (the node's clock: silence is judged against it).
+  ChairModelStatus status(double now_s) const;
   const ChairModelOptions& options() const { return options_; }
 
 private:
@@ -127,6 +148,10 @@ private:
   void observeGroundSpeed(const filter::Measurement& measurement);
   bool bringOdometryForward(const filter::Measurement& measurement, double state_time_s);
   void adjustAngularVelocity(filter::Measurement& measurement);
+  // Whether the sensor last spoke within `timeout_s` of now_s (false if it never spoke).
+  static bool heardWithin(double last_time_s, double now_s, double timeout_s);
+  // For the status: silent past the timeout, or never heard for the timeout since the first measurement.
+  bool silentAt(double last_time_s, double now_s, double timeout_s) const;
   bool adjustOrientation(const filter::Ekf& predicted, filter::Measurement& measurement);
   bool adjustGps(const filter::Ekf& predicted, filter::Measurement& measurement);
 
@@ -140,8 +165,14 @@ private:
   std::uint64_t yaw_samples_skipped_ = 0;
   std::uint64_t gps_fixes_restated_ = 0;
   std::uint64_t odometry_restated_ = 0;
+  std::uint64_t wheel_yaw_rates_for_silent_imu_ = 0;
   bool gps_pending_ = false;
   double last_compass_time_s_ = -1.0;
+  // When each relied-on sensor last spoke (measurement time; -inf: not since the start or a clock jump).
+  double first_measurement_time_s_;
+  double last_gyro_time_s_;
+  double last_odometry_time_s_;
+  double last_gps_time_s_;
 };
 
 // Measurement row helpers: the row measuring `state_index`, or -1.

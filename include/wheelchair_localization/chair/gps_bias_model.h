@@ -37,6 +37,8 @@ public:
   double bias(int axis) const { return bias_[axis]; }
   double variance(int axis) const { return variance_[axis]; }
   std::uint64_t rejected() const { return rejected_; }
+  // After a jump of the clock: the bias and its variance stay, the time is forgotten.
+  void restartClock() { time_s_ = -1.0; }
 
 private:
   double time_constant_s_, std_m_, gate_sigma_;

@@ -26,6 +26,8 @@ public:
   double bias(int axis) const { return bias_[axis]; }
   double variance(int axis) const { return variance_[axis]; }
   int observations() const { return observations_; }
+  // After a jump of the clock: the bias and its variance stay, the time is forgotten.
+  void restartClock() { time_s_ = -1.0; }
 
 private:
   std::array<double, 3> bias_{};

@@ -64,6 +64,8 @@ public:
   double variance() const { return variance_; }
   std::uint64_t comparisons() const { return comparisons_; }  // displacements and speeds used or gated
   std::uint64_t rejected() const { return rejected_; }
+  // After a jump of the clock: the scale and its variance stay, comparisons start afresh.
+  void restartClock();
 
 private:
   struct Anchor

@@ -34,6 +34,9 @@ public:
   double lastWindowStatistic() const { return last_statistic_; }
   std::uint64_t disturbances() const { return disturbances_; }
   std::uint64_t rateGaps() const { return rate_gaps_; }  // the window restarted after a gap in the rates
+  // After a jump of the clock: the window starts again; a disturbed compass stays disturbed and
+  // its recovery time counts from the next sample.
+  void restartClock();
 
 private:
   struct Sample
@@ -49,6 +52,7 @@ private:
   std::deque<Sample> samples_;
   bool disturbed_ = false;
   double disturbed_since_s_ = 0.0;
+  bool restart_recovery_ = false;
   double last_statistic_ = 0.0;
   std::uint64_t disturbances_ = 0;
   std::uint64_t rate_gaps_ = 0;

@@ -20,6 +20,8 @@ public:
   // One odometry twist; returns whether the chair is now known to be still.
   bool update(double time_s, double speed_mps, double yaw_rate_radps);
   bool stationary() const { return stationary_; }
+  // The odometry stopped (silent, or the clock jumped): stillness must be seen again for a whole window.
+  void forget() { still_ = stationary_ = false; }
 
 private:
   double window_s_, speed_threshold_mps_, yaw_rate_threshold_radps_;

@@ -1,7 +1,12 @@
 // Feeds measurements to the EKF in time order: the queue between sensor
 // callbacks and the filter, robot_localization's sensor_timeout prediction,
-// and the bounded history that lets a late measurement be fused in its place
-// (smooth_lagged_data) instead of being dropped.
+// and its handling of late data. A measurement older than the filter's state is
+// corrected without a prediction, as robot_localization's
+// FilterBase::processMeasurement does; with smooth_lagged_data the filter is
+// instead rewound through a bounded history and everything since is fused again
+// in time order (and where the history is too short, corrected as without it).
+// As in robot_localization's callbacks, a measurement older than its own
+// sensor's previous one, or than the last set_pose, is rejected and counted.
 #ifndef WHEELCHAIR_LOCALIZATION_FILTER_FUSION_SCHEDULER_H
 #define WHEELCHAIR_LOCALIZATION_FILTER_FUSION_SCHEDULER_H
 
@@ -22,7 +27,7 @@ struct SchedulerOptions
 {
   // With no measurement for this long, the filter predicts up to "now".
   double sensor_timeout_s = 0.1;
-  // Late measurements: rewind and re-fuse (true), or reject and count (false).
+  // Late measurements: rewind and re-fuse (true), or correct without predicting (false).
   bool smooth_lagged_data = false;
   double history_length_s = 0.0;
   // Without smoothing, a measurement at most this late may be restated by the adjuster.
@@ -36,7 +41,10 @@ struct SensorCounters
   std::uint64_t rejected_invalid = 0;
   std::uint64_t rejected_by_gate = 0;
   std::uint64_t rejected_numerical = 0;
-  std::uint64_t rejected_late = 0;
+  std::uint64_t rejected_out_of_order = 0;  // older than this sensor's previous measurement
+  std::uint64_t rejected_before_set_pose = 0;  // older than the last set_pose
+  // Older than the filter's state: corrected without a prediction (not a rejection).
+  std::uint64_t corrected_late = 0;
   std::uint64_t dropped_by_model = 0;  // a MeasurementAdjuster declined it (e.g. a disturbed compass)
   // Normalised innovation squared of the last fused or gated measurement,
   // and its running sum over `nis_count` measurements (for consistency checks).
@@ -59,18 +67,25 @@ public:
   // Returns how many measurements were fused.
   int integrateUpTo(double now_s);
 
-  // Forgets queue and history and restarts the filter (time jumps, reset).
+  // Forgets queue and history and restarts the filter (reset_on_time_jump, reset).
   void reset();
-  // set_pose: the given state holds from time_s on.
+  // set_pose: the given state holds from time_s on; older measurements are rejected.
   void setState(const StateVector& state, const StateMatrix& covariance, double time_s);
+  // The clock jumped back to time_s and the estimate is kept: it now holds at time_s, and what is
+  // queued, the history and every sensor's last time are forgotten (they belong to the old times).
+  void restampState(double time_s);
 
   const Ekf& filter() const { return ekf_; }
   // Time of the filter's state (its last measurement or timeout prediction).
   double stateTime() const { return state_time_s_; }
+  // Changes whenever the state may have: a late correction changes the state but not its time.
+  std::uint64_t stateRevision() const { return revision_; }
   const std::vector<SensorCounters>& sensorCounters() const { return sensors_; }
   std::size_t queuedCount() const { return queue_.size(); }
   std::uint64_t timeoutPredictions() const { return timeout_predictions_; }
   std::uint64_t rewinds() const { return rewinds_; }
+  // smooth_lagged_data: late measurements older than the history (corrected without prediction).
+  std::uint64_t rewindsBeyondHistory() const { return rewinds_beyond_history_; }
 
 private:
   struct LaterFirst
@@ -91,6 +106,8 @@ private:
   };
 
   SensorCounters& countersFor(int sensor_id);
+  // False (and counted) when robot_localization would ignore the measurement on arrival.
+  bool admit(const Measurement& measurement);
   void count(const Measurement& measurement, const UpdateResult& result);
   void uncount(const Measurement& measurement, UpdateOutcome outcome);
   // Returns true when the measurement was fused.
@@ -106,8 +123,12 @@ private:
   std::priority_queue<Measurement, std::vector<Measurement>, LaterFirst> queue_;
   std::deque<HistoryEntry> history_;
   std::vector<SensorCounters> sensors_;
+  std::vector<double> last_sensor_time_s_;  // per sensor id; -inf before the first
+  double set_pose_time_s_;                  // -inf before the first set_pose
   std::uint64_t timeout_predictions_ = 0;
   std::uint64_t rewinds_ = 0;
+  std::uint64_t rewinds_beyond_history_ = 0;
+  std::uint64_t revision_ = 0;
   MeasurementAdjuster* adjuster_ = nullptr;
 };
 

@@ -20,9 +20,13 @@ public:
   // `predicted` is the filter at the measurement's time. Return false to drop the measurement.
   virtual bool adjust(const Ekf& predicted, Measurement& measurement) = 0;
   virtual void afterUpdate(const Measurement& measurement, const UpdateResult& result) = 0;
+  // The filter restarted (reset, set_pose): forget everything learnt.
+  virtual void reset() {}
+  // The clock jumped back and the filter kept its estimate: keep what was learnt, forget the times.
+  virtual void restartClock() {}
   // A measurement older than the filter (by at most SchedulerOptions::late_measurement_limit_s):
   // return true after restating it at state_time_s (e.g. moving a position by the filter's
-  // velocity over the lag), false to have it rejected as late.
+  // velocity over the lag), false to have it corrected without prediction (robot_localization).
   virtual bool bringForward(const Ekf& filter, Measurement& measurement, double state_time_s)
   {
     (void)filter;

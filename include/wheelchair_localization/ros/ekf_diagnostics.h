@@ -26,6 +26,9 @@ public:
                  const chair::ChairModel* chair_model = nullptr);
   // Rate-limited by diagnostic_updater (about 1 Hz); cheap to call every cycle.
   void update() { updater_.update(); }
+  // diagnostic_updater waits for the clock to pass its next due time, which after a jump back is
+  // far ahead: publish now and count the jump.
+  void clockJumpedBack(double jump_s);
 
 private:
   void filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -36,8 +39,11 @@ private:
   const std::vector<std::unique_ptr<SensorSubscriber>>& sensors_;
   const chair::ChairModel* chair_model_;
   double silence_warning_s_;
+  std::uint64_t time_jumps_ = 0;
+  double last_time_jump_s_ = 0.0;
   diagnostic_updater::Updater updater_;
   std::vector<std::uint64_t> rejected_at_last_report_;
+  std::vector<std::uint64_t> no_transform_at_last_report_;
 };
 
 }  // namespace ros_interface

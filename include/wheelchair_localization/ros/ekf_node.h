@@ -36,6 +36,10 @@ public:
 
 private:
   void cycle(const ros::Time& now, const ros::Time& previous_cycle);
+  // reset_on_time_jump: reset; otherwise the estimate is kept and restamped to now.
+  void onTimeJumpedBack(const ros::Time& now, const ros::Time& previous_cycle);
+  // Logs when the wheelchair model starts or stops degrading for a silent sensor.
+  void reportChairFallbacks(const ros::Time& now);
   void enqueue(const filter::Measurement& measurement);
   void publish(const ros::Time& now);
   void publishTransform(const filter::StateVector& state, const ros::Time& stamp);
@@ -61,7 +65,9 @@ private:
   ros::ServiceServer toggle_service_;
   ros::ServiceServer enable_service_;
   bool enabled_ = true;
-  double last_published_state_time_s_ = -1.0;
+  std::uint64_t last_published_revision_ = ~std::uint64_t(0);
+  std::uint64_t time_jumps_ = 0;
+  bool chair_fallback_active_[3] = { false, false, false };  // IMU, wheel odometry, GPS silent
 };
 
 // Loads parameters, reports the ignored ones, runs the node; returns the exit code.

@@ -16,16 +16,15 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
-// tf2 lookups as Eigen transforms. Equal frames short-circuit, and /tf is
-// only subscribed to once a lookup between different frames is first needed
-// (or listen() is called): a node whose sensors all report in base_link never
-// deserialises the tf traffic, its own broadcasts included. The listener runs
-// on the given callback queue (the global one by default), not a thread of its
-// own, so a lookup cannot wait for a transform to arrive (the thread that would
-// receive it is the one waiting): robot_localization's transform_timeout is
-// accepted by name, and reported at start-up, but lookups never wait. A lookup at the
-// message's time that fails falls back to the latest transform, as
-// robot_localization does, so a static mount published once still works.
+// tf2 lookups as Eigen transforms. Equal frames short-circuit. The listener
+// (/tf and /tf_static) must exist from start-up, as robot_localization's does:
+// a static mount published once without latching (a bag written by a conversion
+// script) is gone by the time a first lookup would subscribe. It runs on the
+// given callback queue (the global one by default), not a thread of its own,
+// so a lookup cannot wait for a transform to arrive (the thread that would
+// receive it is the one waiting): a measurement waits in its SensorSubscriber
+// instead. A lookup at the message's time that fails falls back to the latest
+// transform, as robot_localization does, so a static mount published once works.
 class TransformLookup
 {
 public:
@@ -38,7 +37,7 @@ public:
   bool lookup(const std::string& target, const std::string& source, const ros::Time& time,
               Eigen::Isometry3d& target_from_source);
 
-  std::uint64_t failures() const { return failures_; }
+  std::uint64_t failures() const { return failures_; }  // lookups that found no transform
 
 private:
   tf2_ros::Buffer buffer_;
@@ -47,7 +46,8 @@ private:
   std::uint64_t failures_ = 0;
 };
 
-// What a node reports at start-up for a non-zero transform_timeout.
+// What navsat_transform_node reports at start-up for a non-zero transform_timeout (ekf_node honours
+// it: a measurement waits for its transform, see SensorSubscriber).
 extern const char* const kTransformTimeoutNotice;
 
 // tf2 rejects frame ids with a leading slash; ROS 1 messages still carry them.

@@ -1,0 +1,49 @@
+// What the wheelchair-model gtests share: sensor ids, a two-row measurement, a planar filter,
+// and the model with its main options on.
+#ifndef WHEELCHAIR_LOCALIZATION_TEST_CHAIR_TEST_SUPPORT_H
+#define WHEELCHAIR_LOCALIZATION_TEST_CHAIR_TEST_SUPPORT_H
+
+#include "scalar_measurement.h"
+#include "wheelchair_localization/chair/chair_model.h"
+#include "wheelchair_localization/filter/ekf.h"
+
+namespace wheelchair_localization
+{
+namespace chair_test
+{
+constexpr int kOdometry = 0;
+constexpr int kImu = 1;
+constexpr int kGps = 2;
+constexpr int kGpsVelocity = 3;
+
+inline filter::Measurement twoRows(int index_a, double a, int index_b, double b, double variance, double time_s, int sensor)
+{
+  filter::Measurement m = scalarMeasurement(index_a, a, variance, time_s, sensor);
+  chair::setRow(m, index_b, b, variance);
+  return m;
+}
+
+inline filter::EkfOptions planarOptions()
+{
+  filter::EkfOptions options;
+  options.process_noise.covariance_per_s = filter::StateMatrix::Identity() * 0.01;
+  options.initial_covariance = filter::StateMatrix::Identity() * 1e-6;
+  options.two_d_mode = true;
+  return options;
+}
+
+inline chair::ChairModelOptions allOn()
+{
+  chair::ChairModelOptions options;
+  options.odometry_sensor_id = kOdometry;
+  options.imu_sensor_id = kImu;
+  options.gps_sensor_id = kGps;
+  options.diff_drive_constraint = options.zero_velocity_updates = options.gyro_bias_estimation = true;
+  options.magnetic_disturbance_rejection = options.gps_bias_estimation = true;
+  return options;
+}
+
+}  // namespace chair_test
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_TEST_CHAIR_TEST_SUPPORT_H

@@ -1,0 +1,171 @@
+// The wheelchair model when a sensor it relies on falls silent (or never speaks), and when the
+// filter restarts: it degrades and says so, and resets with the filter.
+#include <gtest/gtest.h>
+
+#include "chair_test_support.h"
+#include "wheelchair_localization/filter/fusion_scheduler.h"
+
+using namespace wheelchair_localization;
+using namespace wheelchair_localization::chair_test;
+using chair::ChairModel;
+using chair::ChairModelOptions;
+using filter::Measurement;
+
+namespace
+{
+
+ChairModelOptions preferGyro()
+{
+  ChairModelOptions options = allOn();
+  options.prefer_gyro_yaw_rate = true;
+  return options;
+}
+
+bool wheelYawRateKept(ChairModel& model, const filter::Ekf& ekf, double time_s)
+{
+  Measurement wheels = twoRows(filter::kVx, 1.0, filter::kVyaw, 0.3, 1e-3, time_s, kOdometry);
+  EXPECT_TRUE(model.adjust(ekf, wheels));
+  return chair::findRow(wheels, filter::kVyaw) >= 0;
+}
+
+filter::Ekf initialisedFilter()
+{
+  filter::Ekf ekf(planarOptions());
+  ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
+  return ekf;
+}
+
+}  // namespace
+
+TEST(ChairModelDegrade, WithoutAGyroTheWheelsYawRateIsFusedDespitePreferGyroYawRate)
+{
+  ChairModel model(preferGyro());
+  const filter::Ekf ekf = initialisedFilter();
+  // No IMU has ever spoken: the wheels' yaw rate is the only one there is.
+  EXPECT_TRUE(wheelYawRateKept(model, ekf, 0.0));
+  // The gyro speaks: its rate is preferred.
+  for (int i = 1; i <= 10; ++i)
+  {
+    Measurement gyro = scalarMeasurement(filter::kVyaw, 0.3, 1e-5, 0.01 * i, kImu);
+    ASSERT_TRUE(model.adjust(ekf, gyro));
+  }
+  EXPECT_FALSE(wheelYawRateKept(model, ekf, 0.1));
+  EXPECT_FALSE(wheelYawRateKept(model, ekf, 0.1 + model.options().imu_timeout_s));
+  EXPECT_FALSE(model.status(0.3).imu_silent);
+  // It falls silent (unplugged, or its transform lost): past the timeout the wheels' rate is back.
+  EXPECT_TRUE(wheelYawRateKept(model, ekf, 0.1 + model.options().imu_timeout_s + 0.02));
+  EXPECT_TRUE(model.status(0.5).imu_silent);
+  EXPECT_EQ(model.status(0.5).wheel_yaw_rates_fused_for_silent_imu, 2u);
+  // An orientation sample alone is no gyro.
+  Measurement compass = scalarMeasurement(filter::kYaw, 0.0, 1e-4, 0.6, kImu);
+  model.adjust(ekf, compass);
+  EXPECT_TRUE(wheelYawRateKept(model, ekf, 0.6));
+  // The gyro returns: preferred again.
+  Measurement gyro = scalarMeasurement(filter::kVyaw, 0.3, 1e-5, 0.7, kImu);
+  ASSERT_TRUE(model.adjust(ekf, gyro));
+  EXPECT_FALSE(wheelYawRateKept(model, ekf, 0.7));
+  EXPECT_FALSE(model.status(0.7).imu_silent);
+}
+
+TEST(ChairModelDegrade, WithoutWheelOdometryTheChairIsNotKnownStillAndTheGyroBiasIsNotLearnt)
+{
+  ChairModel model(allOn());
+  const filter::Ekf ekf = initialisedFilter();
+  for (int i = 0; i <= 10; ++i)
+  {
+    Measurement still = twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-3, 0.1 * i, kOdometry);
+    ASSERT_TRUE(model.adjust(ekf, still));
+  }
+  ASSERT_TRUE(model.status(1.0).stationary);
+  // The encoders fall silent while the gyro keeps reading: the chair may have driven off, so its
+  // rates are not taken for the bias.
+  for (int i = 1; i <= 200; ++i)
+  {
+    Measurement gyro = scalarMeasurement(filter::kVyaw, 0.2, 1e-5, 1.0 + 0.01 * i, kImu);
+    ASSERT_TRUE(model.adjust(ekf, gyro));
+  }
+  const chair::ChairModelStatus silent = model.status(3.0);
+  EXPECT_TRUE(silent.odometry_silent);
+  EXPECT_FALSE(silent.stationary);
+  // Only the samples within the timeout after the last wheel message may have been taken as still.
+  EXPECT_LT(silent.gyro_bias_radps[2], 0.2 * 0.5);
+  // When they return still, stillness must last a whole window again.
+  Measurement back = twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-3, 3.0, kOdometry);
+  ASSERT_TRUE(model.adjust(ekf, back));
+  EXPECT_FALSE(model.status(3.0).stationary);
+  EXPECT_FALSE(model.status(3.0).odometry_silent);
+}
+
+TEST(ChairModelDegrade, ASilentOrAbsentGpsIsReportedAfterItsTimeout)
+{
+  ChairModel model(allOn());
+  const filter::Ekf ekf = initialisedFilter();
+  Measurement wheels = twoRows(filter::kVx, 1.0, filter::kVyaw, 0.0, 1e-3, 10.0, kOdometry);
+  ASSERT_TRUE(model.adjust(ekf, wheels));
+  // Before any measurement nothing is silent yet; a GPS that never speaks is, after its timeout.
+  EXPECT_FALSE(model.status(10.0).gps_silent);
+  EXPECT_TRUE(model.status(10.0 + model.options().gps_timeout_s + 0.1).gps_silent);
+  Measurement fix = twoRows(filter::kX, 0.0, filter::kY, 0.0, 4.0, 14.0, kGps);
+  model.adjust(ekf, fix);
+  EXPECT_FALSE(model.status(15.0).gps_silent);
+  EXPECT_TRUE(model.status(14.0 + model.options().gps_timeout_s + 0.1).gps_silent);
+}
+
+TEST(ChairModelDegrade, TheModelResetsWithTheFilterAndKeepsWhatItLearntWhenOnlyTheClockJumps)
+{
+  for (bool only_the_clock : { false, true })
+  {
+    ChairModel model(allOn());
+    filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+    scheduler.setAdjuster(&model);
+    // A parked chair whose gyro reads 0.01 rad/s: the model learns the bias.
+    for (int i = 0; i <= 300; ++i)
+    {
+      const double t = 100.0 + 0.01 * i;
+      scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.01, 0.0035 * 0.0035, t, kImu));
+      if (i % 2 == 0)
+      {
+        scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-2, t, kOdometry));
+      }
+      scheduler.integrateUpTo(t);
+    }
+    ASSERT_NEAR(model.status(103.0).gyro_bias_radps[2], 0.01, 0.002);
+    ASSERT_TRUE(model.status(103.0).stationary);
+    if (only_the_clock)
+    {
+      scheduler.restampState(50.0);  // the clock jumped back 53 s; the estimate is kept
+      // The bias stays; the stillness, a judgement over time, must be seen again.
+      EXPECT_NEAR(model.status(50.0).gyro_bias_radps[2], 0.01, 0.002);
+      EXPECT_FALSE(model.status(50.0).stationary);
+      EXPECT_TRUE(scheduler.filter().isInitialized());
+      EXPECT_DOUBLE_EQ(scheduler.stateTime(), 50.0);
+      // Measurements at the new, earlier times are fused, not rejected as old.
+      scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-2, 50.01, kOdometry));
+      scheduler.integrateUpTo(50.01);
+      EXPECT_EQ(scheduler.sensorCounters()[kOdometry].rejected_out_of_order, 0u);
+      EXPECT_EQ(scheduler.sensorCounters()[kOdometry].corrected_late, 0u);
+    }
+    else
+    {
+      scheduler.reset();
+      EXPECT_EQ(model.status(0.0).gyro_bias_radps[2], 0.0);
+      EXPECT_EQ(model.status(0.0).zero_velocity_updates, 0u);
+      EXPECT_FALSE(model.status(0.0).stationary);
+    }
+  }
+}
+
+TEST(ChairModelDegrade, SetPoseResetsTheModel)
+{
+  ChairModel model(allOn());
+  filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+  scheduler.setAdjuster(&model);
+  for (int i = 0; i <= 10; ++i)
+  {
+    scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-2, 0.1 * i, kOdometry));
+    scheduler.integrateUpTo(0.1 * i);
+  }
+  ASSERT_GT(model.status(1.0).zero_velocity_updates, 0u);
+  scheduler.setState(filter::StateVector::Zero(), filter::StateMatrix::Identity() * 1e-4, 2.0);
+  EXPECT_EQ(model.status(2.0).zero_velocity_updates, 0u);
+}
