@@ -68,8 +68,8 @@ def test_planar_ellipse_fit_recovers_offset_and_2x2_correction():
 
 @pytest.mark.parametrize('samples, planar, message', [
     (sphere_samples(count=5), False, 'at least 20'),
-    (np.column_stack([np.linspace(0, 1, 50)] * 3), False, 'sphere of directions'),
-    (np.column_stack([np.linspace(0, 1, 50)] * 2), True, 'degrees of heading'),
+    (np.column_stack([np.linspace(0, 1, 50)] * 3), False, 'do not determine an ellipsoid'),
+    (np.column_stack([np.linspace(0, 1, 50)] * 2), True, 'full turn'),
     (np.full((40, 3), np.nan), False, '40 not finite'),
     (circle_samples(arc_rad=math.pi / 2)[0], True, 'degrees of heading'),
     (np.column_stack([circle_samples()[0], np.zeros(300)]), False, 'use --planar'),
@@ -77,6 +77,58 @@ def test_planar_ellipse_fit_recovers_offset_and_2x2_correction():
 def test_degenerate_inputs_are_refused_with_a_reason(samples, planar, message):
     with pytest.raises(CalibrationError, match=message):
         calibrate(samples, planar=planar)
+
+
+def cap_samples(min_z, count=243, noise=3.0, seed=3):
+    """Samples of directions with z above min_z only: a device that was not turned all the way over
+    (the published hand-rotated HMC5883L set covers 47% of the sphere)."""
+    rng = np.random.default_rng(seed)
+    directions = np.zeros((0, 3))
+    while len(directions) < count:
+        candidates = rng.normal(size=(4 * count, 3))
+        candidates /= np.linalg.norm(candidates, axis=1)[:, None]
+        directions = np.vstack([directions, candidates[candidates[:, 2] > min_z]])
+    directions = directions[:count]
+    return directions * 500.0 @ np.linalg.inv(SOFT_TRUE).T + HARD_TRUE + rng.normal(0.0, noise, (count, 3))
+
+
+def test_below_the_coverage_asked_for_a_good_fit_is_kept_with_a_warning():
+    samples = cap_samples(min_z=0.0)
+    strict = calibrate(samples, min_coverage=0.6)
+    assert strict['coverage'] < 0.6
+    assert len(strict['warnings']) == 1
+    warning = strict['warnings'][0]
+    assert '%.0f%% of the sphere' % (100 * strict['coverage']) in warning and '60%' in warning
+    assert 'spread of %.2f%%' % (100 * strict['magnitude_relative_spread_after']) in warning
+    # The fit itself is good: within 1% of the field on the hard iron.
+    assert np.linalg.norm(np.array(strict['hard_iron']) - HARD_TRUE) < 5.0
+    assert calibrate(samples, min_coverage=0.5)['warnings'] == []
+
+
+def test_below_the_coverage_a_fit_the_samples_do_not_determine_is_refused():
+    # Little more than a third of the sphere, few and noisier samples: half of them say otherwise.
+    with pytest.raises(CalibrationError, match='do not determine the fit'):
+        calibrate(cap_samples(min_z=0.45, count=40, noise=8.0), min_coverage=0.6)
+    # A quarter (z > 0.6): the fit would hug the cap 15% of the field off while the residuals (0.7%) and
+    # the halves (1.3%) look fine, so below the floor nothing is kept, whatever was asked for.
+    with pytest.raises(CalibrationError, match='no fit is kept'):
+        calibrate(cap_samples(min_z=0.6), min_coverage=0.0)
+    # Noisy samples below the coverage: the residual spread decides.
+    with pytest.raises(CalibrationError, match='field-magnitude spread'):
+        calibrate(cap_samples(min_z=0.0, noise=20.0), min_coverage=0.8)
+    with pytest.raises(CalibrationError, match='fraction'):
+        calibrate(sphere_samples(), min_coverage=50)
+
+
+def test_cli_takes_min_coverage_in_percent_and_writes_the_kept_calibration(tmp_path, capsys):
+    csv_path = tmp_path / 'mag.csv'
+    csv_path.write_text('x,y,z\n' + ''.join('%r,%r,%r\n' % tuple(row) for row in cap_samples(min_z=0.0)))
+    output = tmp_path / 'magcal.yaml'
+    assert magcal_tool.main(['--csv', str(csv_path), '--min-coverage', '60', '--output', str(output)]) == 0
+    assert 'warning: the samples cover' in capsys.readouterr().err
+    assert len(yaml.safe_load(output.read_text())['warnings']) == 1
+    assert magcal_tool.main(['--csv', str(csv_path), '--min-coverage', '150', '--output', str(output)]) == 2
+    assert 'percentage in [0, 100]' in capsys.readouterr().err
 
 
 def test_non_finite_rows_are_dropped_and_counted():

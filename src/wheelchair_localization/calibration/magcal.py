@@ -16,12 +16,24 @@ import numpy as np
 
 MIN_POINTS_3D = 20
 MIN_POINTS_2D = 10
-# Directions from the centre fall in 4 equal-area latitude bands x 8 longitudes; a fit needs half of
-# them. Turning about one axis only fills 1 or 2 bands: that calls for the planar fit.
+# Directions from the centre fall in 4 equal-area latitude bands x 8 longitudes; by default a fit needs
+# half of them. Turning about one axis only fills 1 or 2 bands: that calls for the planar fit.
 SPHERE_BINS = (4, 8)
 MIN_SPHERE_COVERAGE = 0.5
 CIRCLE_BINS = 12
 MIN_CIRCLE_COVERAGE = 0.75  # 270 degrees of heading
+# Below the coverage asked for, a fit is still accepted (with a warning) when the corrected field's
+# magnitude spreads by at most this fraction of the field: a residual of 2% can turn the corrected
+# horizontal field by at most atan(0.02) = 1.1 degrees, about the Orientus' own dynamic heading
+# accuracy (1 degree), so the calibration would not be the larger heading error. With more spread a
+# fit on part of the sphere is extrapolating, and is refused.
+MAX_RESIDUAL_SPREAD_BELOW_COVERAGE = 0.02
+# Whatever is asked for, a fit is never kept below these: on a patch of the sphere the algebraic fit is
+# biased towards a smaller, shifted ellipsoid that neither the residuals nor the halves reveal (a cap
+# covering a quarter of the directions, with 0.6% noise, put the hard iron 15% of the field off with
+# residuals of 0.7% and halves agreeing to 1.3%: test_magcal.py). Half a turn still fits (planar).
+FLOOR_SPHERE_COVERAGE = 0.375
+FLOOR_CIRCLE_COVERAGE = 0.5
 
 
 class CalibrationError(ValueError):
@@ -122,42 +134,93 @@ def fit_ellipse(points):
     return centre, shape
 
 
+def _halves_disagreement(points, fit):
+    """Distance between the centres fitted to the even and the odd samples (inf if either fails)."""
+    try:
+        return float(np.linalg.norm(fit(points[0::2])[0] - fit(points[1::2])[0]))
+    except CalibrationError:
+        return float('inf')
+
+
 def _spread(magnitudes):
     mean = float(np.mean(magnitudes))
     std = float(np.std(magnitudes))
     return std, std / mean if mean > 0 else float('inf')
 
 
-def calibrate(samples, planar=False):
+def calibrate(samples, planar=False, min_coverage=None,
+              max_residual_spread_below_coverage=MAX_RESIDUAL_SPREAD_BELOW_COVERAGE):
     """Fits the samples (rows x, y, z; x, y when planar); returns an ordered
-    mapping with hard_iron, soft_iron (W), the coverage and the residual spread."""
+    mapping with hard_iron, soft_iron (W), the coverage, the residual spread and
+    `warnings` (a list of sentences). min_coverage (a fraction; default half the
+    sphere, or 270 degrees when planar): below it the fit is kept, with a warning
+    naming the coverage and the residual spread, only when that spread is at most
+    max_residual_spread_below_coverage."""
     columns = 2 if planar else 3
     points, rejected = _finite_rows(samples, columns)
     minimum = MIN_POINTS_2D if planar else MIN_POINTS_3D
     if len(points) < minimum:
         raise CalibrationError('%d usable samples (%d not finite); the %s fit needs at least %d' % (
             len(points), rejected, 'planar' if planar else 'ellipsoid', minimum))
-    centre_guess = points.mean(axis=0)
+    if min_coverage is None:
+        min_coverage = MIN_CIRCLE_COVERAGE if planar else MIN_SPHERE_COVERAGE
+    if not 0.0 <= min_coverage <= 1.0:
+        raise CalibrationError('min_coverage must be a fraction in [0, 1], got %r' % (min_coverage,))
     if planar:
-        coverage = circle_coverage(points, centre_guess)
-        if coverage < MIN_CIRCLE_COVERAGE:
-            raise CalibrationError('the samples cover %.0f degrees of heading; turn the chair through at least 270 '
-                                   'degrees (a full turn is best)' % (360 * coverage))
-        centre, shape = fit_ellipse(points)
-        radius = np.linalg.det(shape) ** (-1.0 / 4.0)
+        fit, exponent, coverage_of = fit_ellipse, -1.0 / 4.0, circle_coverage
+        advice = 'turn the chair through more of a full turn'
     else:
-        coverage = sphere_coverage(points, centre_guess)
-        if coverage < MIN_SPHERE_COVERAGE:
-            raise CalibrationError('the samples cover %.0f%% of the sphere of directions (at least %.0f%% needed); '
-                                   'rotate the device through more orientations, or use --planar for a chair '
-                                   'that only turns about its vertical axis' % (100 * coverage,
-                                                                                100 * MIN_SPHERE_COVERAGE))
-        centre, shape = fit_ellipsoid(points)
-        radius = np.linalg.det(shape) ** (-1.0 / 6.0)
+        fit, exponent, coverage_of = fit_ellipsoid, -1.0 / 6.0, sphere_coverage
+        advice = ('rotate the device through more orientations, or use --planar for a chair that only turns '
+                  'about its vertical axis')
+    try:
+        centre, shape = fit(points)
+    except CalibrationError as error:
+        # Without a fit there is no centre to measure the coverage from; the samples' own mean makes
+        # any patch look well covered.
+        raise CalibrationError('%s; %s' % (error, advice))
+    radius = np.linalg.det(shape) ** exponent
     soft_iron = radius * _symmetric_sqrt(shape)
     corrected = (points - centre) @ soft_iron.T
+    # Directions as seen from the fitted centre, after the soft-iron correction: what the samples
+    # really cover of the sphere (circle).
+    coverage = coverage_of(corrected, np.zeros(columns))
+    if planar:
+        covered, wanted = '%.0f degrees of heading' % (360 * coverage), '%.0f degrees' % (360 * min_coverage)
+    else:
+        covered, wanted = '%.0f%% of the sphere of directions' % (100 * coverage), '%.0f%%' % (100 * min_coverage)
+    below_coverage = coverage < min_coverage
+    floor = FLOOR_CIRCLE_COVERAGE if planar else FLOOR_SPHERE_COVERAGE
+    if coverage < floor:
+        raise CalibrationError('the samples cover %s; below %s no fit is kept (on so small a part the fit is '
+                               'biased, however small its residuals): %s' % (
+                                   covered, ('%.0f degrees' % (360 * floor)) if planar else '%.1f%%' % (100 * floor),
+                                   advice))
     before, before_relative = _spread(np.linalg.norm(points, axis=1))
     after, after_relative = _spread(np.linalg.norm(corrected, axis=1))
+    warnings = []
+    if below_coverage:
+        residual = 'the fit leaves a field-magnitude spread of %.2f%%' % (100 * after_relative)
+        if not after_relative <= max_residual_spread_below_coverage:
+            raise CalibrationError('the samples cover %s (%s asked for) and %s (more than the %.1f%% accepted '
+                                   'below that coverage): %s' % (covered, wanted, residual,
+                                                                 100 * max_residual_spread_below_coverage, advice))
+        # On part of a sphere small residuals do not prove much: an ellipsoid can hug a patch of noisy
+        # samples and be wrong elsewhere. The interleaved halves of the samples (same coverage) are fitted
+        # apart: each half's error is sqrt(2) times the whole fit's, so their difference is twice it,
+        # and half the difference estimates the whole fit's error, held to the same 2% of the field.
+        error = 0.5 * _halves_disagreement(points, fit) / radius
+        if not error <= max_residual_spread_below_coverage:
+            raise CalibrationError('the samples cover %s (%s asked for), and fits to their two halves put the hard '
+                                   'iron %.1f%% of the field apart (an error of about %.1f%%, at most %.1f%% '
+                                   'accepted): the samples do not determine the fit; %s' % (
+                                       covered, wanted, 200 * error, 100 * error,
+                                       100 * max_residual_spread_below_coverage, advice))
+        residual += ' and an estimated hard-iron error of %.2f%% of the field (from fits to its halves)' % (
+            100 * error)
+        warnings.append('the samples cover %s, less than the %s asked for; %s (at most %.1f%% accepted), so the '
+                        'calibration is kept: check it, or %s' % (covered, wanted, residual,
+                                                                 100 * max_residual_spread_below_coverage, advice))
     result = OrderedDict()
     result['planar'] = planar
     result['hard_iron'] = [float(v) for v in centre]
@@ -170,6 +233,8 @@ def calibrate(samples, planar=False):
     result['magnitude_std_after'] = after
     result['magnitude_relative_spread_before'] = before_relative
     result['magnitude_relative_spread_after'] = after_relative
+    result['min_coverage'] = float(min_coverage)
+    result['warnings'] = warnings
     return result
 
 

@@ -147,6 +147,10 @@ def main(argv=None):
     source.add_argument('--bag', help='a bag with sensor_msgs/MagneticField (orientus_driver imu/mag, tesla)')
     parser.add_argument('--topic', default='/imu/mag')
     parser.add_argument('--planar', action='store_true', help='fit the horizontal ellipse only (chair turning)')
+    parser.add_argument('--min-coverage', type=float, metavar='PERCENT',
+                        help='share of the sphere of directions (default 50) or, with --planar, of a full turn '
+                             '(default 75) the samples should cover; below it the fit is kept, with a warning, '
+                             'only if its residual field-magnitude spread is at most 2%%')
     parser.add_argument('--unit', choices=sorted(TESLA_PER_UNIT), help='the samples\' unit (bags: tesla)')
     parser.add_argument('--output', default='magcal.yaml')
     parser.add_argument('--plot', help='PNG of raw and corrected samples (default: next to --output)')
@@ -154,12 +158,19 @@ def main(argv=None):
     parser.add_argument('--baud', type=int, default=115200)
     arguments = parser.parse_args(argv)
     unit = arguments.unit or 'tesla'
+    if arguments.min_coverage is not None and not 0.0 <= arguments.min_coverage <= 100.0:
+        print('magcal: --min-coverage must be a percentage in [0, 100], got %g' % arguments.min_coverage,
+              file=sys.stderr)
+        return 2
+    min_coverage = None if arguments.min_coverage is None else arguments.min_coverage / 100.0
     try:
         raw = read_csv(arguments.csv, arguments.planar) if arguments.csv else read_bag(arguments.bag, arguments.topic)
-        result = calibrate(raw, planar=arguments.planar)
+        result = calibrate(raw, planar=arguments.planar, min_coverage=min_coverage)
     except (CalibrationError, OSError) as error:
         print('magcal: %s' % error, file=sys.stderr)
         return 2
+    for warning in result['warnings']:
+        print('magcal: warning: %s' % warning, file=sys.stderr)
     result['unit'] = unit
     print('hard iron %s %s; soft iron %s' % (np.round(result['hard_iron'], 9).tolist(), unit,
                                              np.round(result['soft_iron'], 5).tolist()))
