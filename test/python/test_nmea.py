@@ -49,6 +49,78 @@ def test_every_gpsd_fix_of_the_real_bu353_capture_is_reproduced():
     assert parser.bad_checksums == 0
 
 
+def test_an_epoch_whose_gga_is_spliced_gets_its_fix_from_rmc_as_gpsd_reports_it():
+    log_path, reason = shared_data_file('nmea', 'bu353s4.log')
+    check_path, check_reason = shared_data_file('nmea', 'bu353s4.log.chk')
+    if log_path is None or check_path is None:
+        pytest.skip(reason or check_reason)
+    with open(log_path, 'rb') as log:
+        lines = log.read().split(b'\n')
+    # Every fifth GGA loses its end and runs into the next line, as when a byte is dropped: its
+    # checksum cannot match, and the line is counted as spliced.
+    broken = []
+    gga_seen = 0
+    for index, line in enumerate(lines):
+        if line.startswith(b'$GPGGA'):
+            gga_seen += 1
+            if gga_seen % 5 == 3:
+                broken.append(line.split(b',')[1].decode('ascii'))
+                lines[index] = line[:30]
+                lines[index + 1] = lines[index] + lines[index + 1]
+                lines[index] = b''
+    parser, assembler = NmeaStreamParser(), FixAssembler()
+    fixes = []
+    for s in parser.feed(b'\n'.join(lines)):
+        fixes += [r for r in assembler.feed(s) if isinstance(r, Fix)]
+    assert len(broken) >= 5 and parser.spliced_lines >= len(broken)
+    by_time = {}
+    for fix in fixes:
+        assert fix.gga_time not in by_time, 'an epoch reported twice'
+        by_time[fix.gga_time] = fix
+    # gpsd's positions, epoch by epoch (its TPV follows the sentences of each epoch).
+    expected = {}
+    with open(check_path, 'rb') as check:
+        for line in check:
+            if line.startswith(b'{'):
+                report = json.loads(line.decode('ascii'))
+                if report['class'] == 'TPV' and 'lat' in report:
+                    expected[report.get('time', len(expected))] = report
+    from_rmc = [fix for fix in fixes if fix.source == 'RMC']
+    assert len(from_rmc) == len(broken) == assembler.fixes_without_gga
+    for fix in from_rmc:
+        assert fix.gga_time.strftime('%H%M%S.000') in broken
+        assert fix.status == STATUS_FIX
+        # The last DOP seen (GSA 1.1) times the UERE, approximated; the last GGA's height.
+        assert fix.covariance[0] == pytest.approx((1.1 * 4.0) ** 2)
+        assert fix.covariance_type == 1
+        assert math.isfinite(fix.altitude_m)
+        assert any(abs(fix.latitude_deg - r['lat']) < 1e-7 and abs(fix.longitude_deg - r['lon']) < 1e-7
+                   for r in expected.values())
+
+
+def test_rmc_and_gll_fall_back_only_when_the_receiver_sends_gga_first():
+    gga = 'GPGGA,%s,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,'
+    rmc = 'GPRMC,%s,A,4807.040,N,01131.000,E,0.0,0.0,230394,,,%s'
+    gll = 'GPGLL,4807.041,N,01131.000,E,%s,A,%s'
+    # GGA first (as the BU-353): an epoch with only GLL and RMC is reported once, from the first of them.
+    found = [r for r in records([sentence(gga % '120000'), sentence(rmc % ('120000', 'A')),
+                                 sentence(gll % ('120001', 'D')), sentence(rmc % ('120001', 'D')),
+                                 sentence(gga % '120002')]) if isinstance(r, Fix)]
+    assert [(f.source, f.status) for f in found] == [('GGA', STATUS_FIX), ('GLL', STATUS_SBAS_FIX), ('GGA', STATUS_FIX)]
+    assert found[1].altitude_m == pytest.approx(545.4 + 46.9)
+    assert found[1].covariance[0] == pytest.approx((0.9 * 3.0) ** 2)  # the last GGA's HDOP, SBAS UERE
+    # A receiver whose RMC comes before its GGA: never twice for one epoch, and then GGA only.
+    found = [r for r in records([sentence(rmc % ('130000', 'A')), sentence(gga % '130000'),
+                                 sentence(rmc % ('130001', 'A')), sentence(gga % '130001')]) if isinstance(r, Fix)]
+    assert [f.source for f in found] == ['RMC', 'GGA']
+    # An invalid RMC of an epoch without GGA says there is no fix; an estimated (dead-reckoning) mode too.
+    found = [r for r in records([sentence(gga % '140000'), sentence(rmc % ('140000', 'A')),
+                                 sentence(rmc.replace(',A,', ',V,') % ('140001', 'N')),
+                                 sentence(rmc % ('140002', 'E'))]) if isinstance(r, Fix)]
+    assert [f.status for f in found] == [STATUS_FIX, STATUS_NO_FIX, STATUS_NO_FIX]
+    assert all(math.isnan(f.latitude_deg) for f in found[1:])
+
+
 def test_real_capture_raw_log_parses_with_nothing_rejected_but_comments():
     path, reason = shared_data_file('nmea', 'bu353s4.log')
     if path is None:

@@ -28,57 +28,73 @@ SYNTHETIC_EPOCH = (sentence('GPGGA,120000.000,4807.0380,N,01131.0000,E,1,08,0.9,
 
 
 class NmeaGpsOverPty(unittest.TestCase):
-    def test_capture_garbage_no_fix_binary_and_replug(self):
-        port = rospy.get_param('~port')
-        fixes = TopicCollector('/fix', NavSatFix)
-        velocities = TopicCollector('/vel', TwistWithCovarianceStamped)
-        times = TopicCollector('/time_reference', TimeReference)
-        diagnostics = DiagnosticsWatcher()
-        device = PtyDevice(port)
-        self.assertTrue(device.wait_until_opened(10.0))
+    """The tests run in name order on one device and one driver."""
 
-        self.assertTrue(all(c.wait_for_publisher() for c in (fixes, velocities, times)), 'no connection to the driver')
+    @classmethod
+    def setUpClass(cls):
+        cls.fixes = TopicCollector('/fix', NavSatFix)
+        cls.velocities = TopicCollector('/vel', TwistWithCovarianceStamped)
+        cls.times = TopicCollector('/time_reference', TimeReference)
+        cls.diagnostics = DiagnosticsWatcher()
+        cls.device = PtyDevice(rospy.get_param('~port'))
+        assert cls.device.wait_until_opened(10.0), 'the driver never opened its port'
+        assert all(c.wait_for_publisher() for c in (cls.fixes, cls.velocities, cls.times)), \
+            'no connection to the driver'
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.device.close()
+
+    def test_1_real_capture(self):
         log_path, reason = shared_data_file('nmea', 'bu353s4.log')
-        if log_path is not None:
-            with open(log_path, 'rb') as log:
-                device.write(log.read(), baud=BAUD)
-            self.assertTrue(fixes.wait_for_count(25, 10.0), 'got %d of 25 fixes' % fixes.count())
-            first = fixes.messages[0]
-            self.assertAlmostEqual(first.latitude, -37.784788333, places=7)
-            self.assertAlmostEqual(first.longitude, 175.314896667, places=7)
-            self.assertAlmostEqual(first.altitude, 83.6, places=2)  # above the ellipsoid
-            self.assertEqual(first.status.status, NavSatStatus.STATUS_FIX)
-            self.assertAlmostEqual(first.position_covariance[0], (1.1 * 4.0) ** 2, places=6)
-        else:
-            rospy.logwarn('real NMEA capture skipped: %s', reason)
+        if log_path is None:
+            self.skipTest(reason)
+        fixes, device = self.fixes, self.device
         count = fixes.count()
+        with open(log_path, 'rb') as log:
+            device.write(log.read(), baud=BAUD)
+        self.assertTrue(fixes.wait_for_count(count + 25, 10.0), 'got %d of 25 fixes' % (fixes.count() - count))
+        first = fixes.messages[count]
+        self.assertAlmostEqual(first.latitude, -37.784788333, places=7)
+        self.assertAlmostEqual(first.longitude, 175.314896667, places=7)
+        self.assertAlmostEqual(first.altitude, 83.6, places=2)  # above the ellipsoid
+        self.assertEqual(first.status.status, NavSatStatus.STATUS_FIX)
+        self.assertAlmostEqual(first.position_covariance[0], (1.1 * 4.0) ** 2, places=6)
 
+    def test_2_garbage_and_no_fix_then_a_fix_with_velocity_and_time(self):
+        fixes, device = self.fixes, self.device
+        count, velocity_count, time_count = fixes.count(), self.velocities.count(), self.times.count()
         device.write(b'\xff\xfe$GPGGA,12*00\r\n' + sentence('GPGGA,120001.000,,,,,0,00,,,M,,M,,'), baud=BAUD)
         self.assertTrue(fixes.wait_for_count(count + 1))
         self.assertEqual(fixes.last().status.status, NavSatStatus.STATUS_NO_FIX)
         self.assertTrue(math.isnan(fixes.last().latitude))
+        self.assertTrue(self.diagnostics.wait_for_value('gps', 'bad checksums', lambda v: int(v) >= 1, 5.0))
 
         device.write(SYNTHETIC_EPOCH, baud=BAUD)
         self.assertTrue(fixes.wait_for_count(count + 2))
         self.assertEqual(fixes.last().status.status, NavSatStatus.STATUS_FIX)
-        self.assertTrue(velocities.wait_for_count(1) and times.wait_for_count(1))
-        self.assertAlmostEqual(velocities.last().twist.twist.linear.x, 5.0 * 1852 / 3600, places=6)
-        self.assertAlmostEqual(times.last().time_ref.to_sec(), 1797249600.0, places=3)  # 2026-12-14 12:00 UTC
+        self.assertTrue(self.velocities.wait_for_count(velocity_count + 1) and
+                        self.times.wait_for_count(time_count + 1))
+        self.assertAlmostEqual(self.velocities.last().twist.twist.linear.x, 5.0 * 1852 / 3600, places=6)
+        self.assertAlmostEqual(self.times.last().time_ref.to_sec(), 1797249600.0, places=3)  # 2026-12-14 12:00 UTC
 
+    def test_3_sirf_binary_is_answered_with_switch_to_nmea(self):
         # A receiver left in SiRF binary mode: the driver tells it to speak NMEA again.
+        device = self.device
         device.write(b'\xa0\xa2\x00\x02\x84\x00\x00\x84\xb0\xb3' * 3, baud=BAUD)
         commands = []
         self.assertTrue(wait_for(lambda: commands.append(device.read(0.05)) or b'\xa0\xa2\x00\x18\x81'
                                  in b''.join(commands), 5.0), 'no switch-to-NMEA command')
 
+    def test_4_an_unplugged_device_is_recovered(self):
+        fixes, device = self.fixes, self.device
+        count = fixes.count()
         device.unplug()
-        self.assertTrue(diagnostics.wait_for_value('gps', 'disconnects', lambda v: int(v) >= 1, 10.0))
+        self.assertTrue(self.diagnostics.wait_for_value('gps', 'disconnects', lambda v: int(v) >= 1, 10.0))
         device.plug()
         self.assertTrue(device.wait_until_opened(10.0))
         device.write(SYNTHETIC_EPOCH, baud=BAUD)
-        self.assertTrue(fixes.wait_for_count(count + 3), 'no fix after replug')
-        self.assertTrue(diagnostics.wait_for_value('gps', 'bad checksums', lambda v: int(v) >= 1, 5.0))
-        device.close()
+        self.assertTrue(fixes.wait_for_count(count + 1), 'no fix after replug')
 
 
 if __name__ == '__main__':

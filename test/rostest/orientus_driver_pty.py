@@ -27,63 +27,75 @@ def raw_sensors(gyro_frd=(0.0, 0.0, 0.1), accel_frd=(0.0, 0.0, -9.81), mag_mgaus
                                                                          + (30.0, 101325.0, 30.0))))
 
 
-class OrientusOverPty(unittest.TestCase):
-    def read_configuration(self, device):
-        decoder, interpreter = anpp.AnppDecoder(), anpp.PacketInterpreter()
-        packets = []
-        wait_for(lambda: packets.extend(decoder.feed(device.read(0.05))) or len(packets) >= 3, 5.0)
-        return {p.packet_id: p.data for p in packets}
+def read_configuration(device):
+    decoder = anpp.AnppDecoder()
+    packets = []
+    wait_for(lambda: packets.extend(decoder.feed(device.read(0.05))) or len(packets) >= 3, 5.0)
+    return {p.packet_id: p.data for p in packets}
 
-    def test_configuration_capture_conversion_dropouts_and_replug(self):
-        port = rospy.get_param('~port')
-        imu = TopicCollector('/imu/data', Imu)
-        mag = TopicCollector('/imu/mag', MagneticField)
-        diagnostics = DiagnosticsWatcher()
-        device = PtyDevice(port)
-        self.assertTrue(device.wait_until_opened(10.0))
-        configuration = self.read_configuration(device)
-        self.assertEqual(configuration.get(anpp.ID_PACKET_TIMER_PERIOD), struct.pack('<BBH', 0, 1, 1000))
-        periods = configuration.get(anpp.ID_PACKET_PERIODS, b'')
+
+class OrientusOverPty(unittest.TestCase):
+    """The tests run in name order on one device and one driver."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.imu = TopicCollector('/imu/data', Imu)
+        cls.mag = TopicCollector('/imu/mag', MagneticField)
+        cls.diagnostics = DiagnosticsWatcher()
+        cls.device = PtyDevice(rospy.get_param('~port'))
+        assert cls.device.wait_until_opened(10.0), 'the driver never opened its port'
+        cls.configuration = read_configuration(cls.device)
+        assert cls.imu.wait_for_publisher() and cls.mag.wait_for_publisher(), 'no connection to the driver'
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.device.close()
+
+    def test_1_the_driver_configures_the_device(self):
+        self.assertEqual(self.configuration.get(anpp.ID_PACKET_TIMER_PERIOD), struct.pack('<BBH', 0, 1, 1000))
+        periods = self.configuration.get(anpp.ID_PACKET_PERIODS, b'')
         for packet_id in (anpp.ID_STATUS, anpp.ID_EULER, anpp.ID_RAW_SENSORS):  # 200 Hz of 1 ms ticks
             self.assertIn(struct.pack("<BI", packet_id, 5), periods)
 
-        self.assertTrue(imu.wait_for_publisher() and mag.wait_for_publisher(), 'no connection to the driver')
+    def test_2_real_capture(self):
         capture_path, reason = shared_data_file('anpp', 'boreas_d90.anpp')
-        if capture_path is not None:
-            with open(capture_path, 'rb') as capture:
-                device.write(capture.read(), baud=115200)  # as the device sends it, not in one burst
-            imu.wait_for_count(282, 10.0)
-            self.assertEqual(imu.count(), 282)  # the first raw packet precedes any state
-            resting = imu.last()
-            self.assertAlmostEqual(resting.linear_acceleration.z, 9.79, delta=0.05)  # FLU: up is +
-            self.assertEqual(mag.count(), 0)  # the capture's magnetometers are NaN
-            self.assertTrue(diagnostics.wait_for_value('orientus', 'crc errors', lambda v: v == '0', 5.0))
-        else:
-            rospy.logwarn('real ANPP capture skipped: %s', reason)
-        before = imu.count()
+        if capture_path is None:
+            self.skipTest(reason)
+        before = self.imu.count()
+        with open(capture_path, 'rb') as capture:
+            self.device.write(capture.read(), baud=115200)  # as the device sends it, not in one burst
+        self.imu.wait_for_count(before + 282, 10.0)
+        self.assertEqual(self.imu.count(), before + 282)  # the first raw packet precedes any state
+        resting = self.imu.last()
+        self.assertAlmostEqual(resting.linear_acceleration.z, 9.79, delta=0.05)  # FLU: up is +
+        self.assertEqual(self.mag.count(), 0)  # the capture's magnetometers are NaN
+        self.assertTrue(self.diagnostics.wait_for_value('orientus', 'crc errors', lambda v: v == '0', 5.0))
 
+    def test_3_conversion_and_dropouts(self):
+        before, mag_before = self.imu.count(), self.mag.count()
         # Facing east (heading 90 deg) is ENU yaw 0; a yaw rate clockwise seen from above (FRD +z) is -z in FLU.
-        device.write(system_state(heading=math.pi / 2) + raw_sensors())
-        self.assertTrue(imu.wait_for_count(before + 1))
-        east = imu.last()
+        self.device.write(system_state(heading=math.pi / 2) + raw_sensors())
+        self.assertTrue(self.imu.wait_for_count(before + 1))
+        east = self.imu.last()
         self.assertAlmostEqual(2 * math.atan2(east.orientation.z, east.orientation.w), 0.0, places=5)
         self.assertAlmostEqual(east.angular_velocity.z, -0.1, places=6)
-        self.assertTrue(mag.wait_for_count(1))
-        self.assertAlmostEqual(mag.last().magnetic_field.z, -4e-5, places=9)
+        self.assertTrue(self.mag.wait_for_count(mag_before + 1))
+        self.assertAlmostEqual(self.mag.last().magnetic_field.z, -4e-5, places=9)
 
         # Gyroscope over range (vibration on brick paving): not published as good data.
-        device.write(system_state(system_status=1 << 7) + raw_sensors())
-        self.assertTrue(diagnostics.wait_for_value('orientus', 'dropped: over range', lambda v: v == '1', 5.0))
-        self.assertEqual(imu.count(), before + 1)
+        self.device.write(system_state(system_status=1 << 7) + raw_sensors())
+        self.assertTrue(self.diagnostics.wait_for_value('orientus', 'dropped: over range', lambda v: v == '1', 5.0))
+        self.assertEqual(self.imu.count(), before + 1)
 
-        device.unplug()
-        self.assertTrue(diagnostics.wait_for_value('orientus', 'disconnects', lambda v: int(v) >= 1, 10.0))
-        device.plug()
-        self.assertTrue(device.wait_until_opened(10.0))
-        self.assertIn(anpp.ID_PACKET_PERIODS, self.read_configuration(device), 'not reconfigured after replug')
-        device.write(system_state() + raw_sensors())
-        self.assertTrue(imu.wait_for_count(before + 2))
-        device.close()
+    def test_4_an_unplugged_device_is_recovered_and_reconfigured(self):
+        before = self.imu.count()
+        self.device.unplug()
+        self.assertTrue(self.diagnostics.wait_for_value('orientus', 'disconnects', lambda v: int(v) >= 1, 10.0))
+        self.device.plug()
+        self.assertTrue(self.device.wait_until_opened(10.0))
+        self.assertIn(anpp.ID_PACKET_PERIODS, read_configuration(self.device), 'not reconfigured after replug')
+        self.device.write(system_state() + raw_sensors())
+        self.assertTrue(self.imu.wait_for_count(before + 1))
 
 
 if __name__ == '__main__':

@@ -61,6 +61,7 @@ class NmeaGpsDriver(object):
 
     def _on_connect(self, link):
         self.parser.discard_partial()
+        self.assembler.forget_receiver()
 
     def on_bytes(self, data):
         stamp = rospy.Time.now()
@@ -138,7 +139,9 @@ class NmeaGpsDriver(object):
                             ('SiRF binary messages', parser.sirf_binary),
                             ('switch-to-NMEA commands sent', self.sirf_switch_commands),
                             ('fixes', assembler.fixes), ('no-fix epochs', assembler.no_fixes),
-                            ('invalid fixes', assembler.invalid_fixes), ('fix messages', self.published_fixes)))
+                            ('invalid fixes', assembler.invalid_fixes),
+                            ('fixes from RMC/GLL (epoch without a good GGA)', assembler.fixes_without_gga),
+                            ('fix messages', self.published_fixes)))
         return stat
 
     def spin(self):

@@ -13,7 +13,7 @@ import pynmea2
 MAX_LINE_BYTES = 120
 SIRF_BINARY_START = b'\xa0\xa2'
 SIRF_BINARY_END = b'\xb0\xb3'
-USED_SENTENCE_TYPES = ('GGA', 'RMC', 'GSA', 'VTG', 'GST')
+USED_SENTENCE_TYPES = ('GGA', 'RMC', 'GLL', 'GSA', 'VTG', 'GST')
 
 
 # SiRF binary message 129, "switch to NMEA": (period in seconds, checksum on) for
@@ -56,7 +56,7 @@ class NmeaStreamParser(object):
         return self.sirf_binary > 0
 
     def feed(self, data):
-        """Returns the pynmea2 sentences of GGA, RMC, GSA, VTG and GST type completed by `data`."""
+        """Returns the pynmea2 sentences of GGA, RMC, GLL, GSA, VTG and GST type completed by `data`."""
         self._partial += data
         self._remove_sirf_binary()
         *lines, rest = self._partial.split(b'\n')
