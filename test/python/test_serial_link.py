@@ -6,6 +6,14 @@ from wheelchair_localization.drivers.serial_link import SerialLink
 from wheelchair_localization.sim.pty_device import PtyDevice
 
 
+def read_until_connected(link, timeout_s=5.0):
+    """Reads (which reopens the port) until connected; False after timeout_s, never a hang."""
+    deadline = time.monotonic() + timeout_s
+    while not link.connected and time.monotonic() < deadline:
+        link.read()
+    return link.connected
+
+
 def read_until(link, expected, timeout_s=3.0):
     received = b''
     deadline = time.monotonic() + timeout_s
@@ -43,10 +51,9 @@ def test_unplug_and_replug_recovers_by_itself(tmp_path):
     assert not link.connected and link.disconnects == 1
     for _ in range(10):  # absent device: reads return nothing, never raise
         assert link.read() == b''
-    assert link.open_failures >= 1
+    assert link.absent_checks >= 1 and link.open_failures == 0
     device.plug()
-    while not link.connected:
-        link.read()
+    assert read_until_connected(link), 'not reconnected within 5 s of the device coming back'
     device.write(b'after')
     assert b'after' in read_until(link, b'after')
     assert len(connects) == 2
@@ -54,11 +61,50 @@ def test_unplug_and_replug_recovers_by_itself(tmp_path):
     device.close()
 
 
-def test_a_port_that_never_existed_is_retried_with_backoff(tmp_path):
-    link = SerialLink(str(tmp_path / 'absent'), 9600, read_timeout_s=0.01, backoff_initial_s=0.01, backoff_max_s=0.04)
-    start = time.monotonic()
-    while time.monotonic() - start < 0.5:
+def test_an_absent_port_is_watched_for_without_open_attempts(tmp_path):
+    warnings = []
+    link = SerialLink(str(tmp_path / 'absent'), 9600, read_timeout_s=0.01, log_warn=warnings.append)
+    for _ in range(5):
         assert link.read() == b''
-    # 0.01, 0.02, 0.04, 0.04, ... : about a dozen attempts in 0.5 s, not hundreds
-    assert 3 <= link.open_failures <= 20
+    assert link.open_failures == 0 and link.absent_checks == 5
     assert 'absent' in link.last_error
+    assert len(warnings) == 1 and 'as soon as it appears' in warnings[0]  # said once, not per look
+
+
+class FakeClock(object):
+    def __init__(self):
+        self.now_s = 0.0
+
+    def __call__(self):
+        return self.now_s
+
+
+def test_a_port_that_is_there_but_cannot_be_opened_is_retried_with_backoff(tmp_path):
+    # A directory stands for a device node that exists but will not open (udev has not yet set its
+    # permissions, another process holds it). The clock is the test's, so the backoff is exact.
+    clock = FakeClock()
+    link = SerialLink(str(tmp_path), 9600, read_timeout_s=0.0, backoff_initial_s=0.125, backoff_max_s=0.5,
+                      clock=clock)
+    attempts_at = []
+    for step in range(128):  # two seconds of the test's clock in steps of 1/64 s (exact in binary)
+        clock.now_s = step / 64.0
+        before = link.open_failures
+        assert link.read() == b''
+        if link.open_failures > before:
+            attempts_at.append(clock.now_s)
+    # Waits of 0.125, 0.25, then 0.5 s at most.
+    assert attempts_at == [0.0, 0.125, 0.375, 0.875, 1.375, 1.875]
+    assert link.absent_checks == 0
+
+
+def test_a_device_that_returns_is_opened_at_once_whatever_the_backoff(tmp_path):
+    device = PtyDevice(str(tmp_path / 'ttyTEST'), plugged=False)
+    clock = FakeClock()
+    link = SerialLink(device.link_path, 9600, read_timeout_s=0.0, backoff_initial_s=5.0, clock=clock)
+    link.read()
+    assert not link.connected
+    device.plug()
+    link.read()  # the same instant of the test's clock: no backoff applies to a device just back
+    assert link.connected
+    link.close()
+    device.close()

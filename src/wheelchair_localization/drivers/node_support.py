@@ -49,6 +49,7 @@ def report_link(stat, link):
     stat.add('connects', link.connects)
     stat.add('disconnects', link.disconnects)
     stat.add('open failures', link.open_failures)
+    stat.add('looks for an absent device', link.absent_checks)
     stat.add('bytes read', link.bytes_read)
     if link.last_error:
         stat.add('last error', link.last_error)

@@ -2,10 +2,14 @@
 
 USB serial devices vanish (cable, vibration, a board reset re-enumerating) and
 come back, often under the same name. `SerialLink.read()` never raises for that:
-it closes the port, counts the loss, and reopens it with exponential backoff, so
-a driver's loop just keeps calling read(). `on_connect` runs after every open,
-for drivers that must (re)configure the device. ROS-free (logging via callables).
+it closes the port, counts the loss, and reopens it, so a driver's loop just
+keeps calling read(). While the device node is absent the link only looks for
+it (a stat per read timeout) and opens it as soon as it is back; a node that is
+there but cannot be opened (permissions not yet set by udev, busy) is retried
+with exponential backoff. `on_connect` runs after every open, for drivers that
+must (re)configure the device. ROS-free (logging via callables).
 """
+import os
 import time
 
 import serial
@@ -26,9 +30,11 @@ class SerialLink(object):
         self._serial = None
         self._backoff_s = backoff_initial_s
         self._next_attempt_s = 0.0
+        self._present = None  # whether the device node was there at the last look
         self.connects = 0
         self.disconnects = 0
         self.open_failures = 0
+        self.absent_checks = 0
         self.bytes_read = 0
         self.last_error = ''
 
@@ -37,6 +43,19 @@ class SerialLink(object):
         return self._serial is not None
 
     def _try_open(self):
+        if not os.path.exists(self.port):
+            if self._present is not False:
+                self._log_warn('%s: no such device; opening it as soon as it appears' % self.port)
+            self._present = False
+            self.absent_checks += 1
+            self.last_error = 'no such device: %s' % self.port
+            time.sleep(self.read_timeout_s)
+            return False
+        if self._present is False:
+            # It has just come back: open it now, not when a backoff begun while it was away ends.
+            self._next_attempt_s = 0.0
+            self._backoff_s = self.backoff_initial_s
+        self._present = True
         now = self._clock()
         if now < self._next_attempt_s:
             time.sleep(min(self.read_timeout_s, self._next_attempt_s - now))
