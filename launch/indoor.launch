@@ -10,6 +10,8 @@
   <arg name="seed" default="1"/>
   <arg name="rate" default="1.0"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
+  <!-- sim:=true only: timed device faults, a file of config/faults/ by name or a path. -->
+  <arg name="faults" default=""/>
   <arg name="calibration_file" default="$(find wheelchair_localization)/config/umbmark_calibration.yaml"/>
   <arg name="record" default=""/>
   <!-- In simulation, end the whole launch when the route is done (the experiments rely on it). -->
@@ -28,6 +30,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
+    <arg name="faults" value="$(arg faults)"/>
     <arg name="calibration_file" value="$(arg calibration_file)"/>
     <arg name="exit_when_done" value="$(arg exit_when_done)"/>
     <arg name="wait_for_topics" value="[/odometry/filtered, /wheel/odom, /ground_truth/odom]"
@@ -42,5 +45,5 @@
     <arg name="fixed_frame" value="odom"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="recorder"
-        args="-O $(arg record) /odometry/filtered /wheel/odom /ground_truth/odom /imu/data /diagnostics"/>
+        args="-O $(arg record) /odometry/filtered /wheel/odom /ground_truth/odom /imu/data /diagnostics /sim/fault_events"/>
 </launch>

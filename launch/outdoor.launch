@@ -10,6 +10,11 @@
   <arg name="seed" default="1"/>
   <arg name="rate" default="1.0"/>
   <arg name="imu_dropouts" default="false"/>
+  <!-- sim:=true only: timed device faults, a file of config/faults/ by name or a path. -->
+  <arg name="faults" default=""/>
+  <!-- sim:=true only: topics that must have a subscriber before the route starts, and how long to wait. -->
+  <arg name="sim_wait_for_topics" default="[]"/>
+  <arg name="sim_wait_timeout" default="60"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <arg name="calibration_file" default="$(find wheelchair_localization)/config/umbmark_calibration.yaml"/>
   <arg name="record" default=""/>
@@ -30,12 +35,15 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="imu_dropouts" value="$(arg imu_dropouts)"/>
+    <arg name="faults" value="$(arg faults)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
     <arg name="calibration_file" value="$(arg calibration_file)"/>
     <arg name="exit_when_done" value="$(arg exit_when_done)"/>
     <arg name="wait_for_topics"
          value="[/odometry/filtered, /odometry/filtered_map, /odometry/gps, /wheel/odom, /ground_truth/odom, /fix]"
          if="$(eval record != '')"/>
+    <arg name="wait_for_topics" value="$(arg sim_wait_for_topics)" unless="$(eval record != '')"/>
+    <arg name="wait_timeout" value="$(arg sim_wait_timeout)"/>
   </include>
   <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
     <rosparam command="load" file="$(arg ekf_odom_config)"/>

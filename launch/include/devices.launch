@@ -12,8 +12,12 @@
   <arg name="rate" default="1.0"/>
   <arg name="imu_dropouts" default="false"/>
   <arg name="wait_for_topics" default="[]"/>
+  <!-- How long (wall s) the simulator waits for the drivers and wait_for_topics before it starts anyway. -->
+  <arg name="wait_timeout" default="60"/>
   <arg name="calibration_file" default=""/>
   <arg name="exit_when_done" default="true"/>
+  <!-- Simulated faults: a file of config/faults/ by name, or a path (empty: none). -->
+  <arg name="faults" default=""/>
 
   <arg name="encoder_device" value="$(arg sim_port_dir)/encoders" if="$(arg sim)"/>
   <arg name="encoder_device" value="$(arg encoder_port)" unless="$(arg sim)"/>
@@ -34,7 +38,9 @@
     <param name="imu_port" value="$(arg imu_device)"/>
     <param name="gps_port" value="$(arg gps_device)"/>
     <param name="estimate_frame" value="map" if="$(arg gps)"/>
+    <param name="faults" value="$(arg faults)"/>
     <rosparam param="wait_for_topics" subst_value="true">$(arg wait_for_topics)</rosparam>
+    <param name="wait_timeout_s" value="$(arg wait_timeout)"/>
     <rosparam if="$(arg imu_dropouts)" param="imu_errors">{dropout_rate_per_s: 0.25}</rosparam>
   </node>
 

@@ -32,11 +32,14 @@ void adjustOutcomeCount(SensorCounters& counters, UpdateOutcome outcome, int del
 }
 
 constexpr double kNever = -std::numeric_limits<double>::infinity();
+// After the clock jumped back, how far ahead of it a new measurement may be stamped (a sensor's clock
+// a little ahead, a message stamped at the next tick) without being taken for one of the old times.
+constexpr double kFutureStampMargin_s = 0.5;
 
 }  // namespace
 
 FusionScheduler::FusionScheduler(const EkfOptions& ekf_options, const SchedulerOptions& options)
-  : ekf_(ekf_options), options_(options), set_pose_time_s_(kNever)
+  : ekf_(ekf_options), options_(options), set_pose_time_s_(kNever), now_s_(kNever), jumped_from_s_(kNever)
 {
 }
 
@@ -57,6 +60,11 @@ bool FusionScheduler::admit(const Measurement& measurement)
   if (measurement.time_s < set_pose_time_s_)
   {
     ++counters.rejected_before_set_pose;
+    return false;
+  }
+  if (measurement.time_s > now_s_ + kFutureStampMargin_s && measurement.time_s <= jumped_from_s_)
+  {
+    ++counters.rejected_from_before_clock_jump;
     return false;
   }
   // Parts of one message share its time, so only an earlier time is out of order.
@@ -80,6 +88,11 @@ void FusionScheduler::enqueue(const Measurement& measurement)
 
 int FusionScheduler::integrateUpTo(double now_s)
 {
+  now_s_ = now_s;
+  if (now_s >= jumped_from_s_)
+  {
+    jumped_from_s_ = kNever;  // the clock is past the times it jumped back over
+  }
   int fused = 0;
   bool processed_any = false;
   while (!queue_.empty() && queue_.top().time_s <= now_s)
@@ -246,11 +259,13 @@ void FusionScheduler::reset()
   state_time_s_ = 0.0;
   ++revision_;
   std::fill(last_sensor_time_s_.begin(), last_sensor_time_s_.end(), kNever);
-  set_pose_time_s_ = kNever;
+  set_pose_time_s_ = now_s_ = jumped_from_s_ = kNever;
 }
 
-void FusionScheduler::restampState(double time_s)
+void FusionScheduler::restampState(double time_s, double jumped_from_s)
 {
+  now_s_ = time_s;
+  jumped_from_s_ = jumped_from_s;
   if (adjuster_ != nullptr)
   {
     adjuster_->restartClock();

@@ -15,7 +15,7 @@ constexpr double kMinSilenceWarning_s = 1.0;
 std::uint64_t totalRejected(const filter::SensorCounters& c)
 {
   return c.rejected_invalid + c.rejected_by_gate + c.rejected_numerical + c.rejected_out_of_order +
-         c.rejected_before_set_pose;
+         c.rejected_before_set_pose + c.rejected_from_before_clock_jump;
 }
 
 }  // namespace
@@ -165,6 +165,7 @@ void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::Diagnos
   status.add("rejected: numerical", counters.rejected_numerical);
   status.add("rejected: older than this sensor's previous message", counters.rejected_out_of_order);
   status.add("rejected: older than the last set_pose", counters.rejected_before_set_pose);
+  status.add("rejected: stamped before the clock jumped back", counters.rejected_from_before_clock_jump);
   status.add("older than the filter state: corrected without prediction", counters.corrected_late);
   status.add("dropped: no transform", no_transform);
   status.add("waiting for a transform", sensor.waitingForTransform());

@@ -108,7 +108,7 @@ void EkfNode::onTimeJumpedBack(const ros::Time& now, const ros::Time& previous_c
     // than its sensor's last): the chair has not moved with the clock, so its estimate is kept.
     ROS_WARN_STREAM("ekf_node: time jumped back by " << jump_s << " s; the estimate is kept and now holds at "
                                                       << now.toSec() << " (reset_on_time_jump would reset it)");
-    scheduler_.restampState(now.toSec());
+    scheduler_.restampState(now.toSec(), previous_cycle.toSec());
       for (auto& sensor : sensors_)
     {
       sensor->reset();
@@ -173,8 +173,11 @@ void EkfNode::publish(const ros::Time& now)
   {
     acceleration_publisher_.publish(makeAcceleration(state, covariance, stamp, parameters_.base_link_frame));
   }
-  if (parameters_.publish_tf)
+  // tf keeps one transform per stamp (Noetic warns of TF_REPEATED_DATA): a state corrected at the same time
+  // (a late measurement) is published as odometry, its transform only once the time moves on.
+  if (parameters_.publish_tf && stamp != last_transform_stamp_)
   {
+    last_transform_stamp_ = stamp;
     publishTransform(state, stamp);
   }
 }

@@ -133,7 +133,7 @@ TEST(ChairModelDegrade, TheModelResetsWithTheFilterAndKeepsWhatItLearntWhenOnlyT
     ASSERT_TRUE(model.status(103.0).stationary);
     if (only_the_clock)
     {
-      scheduler.restampState(50.0);  // the clock jumped back 53 s; the estimate is kept
+      scheduler.restampState(50.0, 103.0);  // the clock jumped back 53 s; the estimate is kept
       // The bias stays; the stillness, a judgement over time, must be seen again.
       EXPECT_NEAR(model.status(50.0).gyro_bias_radps[2], 0.01, 0.002);
       EXPECT_FALSE(model.status(50.0).stationary);

@@ -91,11 +91,16 @@ TEST(FusionScheduler, AfterTheClockJumpsBackTheEstimateIsKeptAtTheNewTime)
   scheduler.enqueue(scalar(102.0, 0, kVx, 1.0, 0.01));  // queued beyond now, from the old times
   scheduler.integrateUpTo(101.0);
   const double x_m = scheduler.filter().state()(kX);
-  scheduler.restampState(50.0);
+  scheduler.restampState(50.0, 101.0);
   EXPECT_DOUBLE_EQ(scheduler.stateTime(), 50.0);
   EXPECT_EQ(scheduler.queuedCount(), 0u);
   EXPECT_DOUBLE_EQ(scheduler.filter().state()(kX), x_m);
+  // A message of the old times still in flight: rejected, or it would hold the sensor back until 101 s.
+  scheduler.enqueue(scalar(101.0, 0, kVx, 1.0, 0.01));
+  EXPECT_EQ(scheduler.sensorCounters()[0].rejected_from_before_clock_jump, 1u);
+  EXPECT_EQ(scheduler.queuedCount(), 0u);
   // The same sensor at the new times is in order again, and the chair moves on from where it was.
+  scheduler.integrateUpTo(50.9);
   scheduler.enqueue(scalar(51.0, 0, kVx, 1.0, 0.01));
   EXPECT_EQ(scheduler.integrateUpTo(51.0), 1);
   EXPECT_EQ(scheduler.sensorCounters()[0].rejected_out_of_order, 0u);

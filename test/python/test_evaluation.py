@@ -179,3 +179,16 @@ def test_heading_nees_of_a_run_against_its_truth():
     overconfident = rows.copy()
     overconfident[:, 2] = (sigma / 4) ** 2
     assert heading_nees(overconfident, truth)[0] > bound
+
+
+def test_clock_jumps_are_unwrapped_by_arrival_order():
+    from wheelchair_localization.evaluation.trajectory import unwrap_clock_jumps
+    # 50 Hz, the clock jumps back 5 s at 105 s: the stamps 100-105 occur twice.
+    before = [100.0 + 0.02 * i for i in range(251)]
+    after = [100.02 + 0.02 * i for i in range(100)]
+    unwrapped = unwrap_clock_jumps(before + after, [5.0])
+    assert unwrapped[:251] == before
+    assert unwrapped[251:] == pytest.approx([t + 5.0 for t in after])
+    assert all(b > a for a, b in zip(unwrapped, unwrapped[1:]))
+    # A stamp a little out of order (jitter) is no jump.
+    assert unwrap_clock_jumps([1.0, 1.1, 1.05, 1.2], [5.0]) == [1.0, 1.1, 1.05, 1.2]

@@ -43,6 +43,7 @@ struct SensorCounters
   std::uint64_t rejected_numerical = 0;
   std::uint64_t rejected_out_of_order = 0;  // older than this sensor's previous measurement
   std::uint64_t rejected_before_set_pose = 0;  // older than the last set_pose
+  std::uint64_t rejected_from_before_clock_jump = 0;  // stamped in the times the clock jumped back over
   // Older than the filter's state: corrected without a prediction (not a rejection).
   std::uint64_t corrected_late = 0;
   std::uint64_t dropped_by_model = 0;  // a MeasurementAdjuster declined it (e.g. a disturbed compass)
@@ -71,9 +72,12 @@ public:
   void reset();
   // set_pose: the given state holds from time_s on; older measurements are rejected.
   void setState(const StateVector& state, const StateMatrix& covariance, double time_s);
-  // The clock jumped back to time_s and the estimate is kept: it now holds at time_s, and what is
-  // queued, the history and every sensor's last time are forgotten (they belong to the old times).
-  void restampState(double time_s);
+  // The clock jumped back from jumped_from_s to time_s and the estimate is kept: it now holds at
+  // time_s, and what is queued, the history and every sensor's last time are forgotten (they belong to
+  // the old times). Until the clock is back at jumped_from_s, a measurement stamped well ahead of it
+  // is one of the old times still in flight, and is rejected: queued, it would hold its sensor's
+  // later messages back as out of order until the clock caught up.
+  void restampState(double time_s, double jumped_from_s);
 
   const Ekf& filter() const { return ekf_; }
   // Time of the filter's state (its last measurement or timeout prediction).
@@ -125,6 +129,8 @@ private:
   std::vector<SensorCounters> sensors_;
   std::vector<double> last_sensor_time_s_;  // per sensor id; -inf before the first
   double set_pose_time_s_;                  // -inf before the first set_pose
+  double now_s_;                            // of the last integrateUpTo
+  double jumped_from_s_;                    // -inf unless the clock is replaying times it jumped back over
   std::uint64_t timeout_predictions_ = 0;
   std::uint64_t rewinds_ = 0;
   std::uint64_t rewinds_beyond_history_ = 0;

@@ -28,8 +28,20 @@ def open_link(port, baud, on_connect=None, read_timeout_s=0.05):
                       log_info=rospy.loginfo, log_warn=rospy.logwarn)
 
 
+class ClockJumpSafeUpdater(diagnostic_updater.Updater):
+    """diagnostic_updater publishes once the clock has passed its last update plus a period: after the
+    clock jumps back (a bag looped, a simulated clock restarted) that moment lies far ahead, and the
+    node would fall silent until the clock caught up. This one publishes at once instead."""
+
+    def update(self):
+        if rospy.Time.now() < self.last_time:
+            self.force_update()
+        else:
+            diagnostic_updater.Updater.update(self)
+
+
 def diagnostics_updater(hardware_id, task_name, task):
-    updater = diagnostic_updater.Updater()
+    updater = ClockJumpSafeUpdater()
     updater.setHardwareID(hardware_id)
     updater.add(task_name, task)
     return updater

@@ -33,6 +33,20 @@ def read_bag(bag_path, topics):
     return {topic: from_samples(values) for topic, values in samples.items()}
 
 
+def unwrap_clock_jumps(stamps_s, jumps_s):
+    """Stamps of one topic in arrival order, made monotonic across the clock's jumps back (jumps_s: how
+    far each jumped, in order): from the first stamp that falls behind by more than half the next
+    jump, that jump is added. A stamp alone cannot tell which side of a jump it is on; the arrival
+    order can."""
+    unwrapped, offset, pending, latest = [], 0.0, list(jumps_s), -float('inf')
+    for stamp in stamps_s:
+        if pending and stamp + 0.5 * pending[0] < latest:
+            offset += pending.pop(0)
+        latest = max(latest, stamp)
+        unwrapped.append(stamp + offset)
+    return unwrapped
+
+
 def is_empty(trajectory):
     return len(trajectory.t_s) == 0
 

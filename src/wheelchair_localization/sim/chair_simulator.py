@@ -28,7 +28,8 @@ class ChairSimulator(object):
         self.settle_s = settle_s
         self.geometry = geometry
         # One generator per error source: adding a draw to one model leaves the others' streams unchanged.
-        streams = np.random.SeedSequence(seed).spawn(3)
+        # (SeedSequence children depend on their index only: a fourth stream leaves the first three as they were.)
+        streams = np.random.SeedSequence(seed).spawn(4)
         self.motion = ChairMotion(route, start=TruePose(0.0, 0.0, 0.0))
         self.wheels = WheelTravelModel(wheel_errors, geometry.wheel_base_m, geometry.encoder_wheel_diameter_m,
                                        geometry.counts_per_revolution, np.random.default_rng(streams[0]))
@@ -37,6 +38,7 @@ class ChairSimulator(object):
         self.with_gps = route.environment == 'outdoor' if with_gps is None else with_gps
         self.gps = Bu353Emulator(gps_errors, np.random.default_rng(streams[2]), route.origin) if self.with_gps \
             else None
+        self.fault_rng = np.random.default_rng(streams[3])  # garbage bytes of injected faults
         self.t_s = 0.0
         self._finished_at_s = None
         self.truth = GroundTruth(0.0, self.motion.pose, 0.0, 0.0, 0)

@@ -24,18 +24,35 @@ class EncoderBoardEmulator(object):
         self.sequence = 0
         self.next_frame_s = 0.0
         self.booted = False
+        self.boot_time_s = 0.0  # board time counts from here
+        self.silent_until_s = -1.0
+        self.reboots = 0
+
+    def reboot(self, t_s, silent_s):
+        """A reset: nothing for silent_s (what the wheels do meanwhile is lost), then a boot frame and
+        counts, sequence and board time from zero."""
+        self.silent_until_s = t_s + silent_s
+        self.counts = np.zeros(2)
+        self.sequence = 0
+        self.booted = False
+        self.boot_time_s = self.next_frame_s = t_s + silent_s
+        self.reboots += 1
 
     def add_counts(self, increments):
         self.counts += increments
 
     def output(self, t_s):
+        if t_s + 1e-9 < self.silent_until_s:
+            self.counts[:] = 0.0  # the board is resetting: these counts are never seen
+            return b''
         data = b''
         if not self.booted:
             data += galileo.encode_boot(self.counts_per_revolution, int(round(self.period_s * 1e6)))
             self.booted = True
         while t_s + 1e-9 >= self.next_frame_s:
             left, right = (int(math.floor(c)) for c in self.counts)
-            data += galileo.encode_counts(self.sequence, int(self.next_frame_s * 1e6), left, right)
+            data += galileo.encode_counts(self.sequence, int((self.next_frame_s - self.boot_time_s) * 1e6),
+                                          left, right)
             self.sequence += 1
             self.next_frame_s += self.period_s
         return data
@@ -55,11 +72,7 @@ class OrientusEmulator(object):
     def __init__(self, errors, rng, indoor=True, unix_time_start_s=1797235200):
         self.errors = errors
         self.rng = rng
-        self.decoder = anpp.AnppDecoder()
-        self.timer_period_s = 1e-3
-        self.periods = {anpp.ID_SYSTEM_STATE: 20}
-        self.next_send_tick = {}
-        self.pending = b''
+        self.power_cycle()
         self.gyro_bias_frd = rng.normal(0.0, errors.gyro_bias_std_radps, 3)
         amplitude = errors.indoor_disturbance_amplitude_rad if indoor else errors.outdoor_disturbance_amplitude_rad
         self.disturbance = MagneticDisturbance(amplitude, errors.disturbance_wavelength_m, rng)
@@ -67,9 +80,24 @@ class OrientusEmulator(object):
         self.dropout = EventProcess(errors.dropout_duration_s, rng)
         self.unix_time_start_s = unix_time_start_s
         self.samples_over_range = 0
+        self.t_s = 0.0
+        self.over_range_until_s = -1.0
         self._sample = None
         self.magnetic_calibration = anpp.MagneticCalibrationValues(0, (0.0, 0.0, 0.0),
                                                                    ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)))
+
+    def power_cycle(self):
+        """Power-up state (its USB cable powers it): the factory output, system state at 50 Hz, until the
+        host configures it again."""
+        self.decoder = anpp.AnppDecoder()
+        self.timer_period_s = 1e-3
+        self.periods = {anpp.ID_SYSTEM_STATE: 20}
+        self.next_send_tick = {}
+        self.pending = b''
+
+    def force_over_range(self, until_s):
+        """Flags accelerometer and gyroscope over range until route time until_s (a kerb, a jolt)."""
+        self.over_range_until_s = max(self.over_range_until_s, until_s)
 
     def receive(self, data):
         """Bytes the host wrote: configuration is applied and acknowledged."""
@@ -99,9 +127,11 @@ class OrientusEmulator(object):
     def update(self, dt_s, pose, linear_velocity_mps, angular_velocity_radps, linear_acceleration_mps2, surface):
         """The true motion of the last step -> the device's current sample."""
         errors, rng = self.errors, self.rng
+        self.t_s += dt_s
         self.gyro_bias_frd += rng.normal(0.0, errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s), 3)
         brick = surface == 'brick'
         over_range = self.dropout.step(dt_s, errors.dropout_rate_per_s if brick else 0.0) is not None
+        over_range = over_range or self.t_s < self.over_range_until_s
         target = self.disturbance.heading_error_rad(pose.x_m, pose.y_m)
         if self.heading_error_rad is None:
             self.heading_error_rad = target

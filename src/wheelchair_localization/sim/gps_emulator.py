@@ -60,9 +60,15 @@ class Bu353Emulator(object):
         self.multipath = EventProcess(errors.multipath_duration_s, rng, make_jump)
         self.hdop_wander = GaussMarkov(0.15, 60.0, rng)
         self.next_epoch_s = 1.0  # first fix a second after power-up
+        self.no_fix_until_s = -1.0
         self.fixes = 0
         self.outage_epochs = 0
+        self.cold_start_epochs = 0
         self.last_error_enu_m = np.zeros(3)
+
+    def cold_start(self, until_s):
+        """The receiver has lost its almanac and ephemeris: no-fix epochs until route time until_s."""
+        self.no_fix_until_s = max(self.no_fix_until_s, until_s)
 
     def update(self, dt_s, obstructed):
         self.correlated.step(dt_s)
@@ -81,8 +87,12 @@ class Bu353Emulator(object):
         utc = self.utc_start + datetime.timedelta(seconds=epoch_s)
         clock = utc.strftime('%H%M%S') + '.000'
         date = utc.strftime('%d%m%y')
-        if self.outage.value is not None:
-            self.outage_epochs += 1
+        cold = epoch_s < self.no_fix_until_s
+        if cold or self.outage.value is not None:
+            if cold:
+                self.cold_start_epochs += 1
+            else:
+                self.outage_epochs += 1
             return ''.join(nmea_sentence(body) for body in (
                 'GPGGA,%s,,,,,0,00,,,M,,M,,0000' % clock, 'GPGSA,A,1,,,,,,,,,,,,,,,',
                 'GPRMC,%s,V,,,,,,,%s,,,N' % (clock, date), 'GPVTG,,T,,M,,N,,K,N'))

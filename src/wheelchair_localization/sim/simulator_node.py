@@ -5,7 +5,11 @@ ground truth (`ground_truth/odom` in the `world` frame) for scoring.
 
 It waits until every driver has opened its port (and the topics in
 ~wait_for_topics have subscribers, so a recorder misses nothing), runs the
-route, lets the filter settle for ~settle_s, and exits.
+route, lets the filter settle for ~settle_s, and exits. ~faults (sim/faults.py)
+unplugs devices, garbles their streams, reboots the encoder board, cold-starts
+the GPS, flags the IMU over range and jumps the clock back, on the route's time;
+each fault's start and end is published on `sim/fault_events`
+(diagnostic_msgs/DiagnosticArray, stamped).
 """
 import math
 import os
@@ -17,6 +21,8 @@ from collections import namedtuple
 import rosgraph
 import rospy
 import tf2_ros
+import yaml
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
@@ -24,6 +30,7 @@ from rosgraph_msgs.msg import Clock
 from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
 from wheelchair_localization.sim import error_models
 from wheelchair_localization.sim.chair_simulator import DEFAULT_GEOMETRY, ChairGeometry, ChairSimulator
+from wheelchair_localization.sim.faults import FaultError, FaultTimeline, parse_faults
 from wheelchair_localization.sim.pty_device import PtyDevice
 from wheelchair_localization.sim.routes import RouteError, load_route
 
@@ -34,7 +41,7 @@ SimulatorParameters = namedtuple('SimulatorParameters', [
     'route', 'seed', 'rate', 'step_s', 'clock_period_s', 'truth_rate_hz', 'settle_s', 'start_time_s',
     'encoder_port', 'imu_port', 'gps_port', 'encoder_baud', 'imu_baud', 'gps_baud', 'with_gps', 'geometry',
     'wheel_errors', 'imu_errors', 'gps_errors', 'world_frame', 'estimate_frame', 'wait_for_topics',
-    'wait_timeout_s'])
+    'wait_timeout_s', 'faults'])
 
 
 def antenna_offset_from_urdf(urdf_xml, link):
@@ -70,18 +77,46 @@ def _error_model(name, defaults):
     return errors
 
 
-def route_path(name_or_path):
+def config_path(directory, name_or_path):
+    """A file of config/<directory>/ by name (without .yaml), or a path."""
     if os.path.isfile(name_or_path):
         return name_or_path
     here = os.path.dirname(os.path.abspath(__file__))
-    candidate = os.path.join(here, '..', '..', '..', 'config', 'routes', name_or_path + '.yaml')
+    candidate = os.path.join(here, '..', '..', '..', 'config', directory, name_or_path + '.yaml')
     try:
         import rospkg
-        candidate = os.path.join(rospkg.RosPack().get_path('wheelchair_localization'), 'config', 'routes',
+        candidate = os.path.join(rospkg.RosPack().get_path('wheelchair_localization'), 'config', directory,
                                  name_or_path + '.yaml')
     except Exception:  # rospkg finds the package when it is on ROS_PACKAGE_PATH; else the source tree
         pass
     return candidate
+
+
+def route_path(name_or_path):
+    return config_path('routes', name_or_path)
+
+
+def load_faults(value, with_gps):
+    """~faults: a list of faults, or the name of a file in config/faults/ (or a path) holding one."""
+    if isinstance(value, str):
+        if not value.strip():
+            return []
+        path = config_path('faults', value.strip())
+        try:
+            with open(path) as handle:
+                value = yaml.safe_load(handle)
+        except (OSError, yaml.YAMLError) as error:
+            raise ParameterError('parameter ~faults: %r is neither a file of config/faults/ nor a readable '
+                                 'YAML path (%s)' % (value, error))
+        if isinstance(value, dict):
+            value = value.get('faults')
+    try:
+        faults = parse_faults(value, 'parameter ~faults')
+    except FaultError as error:
+        raise ParameterError(str(error))
+    if not with_gps and any(fault.device == 'gps' for fault in faults):
+        raise ParameterError('parameter ~faults: a fault of the GPS in a run without one (~with_gps)')
+    return faults
 
 
 def load_parameters(reader):
@@ -103,6 +138,7 @@ def load_parameters(reader):
     if not isinstance(wait_for_topics, list) or not all(isinstance(t, str) for t in wait_for_topics):
         raise ParameterError('parameter ~wait_for_topics must be a list of topic names')
     with_gps = reader.choice('with_gps', 'auto', ('auto', True, False))
+    runs_with_gps = route.environment == 'outdoor' if with_gps == 'auto' else with_gps
     return SimulatorParameters(
         route=route, seed=reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True),
         rate=reader.number('rate', 1.0, minimum=0.01, maximum=100.0),
@@ -123,7 +159,8 @@ def load_parameters(reader):
         world_frame=reader.frame_id('world_frame', 'world'),
         estimate_frame=reader.frame_id('estimate_frame', 'odom'),
         wait_for_topics=wait_for_topics,
-        wait_timeout_s=reader.number('wait_timeout_s', 60.0, minimum=0.0, maximum=3600.0))
+        wait_timeout_s=reader.number('wait_timeout_s', 60.0, minimum=0.0, maximum=3600.0),
+        faults=load_faults(rospy.get_param('~faults', []), runs_with_gps))
 
 
 class PacedPort(object):
@@ -137,7 +174,21 @@ class PacedPort(object):
         self.allowance = 0.0
         self.bytes_sent = 0
 
+    def unplug(self):
+        """The cable is pulled: what was queued is lost, and nothing is sent until plug()."""
+        self.device.unplug()
+        del self.queue[:]
+
+    def plug(self):
+        self.device.plug()
+
+    def inject(self, data):
+        """Bytes that do not belong to the device's stream (line noise), sent with the next bytes."""
+        self.queue += data
+
     def send(self, data, dt_s):
+        if not self.device.plugged:
+            return
         self.queue += data
         # A line idle for a while does not bank time: at most the queue (plus a little) may leave at once.
         self.allowance = min(self.allowance + self.bytes_per_s * dt_s, max(len(self.queue), 1.0) + 64)
@@ -161,10 +212,48 @@ class SimulatorNode(object):
         self.gps = PacedPort(PtyDevice(p.gps_port), p.gps_baud) if self.simulator.with_gps else None
         self.clock_publisher = rospy.Publisher('/clock', Clock, queue_size=10)
         self.truth_publisher = rospy.Publisher('ground_truth/odom', Odometry, queue_size=50)
+        self.fault_publisher = rospy.Publisher('sim/fault_events', DiagnosticArray, queue_size=50)
         self.static_broadcaster = tf2_ros.StaticTransformBroadcaster()
+        self.faults = FaultTimeline(p.faults)
+        self.ports = {'encoders': self.encoders, 'imu': self.imu, 'gps': self.gps}
+        self.jumped_back_s = 0.0  # how far every stamp lies behind the route's time (clock jumps)
 
     def stamp(self):
-        return rospy.Time.from_sec(self.parameters.start_time_s + self.simulator.t_s)
+        return rospy.Time.from_sec(self.parameters.start_time_s + self.simulator.t_s - self.jumped_back_s)
+
+    def apply_fault(self, phase, fault):
+        simulator, port = self.simulator, self.ports.get(fault.device)
+        t_s = simulator.t_s
+        if fault.kind == 'unplug':
+            if phase == 'start':
+                port.unplug()
+                if fault.device == 'imu':
+                    simulator.imu.power_cycle()
+            else:
+                port.plug()
+        elif fault.kind == 'garbage':
+            port.inject(bytes(simulator.fault_rng.integers(0, 256, fault.bytes, dtype='uint8')))
+        elif fault.kind == 'encoder_reboot' and phase == 'start':
+            simulator.board.reboot(t_s, fault.for_s)
+        elif fault.kind == 'gps_cold_start' and phase == 'start':
+            simulator.gps.cold_start(t_s + fault.for_s)
+        elif fault.kind == 'imu_over_range' and phase == 'start':
+            simulator.imu.force_over_range(t_s + fault.for_s)
+        elif fault.kind == 'clock_jump_back':
+            self.jumped_back_s += fault.by_s
+        rospy.logwarn('wheelchair_simulator: %.1f s: %s %s%s', t_s, fault.kind, phase,
+                      ' (%s)' % fault.device if fault.device else '')
+        status = DiagnosticStatus(level=DiagnosticStatus.WARN, name='wheelchair_simulator: fault',
+                                  message='%s %s' % (fault.kind, phase), hardware_id=fault.device or '')
+        status.values = [KeyValue('kind', fault.kind), KeyValue('phase', phase),
+                         KeyValue('device', fault.device or ''), KeyValue('route time (s)', '%.3f' % t_s),
+                         KeyValue('for (s)', '%g' % fault.for_s), KeyValue('by (s)', '%g' % fault.by_s),
+                         KeyValue('bytes', str(fault.bytes))]
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.stamp()
+        self.fault_publisher.publish(array)
+        if fault.kind == 'clock_jump_back':
+            self.publish_clock()
 
     def publish_clock(self):
         self.clock_publisher.publish(Clock(clock=self.stamp()))
@@ -222,6 +311,8 @@ class SimulatorNode(object):
         next_clock_s = next_truth_s = 0.0
         next_progress_s = 10.0
         while not simulator.finished and not rospy.is_shutdown():
+            for phase, fault in self.faults.due(simulator.t_s):
+                self.apply_fault(phase, fault)
             output = simulator.step()
             dt = p.step_s
             self.encoders.send(output.encoders, dt)

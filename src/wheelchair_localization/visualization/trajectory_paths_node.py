@@ -46,8 +46,10 @@ class TrajectoryPaths(object):
     def on_odometry(self, odometry, topic):
         pose = PoseStamped(header=odometry.header, pose=odometry.pose.pose)
         if pose.header.frame_id != self.fixed_frame:
+            # No waiting for the transform (a wait sleeps on the ROS clock, which may jump back): at the
+            # message's time if there, else the latest.
             try:
-                pose = self.buffer.transform(pose, self.fixed_frame, rospy.Duration(0.05))
+                pose = self.buffer.transform(pose, self.fixed_frame)
             except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
                     tf2_ros.TransformException):
                 try:  # static or slow frames: the latest transform will do for a picture

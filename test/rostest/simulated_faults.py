@@ -1,0 +1,244 @@
+#!/usr/bin/env python3
+"""The outdoor chair through every kind of fault in one run (config/faults/all_kinds.yaml): devices
+unplugged and plugged back, garbage on the lines, the encoder board rebooting, a GPS cold start,
+the IMU over range and the clock jumping back. Checked: every node alive at the end (and never
+restarted), each driver reconnected within 2 s of its device's return (in its diagnostics), nothing
+NaN or Inf ever published, every fault counted where it was rejected, the map filter's ATE within
+twice that of the same route without faults, and the odom filter never jumping more than 0.5 m
+between outputs.
+
+The run without faults goes first, on a private master (as the experiments run); the faulted run,
+launched by this .test, waits for /fault_test/baseline_done to have a subscriber before it drives."""
+import math
+import os
+import shutil
+import time
+import unittest
+import xmlrpc.client
+
+import rosgraph
+import rosnode
+import rospy
+import rostopic
+from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import NavSatFix, NavSatStatus
+from std_msgs.msg import Empty
+
+import junit_runner
+from wheelchair_localization.evaluation import metrics, trajectory
+from wheelchair_localization.evaluation.experiment_runner import run_launch
+
+# The chair's stack (the simulator is the world: it ends with the route).
+NODES = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', '/ekf_odom', '/ekf_map', '/navsat_transform',
+         '/robot_state_publisher', '/trajectory_paths')
+DRIVER_STATUS = {'imu': 'orientus_driver: orientus', 'encoders': 'encoder_odometry: encoder board',
+                 'gps': 'nmea_gps_driver: gps'}
+# Topics whose messages carry no floats worth checking, or that are checked otherwise.
+NOT_CHECKED = ('/rosout', '/rosout_agg', '/clock', '/diagnostics', '/fault_test/baseline_done')
+RECONNECT_LIMIT_S = 2.0
+ATE_RATIO_LIMIT = 2.0
+MAX_STEP_M = 0.5
+C300_TOP_SPEED_MPS = 7.0 / 3.6  # the Permobil C300's top speed, 7 km/h
+
+
+def non_finite_fields(message, prefix=''):
+    """Names of the float fields of a message (recursively) that are NaN or Inf."""
+    found = []
+    for name in getattr(message, '__slots__', ()):
+        value = getattr(message, name)
+        path = prefix + name
+        if isinstance(value, float):
+            if not math.isfinite(value):
+                found.append(path)
+        elif isinstance(value, (list, tuple)):
+            for index, item in enumerate(value):
+                if isinstance(item, float):
+                    if not math.isfinite(item):
+                        found.append('%s[%d]' % (path, index))
+                elif hasattr(item, '__slots__'):
+                    found += non_finite_fields(item, '%s[%d].' % (path, index))
+        elif hasattr(value, '__slots__'):
+            found += non_finite_fields(value, path + '.')
+    return found
+
+
+def allowed_non_finite(message, fields):
+    """NavSatFix without a fix: NaN position is its documented 'unknown' (never a stale position)."""
+    return isinstance(message, NavSatFix) and message.status.status == NavSatStatus.STATUS_NO_FIX and \
+        set(fields) <= {'latitude', 'longitude', 'altitude'}
+
+
+def node_pid(name):
+    uri = rosnode.get_api_uri(rosgraph.Master('/fault_test'), name, skip_cache=True)
+    code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/fault_test')
+    return pid if code == 1 else None
+
+
+def map_filter_ate(estimate, truth):
+    return metrics.score(trajectory.from_samples(estimate), trajectory.from_samples(truth)).ate_rms_m
+
+
+class SimulatedFaults(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        # Kept after the run (overwritten by the next): both runs' bags, for a look when a check fails.
+        cls.directory = os.path.join(os.environ.get('ROS_HOME', os.path.expanduser('~/.ros')), 'test_artifacts',
+                                     'simulated_faults')
+        shutil.rmtree(cls.directory, ignore_errors=True)
+        os.makedirs(cls.directory)
+        route, seed, rate = rospy.get_param('~route'), rospy.get_param('~seed'), rospy.get_param('~rate')
+        # 1. The same route and seed without faults, on a private master.
+        bag = os.path.join(cls.directory, 'without_faults.bag')
+        run_launch('outdoor.launch', ['sim:=true', 'route:=%s' % route, 'seed:=%d' % seed, 'rate:=%g' % rate],
+                   bag, 600.0, os.path.join(cls.directory, 'without_faults.log'))
+        paths = trajectory.read_bag(bag, ['/odometry/filtered_map', '/ground_truth/odom'])
+        cls.ate_without_faults_m = metrics.score(paths['/odometry/filtered_map'],
+                                                 paths['/ground_truth/odom']).ate_rms_m
+        # 2. The faulted run: listen to everything it publishes, note who runs, then let it go.
+        cls.messages = {}
+        cls.non_finite = []
+        cls.checked_topics = set()
+        master = rosgraph.Master('/fault_test')
+        deadline = time.monotonic() + 60.0
+        while time.monotonic() < deadline and not all(cls.pid_or_none(n) for n in NODES + ('/wheelchair_simulator',)):
+            time.sleep(0.5)
+        cls.pids_at_start = {name: cls.pid_or_none(name) for name in NODES}
+        cls.subscribers = []
+        for topic, _ in master.getPublishedTopics(''):
+            if topic in NOT_CHECKED:
+                continue
+            message_class, _, _ = rostopic.get_topic_class(topic)
+            if message_class is not None:
+                cls.checked_topics.add(topic)
+                cls.subscribers.append(rospy.Subscriber(topic, message_class, cls.on_message, topic,
+                                                        queue_size=10000))
+        cls.diagnostics = []
+        cls.subscribers.append(rospy.Subscriber('/diagnostics', DiagnosticArray, cls.diagnostics.append,
+                                                queue_size=1000))
+        time.sleep(2.0)  # the subscriptions connect before the first message of the route
+        cls.ready = rospy.Subscriber('/fault_test/baseline_done', Empty, lambda _: None)
+        # 3. Wait for the route to end: the simulator leaves when it is done.
+        deadline = time.monotonic() + 600.0
+        while time.monotonic() < deadline and cls.pid_or_none('/wheelchair_simulator') is not None:
+            time.sleep(0.5)
+        time.sleep(3.0)  # the last messages and one more diagnostics period
+        cls.pids_at_end = {name: cls.pid_or_none(name) for name in NODES}
+        cls.published_at_end = {topic for topic, _ in master.getPublishedTopics('')}
+
+    @classmethod
+    def tearDownClass(cls):
+        import rosbag
+        with rosbag.Bag(os.path.join(cls.directory, 'with_faults.bag'), 'w') as bag:
+            for topic, messages in cls.messages.items():
+                for message in messages:
+                    stamp = getattr(getattr(message, 'header', None), 'stamp', None)
+                    bag.write(topic, message, stamp if stamp is not None and not stamp.is_zero() else None)
+        print('bags of both runs in %s' % cls.directory)
+
+    @staticmethod
+    def pid_or_none(name):
+        try:
+            return node_pid(name)
+        except Exception:  # not registered (yet), or gone
+            return None
+
+    @classmethod
+    def on_message(cls, message, topic):
+        cls.messages.setdefault(topic, []).append(message)
+        fields = non_finite_fields(message)
+        if fields and not allowed_non_finite(message, fields):
+            cls.non_finite.append((topic, fields[:5]))
+
+    def fault_events(self):
+        events = []
+        for array in self.messages.get('/sim/fault_events', []):
+            for status in array.status:
+                values = {entry.key: entry.value for entry in status.values}
+                events.append((array.header.stamp.to_sec(), values))
+        return events
+
+    def test_every_node_alive_and_never_restarted(self):
+        for name in NODES:
+            self.assertIsNotNone(self.pids_at_start[name], '%s was not running at the start' % name)
+            self.assertEqual(self.pids_at_end[name], self.pids_at_start[name],
+                             '%s died or was restarted (respawned)' % name)
+
+    def test_each_driver_reconnected_within_2_s_of_its_devices_return(self):
+        unplugs = [(stamp, values['device']) for stamp, values in self.fault_events()
+                   if values['kind'] == 'unplug' and values['phase'] == 'end']
+        self.assertEqual(sorted(device for _, device in unplugs), ['encoders', 'gps', 'imu'])
+        for returned_s, device in unplugs:
+            name = DRIVER_STATUS[device]
+            reports = [(array.header.stamp.to_sec(), {e.key: e.value for e in status.values})
+                       for array in self.diagnostics for status in array.status if status.name == name]
+            before = [int(values['connects']) for stamp, values in reports if stamp <= returned_s]
+            self.assertTrue(before, 'no diagnostics from %s before its device returned' % name)
+            back = [stamp for stamp, values in reports if stamp >= returned_s and values['connected'] == 'True'
+                    and int(values['connects']) > before[-1]]
+            self.assertTrue(back, '%s never reported its device reconnected' % name)
+            self.assertLessEqual(back[0] - returned_s, RECONNECT_LIMIT_S,
+                                 '%s reconnected %.1f s after its device returned' % (name, back[0] - returned_s))
+
+    def test_nothing_nan_or_inf_is_ever_published(self):
+        self.assertEqual(self.non_finite, [])
+        for topic in ('/odometry/filtered', '/odometry/filtered_map', '/odometry/gps', '/wheel/odom', '/imu/data',
+                      '/fix', '/tf'):
+            self.assertIn(topic, self.checked_topics)
+            self.assertGreater(len(self.messages.get(topic, [])), 10, topic)
+        self.assertEqual(sorted(self.published_at_end - self.checked_topics - set(NOT_CHECKED)), [],
+                         'topics published but not checked')
+
+    def test_every_fault_is_counted_where_it_was_rejected(self):
+        latest = {}
+        for array in self.diagnostics:
+            for status in array.status:
+                latest[status.name] = {entry.key: entry.value for entry in status.values}
+        imu, encoders, gps = (latest[DRIVER_STATUS[d]] for d in ('imu', 'encoders', 'gps'))
+        # Garbage bytes in each stream.
+        self.assertGreater(int(imu['bytes skipped']) + int(imu['crc errors']) + int(imu['header lrc errors']), 0)
+        self.assertGreater(int(encoders['bytes skipped']) + int(encoders['crc errors']), 0)
+        self.assertGreater(sum(int(gps[k]) for k in ('garbage lines', 'non-ASCII lines', 'bad checksums',
+                                                     'spliced lines', 'overlong lines', 'parse errors')), 0)
+        # 1.5 s over range at 100 Hz, the encoder board's reboot, 30 s of cold start at 1 Hz.
+        self.assertGreaterEqual(int(imu['dropped: over range']), 140)
+        self.assertGreaterEqual(int(encoders['board resets']), 1)
+        self.assertGreaterEqual(int(gps['no-fix epochs']), 28)
+        for device in ('imu', 'encoders', 'gps'):
+            self.assertGreaterEqual(int(latest[DRIVER_STATUS[device]]['disconnects']), 1, device)
+        # The filters saw the clock jump and kept their estimates.
+        filters = [values for name, values in latest.items() if name.startswith(('ekf_odom: filter', 'ekf_map: filter'))]
+        self.assertEqual(len(filters), 2)
+        for values in filters:
+            self.assertEqual(values['clock jumps back'], '1')
+
+    def unwrapped(self, topic):
+        jumps = [float(values['by (s)']) for _, values in self.fault_events() if values['kind'] == 'clock_jump_back']
+        messages = self.messages[topic]
+        stamps = trajectory.unwrap_clock_jumps([m.header.stamp.to_sec() for m in messages], jumps)
+        return [(t, m.pose.pose.position.x, m.pose.pose.position.y, trajectory.yaw_of(m.pose.pose.orientation))
+                for t, m in zip(stamps, messages)]
+
+    def test_map_filter_ate_within_twice_that_without_faults(self):
+        ate_m = map_filter_ate(self.unwrapped('/odometry/filtered_map'), self.unwrapped('/ground_truth/odom'))
+        rospy.loginfo('map filter ATE %.2f m with faults, %.2f m without', ate_m, self.ate_without_faults_m)
+        print('map filter ATE %.3f m with faults, %.3f m without' % (ate_m, self.ate_without_faults_m))
+        self.assertLessEqual(ate_m, ATE_RATIO_LIMIT * self.ate_without_faults_m)
+
+    def test_the_odom_filter_never_teleports(self):
+        # A teleport is a step the chair could not have driven: beyond its top speed times the time
+        # between the two outputs' stamps (outputs may be far apart when a loaded machine delays them).
+        outputs = self.messages['/odometry/filtered']
+        times = [t for t, _, _, _ in self.unwrapped('/odometry/filtered')]
+        excess = []
+        for (a, b), (t_a, t_b) in zip(zip(outputs, outputs[1:]), zip(times, times[1:])):
+            step_m = math.hypot(b.pose.pose.position.x - a.pose.pose.position.x,
+                                b.pose.pose.position.y - a.pose.pose.position.y)
+            excess.append((step_m - C300_TOP_SPEED_MPS * max(0.0, t_b - t_a), t_b, step_m))
+        largest = max(excess)
+        self.assertLess(largest[0], MAX_STEP_M, 'a step of %.2f m at %.2f s, %.2f m more than the chair can drive'
+                        % (largest[2], largest[1], largest[0]))
+
+if __name__ == '__main__':
+    rospy.init_node('fault_test')
+    junit_runner.run(SimulatedFaults, 'simulated_faults')
