@@ -42,6 +42,10 @@ bench: build
 bench-accuracy: build
 	@$(ROOT)/bench/accuracy
 
+# A benchmark, not a test: two simulated hours of the long outdoor route (bench/soak --help).
+soak: build
+	@$(ROOT)/bench/soak
+
 lint: deps
 	catkin_lint --strict -W2 $(ROOT)
 

@@ -1,0 +1,289 @@
+"""`make soak`: the long outdoor route repeated for two simulated hours through the whole stack
+(simulator, drivers, both filters, navsat), as fast as the machine holds, watching each node's
+memory and CPU from /proc. A node that leaks grows; one whose work grows with time (a history
+never trimmed, a list searched from the start) costs more per simulated minute as the run goes on.
+
+It first finds the fastest rate the machine holds (the simulator paces itself in wall time and
+slows down when the drivers cannot keep up: a rate is held when the simulated time per wall
+second is within 5% of it over the outdoor quad), then runs the soak at that rate on a private
+master, sampling every node's CPU time and RSS each time the simulator reports 10 simulated
+seconds. Prints per node: RSS at the end of the first simulated minute and at the end, its growth
+per hour, CPU per simulated minute over the first and the last 10 minutes, and the trend of a
+least-squares line through the CPU of every minute, as a change over the run in percent of the
+mean. Targets: growth under 5 MB per node per hour and no upward trend (under +10%)."""
+import argparse
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import xmlrpc.client
+from collections import OrderedDict
+
+import numpy as np
+import yaml
+
+from wheelchair_localization.bag_replay import clock_ticks_per_s, free_port, parse_proc_stat_cpu_s
+
+# The stack outdoor.launch runs (the simulator is the world, measured beside it).
+NODES = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', '/ekf_odom', '/ekf_map', '/navsat_transform',
+         '/robot_state_publisher', '/trajectory_paths', '/wheelchair_simulator')
+PROGRESS = re.compile(r'wheelchair_simulator: (\d+) s simulated')
+DONE = re.compile(r'route done after ([0-9.]+) s simulated \(([0-9.]+) s wall\)')
+RSS_GROWTH_LIMIT_MB_PER_H = 5.0
+CPU_TREND_LIMIT_PERCENT = 10.0
+HELD_FRACTION = 0.95
+
+
+def read_rss_mb(pid):
+    with open('/proc/%d/status' % pid) as status:
+        for line in status:
+            if line.startswith('VmRSS:'):
+                return int(line.split()[1]) / 1024.0
+    return float('nan')
+
+
+def read_cpu_s(pid):
+    with open('/proc/%d/stat' % pid) as stat:
+        return parse_proc_stat_cpu_s(stat.read(), clock_ticks_per_s())
+
+
+def route_lasting(base_route_path, minimum_s, directory):
+    """A copy of a route with `repeat` raised until it lasts at least minimum_s; returns (path, duration_s)."""
+    from wheelchair_localization.sim.chair_motion import ChairMotion, TruePose
+    from wheelchair_localization.sim.routes import load_route
+    with open(base_route_path) as handle:
+        document = yaml.safe_load(handle)
+    lap = dict(document, repeat=1)
+    lap_path = os.path.join(directory, 'lap.yaml')
+    with open(lap_path, 'w') as handle:
+        yaml.safe_dump(lap, handle)
+    motion = ChairMotion(load_route(lap_path), start=TruePose(0.0, 0.0, 0.0))
+    lap_s = 0.0
+    while not motion.finished:
+        motion.step(0.05)
+        lap_s += 0.05
+    repeat = int(math.ceil(minimum_s / lap_s))
+    document = dict(document, repeat=repeat, name='soak_%s' % document.get('name', 'route'))
+    path = os.path.join(directory, 'soak_route.yaml')
+    with open(path, 'w') as handle:
+        yaml.safe_dump(document, handle)
+    return path, repeat * lap_s
+
+
+class Launch(object):
+    """outdoor.launch sim:=true on a private master, its screen output in a log we follow."""
+
+    def __init__(self, route, rate, log_path, seed=1):
+        self.port = free_port()
+        self.master_uri = 'http://127.0.0.1:%d' % self.port
+        self.env = dict(os.environ, ROS_MASTER_URI=self.master_uri, ROS_HOSTNAME='127.0.0.1')
+        self.env.pop('ROS_IP', None)
+        self.log_path = log_path
+        self.log = open(log_path, 'w')
+        command = ['roslaunch', '-p', str(self.port), '--screen', 'wheelchair_localization', 'outdoor.launch',
+                   'sim:=true', 'route:=%s' % route, 'seed:=%d' % seed, 'rate:=%g' % rate,
+                   'sim_port_dir:=/tmp/wheelchair_soak_%d' % self.port]
+        self.process = subprocess.Popen(command, env=self.env, stdout=self.log, stderr=subprocess.STDOUT,
+                                        start_new_session=True)
+        self._read_to = 0
+
+    def new_log_lines(self):
+        with open(self.log_path, errors='replace') as handle:
+            handle.seek(self._read_to)
+            text = handle.read()
+            cut = text.rfind('\n') + 1
+            self._read_to += len(text[:cut].encode('utf-8', errors='replace'))
+            return text[:cut].splitlines()
+
+    def pids(self):
+        import rosgraph
+        master = rosgraph.Master('/soak', master_uri=self.master_uri)
+        found = {}
+        for name in NODES:
+            try:
+                uri = master.lookupNode(name)
+                code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/soak')
+                if code == 1:
+                    found[name] = pid
+            except Exception:  # not (yet) registered
+                continue
+        return found
+
+    def running(self):
+        return self.process.poll() is None
+
+    def stop(self):
+        if self.running():
+            os.killpg(self.process.pid, signal.SIGINT)
+            try:
+                self.process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.process.pid, signal.SIGKILL)
+        self.log.close()
+
+
+def achieved_rate(route, rate, directory, timeout_s=600.0):
+    """Simulated seconds per wall second the whole stack held over `route` at `rate`."""
+    launch = Launch(route, rate, os.path.join(directory, 'probe_%g.log' % rate))
+    try:
+        deadline = time.monotonic() + timeout_s
+        while launch.running() and time.monotonic() < deadline:
+            for line in launch.new_log_lines():
+                done = DONE.search(line)
+                if done:
+                    return float(done.group(1)) / float(done.group(2))
+            time.sleep(0.5)
+        raise RuntimeError('the probe at %gx did not finish (log: %s)' % (rate, launch.log_path))
+    finally:
+        launch.stop()
+
+
+def fastest_held_rate(candidates, directory, probe_route):
+    for rate in sorted(candidates, reverse=True):
+        held = achieved_rate(probe_route, rate, directory)
+        print('   probe at %gx: the stack held %.2fx' % (rate, held), flush=True)
+        if held >= HELD_FRACTION * rate:
+            return rate
+    return min(candidates)
+
+
+def trend_percent(values):
+    """The least-squares line's rise from the first to the last value, in percent of the mean."""
+    values = np.asarray(values, dtype=float)
+    if len(values) < 3 or not np.mean(values) > 0:
+        return float('nan')
+    index = np.arange(len(values))
+    slope = np.polyfit(index, values, 1)[0]
+    return 100.0 * slope * (len(values) - 1) / np.mean(values)
+
+
+def per_minute(samples):
+    """[(sim_s, cpu_s, rss_mb)] -> CPU seconds in each whole simulated minute (linear between samples)."""
+    if len(samples) < 2:
+        return []
+    times = np.array([s[0] for s in samples])
+    cpu = np.array([s[1] for s in samples])
+    edges = np.arange(60.0 * math.ceil(times[0] / 60.0), times[-1] + 1e-9, 60.0)
+    at_edges = np.interp(edges, times, cpu)
+    return list(np.diff(at_edges))
+
+
+def summarize(samples_by_node, hours):
+    rows = OrderedDict()
+    for name, samples in samples_by_node.items():
+        if len(samples) < 2:
+            continue
+        minutes = per_minute(samples)
+        first = [s for s in samples if s[0] >= 60.0][:1] or samples[:1]
+        start_rss, end_rss = first[0][2], samples[-1][2]
+        span_h = (samples[-1][0] - first[0][0]) / 3600.0
+        rows[name] = OrderedDict([
+            ('rss_start_mb', start_rss), ('rss_end_mb', end_rss),
+            ('growth_mb_per_h', (end_rss - start_rss) / span_h if span_h > 0 else float('nan')),
+            ('cpu_ms_per_min_first', 1000.0 * float(np.mean(minutes[:10])) if minutes else float('nan')),
+            ('cpu_ms_per_min_last', 1000.0 * float(np.mean(minutes[-10:])) if minutes else float('nan')),
+            ('cpu_trend_percent', trend_percent(minutes)),
+            ('minutes', len(minutes)),
+        ])
+    return rows
+
+
+def format_table(rows):
+    lines = ['%-24s %10s %10s %12s %14s %14s %9s' % ('node', 'RSS start', 'RSS end', 'growth', 'CPU/sim min',
+                                                     'CPU/sim min', 'CPU'),
+             '%-24s %10s %10s %12s %14s %14s %9s' % ('', 'MB', 'MB', 'MB/h', 'first 10, ms', 'last 10, ms',
+                                                     'trend')]
+    for name, row in rows.items():
+        lines.append('%-24s %10.1f %10.1f %+12.2f %14.0f %14.0f %+8.1f%%' % (
+            name, row['rss_start_mb'], row['rss_end_mb'], row['growth_mb_per_h'], row['cpu_ms_per_min_first'],
+            row['cpu_ms_per_min_last'], row['cpu_trend_percent']))
+    return '\n'.join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog='soak', description=__doc__.split('\n\n')[0])
+    parser.add_argument('--hours', type=float, default=2.0, help='simulated hours (default 2)')
+    parser.add_argument('--rate', default='auto', help='simulated seconds per wall second, or auto (the fastest '
+                                                       'of --candidates the machine holds)')
+    parser.add_argument('--candidates', default='12,8,6,4', help='rates tried by --rate auto')
+    parser.add_argument('--route', default='outdoor_long', help='the route repeated (config/routes/)')
+    parser.add_argument('--output', default='/tmp/wheelchair_soak')
+    arguments = parser.parse_args(argv)
+    if not arguments.hours > 0:
+        parser.error('--hours must be > 0')
+    os.makedirs(arguments.output, exist_ok=True)
+    directory = tempfile.mkdtemp(prefix='soak_', dir=arguments.output)
+    from wheelchair_localization.sim.simulator_node import route_path
+    route, duration_s = route_lasting(route_path(arguments.route), 3600.0 * arguments.hours, directory)
+    started = time.monotonic()
+    if arguments.rate == 'auto':
+        candidates = [float(c) for c in arguments.candidates.split(',')]
+        print('== soak: finding the fastest rate the machine holds (outdoor quad at %s x)' % arguments.candidates,
+              flush=True)
+        rate = fastest_held_rate(candidates, directory, 'outdoor_quad')
+    else:
+        rate = float(arguments.rate)
+    print('== soak: %s repeated for %.0f simulated s (%.2f h) at %gx, about %.0f min; logs in %s' % (
+        arguments.route, duration_s, duration_s / 3600.0, rate, duration_s / rate / 60.0, directory), flush=True)
+    launch = Launch(route, rate, os.path.join(directory, 'soak.log'))
+    samples = OrderedDict((name, []) for name in NODES)
+    pids = {}
+    gone = set()
+    done = None
+    try:
+        deadline = time.monotonic() + 3.0 * duration_s / rate + 600.0
+        while launch.running() and time.monotonic() < deadline and done is None:
+            for line in launch.new_log_lines():
+                progress, finished = PROGRESS.search(line), DONE.search(line)
+                if finished:
+                    done = (float(finished.group(1)), float(finished.group(2)))
+                if not progress:
+                    continue
+                sim_s = float(progress.group(1))
+                if not pids:
+                    pids = launch.pids()
+                for name, pid in pids.items():
+                    if name in gone:
+                        continue
+                    try:
+                        samples[name].append((sim_s, read_cpu_s(pid), read_rss_mb(pid)))
+                    except OSError:  # died (a respawned node comes back under another pid)
+                        gone.add(name)
+                        print('   %s (pid %d) is gone at %.0f s simulated' % (name, pid, sim_s), flush=True)
+                if sim_s % 600 == 0:
+                    print('   %5.0f s simulated (%.1f min wall)' % (sim_s, (time.monotonic() - started) / 60.0),
+                          flush=True)
+            time.sleep(1.0)
+    finally:
+        launch.stop()
+    if done is None:
+        print('soak: the run did not finish (log: %s)' % launch.log_path, file=sys.stderr)
+        return 2
+    missing = sorted(set(NODES) - set(pids))
+    restarted = sorted(gone | set(missing))
+    rows = summarize(samples, duration_s / 3600.0)
+    print('\n%s repeated for %.0f simulated s at %gx (held %.2fx), %s, %s' % (
+        arguments.route, done[0], rate, done[0] / done[1], time.strftime('%Y-%m-%d'), os.uname().nodename))
+    print(format_table(rows))
+    with open(os.path.join(directory, 'soak_cpu_per_minute.csv'), 'w') as out:
+        out.write('node,minute,cpu_ms\n')
+        for name, node_samples in samples.items():
+            for minute, cpu_s in enumerate(per_minute(node_samples)):
+                out.write('%s,%d,%.1f\n' % (name, minute, 1000.0 * cpu_s))
+    leaks = [n for n, r in rows.items() if not r['growth_mb_per_h'] < RSS_GROWTH_LIMIT_MB_PER_H]
+    trends = [n for n, r in rows.items() if not r['cpu_trend_percent'] < CPU_TREND_LIMIT_PERCENT]
+    print('\nRSS growth under %.0f MB per node per hour: %s' % (
+        RSS_GROWTH_LIMIT_MB_PER_H, 'met' if not leaks else 'NOT met by ' + ', '.join(leaks)))
+    print('no upward CPU trend (under +%.0f%% over the run): %s' % (
+        CPU_TREND_LIMIT_PERCENT, 'met' if not trends else 'NOT met by ' + ', '.join(trends)))
+    print('nodes that died or restarted: %s' % (', '.join(restarted) or 'none'))
+    print('per-minute CPU in %s' % os.path.join(directory, 'soak_cpu_per_minute.csv'))
+    return 0 if not leaks and not trends and not restarted else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

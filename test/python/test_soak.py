@@ -1,0 +1,39 @@
+"""The soak benchmark's arithmetic: CPU per simulated minute from cumulative samples, the trend of a
+series, RSS growth per hour, and a route repeated to last the soak."""
+import os
+
+import pytest
+
+from wheelchair_localization.evaluation import soak
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def test_cpu_per_simulated_minute_is_interpolated_between_samples():
+    # Samples every 10 simulated seconds; 0.3 CPU s per minute for 5 minutes.
+    samples = [(10.0 * i, 0.005 * 10.0 * i, 40.0) for i in range(31)]
+    assert soak.per_minute(samples) == pytest.approx([0.3] * 5)
+    assert soak.per_minute(samples[:1]) == []
+
+
+def test_trend_is_the_fitted_rise_over_the_run_in_percent_of_the_mean():
+    assert soak.trend_percent([5.0] * 20) == pytest.approx(0.0, abs=1e-9)
+    assert soak.trend_percent([10.0, 11.0, 12.0, 13.0]) == pytest.approx(100.0 * 3.0 / 11.5)
+    assert soak.trend_percent([13.0, 12.0, 11.0, 10.0]) < 0
+
+
+def test_rss_growth_is_measured_from_the_end_of_the_first_minute():
+    # 100 MB at start-up, then 1 MB per simulated hour.
+    samples = [(0.0, 0.0, 20.0)] + [(60.0 + 600.0 * i, 6.0 * i, 100.0 + i / 6.0) for i in range(13)]
+    row = soak.summarize({'/node': samples}, 2.0)['/node']
+    assert row['rss_start_mb'] == pytest.approx(100.0)
+    assert row['growth_mb_per_h'] == pytest.approx(1.0)
+    assert '/node' in soak.format_table({'/node': row})
+
+
+def test_a_route_is_repeated_until_it_lasts_the_soak(tmp_path):
+    path, duration_s = soak.route_lasting(os.path.join(ROOT, 'config', 'routes', 'outdoor_quad.yaml'), 600.0,
+                                          str(tmp_path))
+    assert 600.0 <= duration_s < 600.0 + 130.0  # a lap of the quad is about 127 s
+    with open(path) as handle:
+        assert 'repeat: 5' in handle.read()
