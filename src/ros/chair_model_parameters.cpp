@@ -47,6 +47,9 @@ const std::set<std::string> kChairModelParameterNames = {
   "chair_imu_sensor",
   "chair_gps_sensor",
   "chair_gps_velocity_sensor",
+  "chair_imu_timeout",
+  "chair_odometry_timeout",
+  "chair_gps_timeout",
 };
 
 namespace
@@ -107,6 +110,10 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
   o.odometry_scale.random_walk_per_sqrt_s = readDouble(nh, "odometry_scale_random_walk", 1e-5, 0.0, 0.1);
   o.odometry_scale.window_s = readDouble(nh, "odometry_scale_window", 60.0, 1.0, 3600.0);
   o.odometry_scale.min_displacement_m = readDouble(nh, "odometry_scale_min_displacement", 20.0, 0.1, 1e4);
+  // The defaults are the options struct's (chair_model.h says why they are what they are).
+  o.imu_timeout_s = readDouble(nh, "chair_imu_timeout", o.imu_timeout_s, 1e-3, 60.0);
+  o.odometry_timeout_s = readDouble(nh, "chair_odometry_timeout", o.odometry_timeout_s, 1e-3, 60.0);
+  o.gps_timeout_s = readDouble(nh, "chair_gps_timeout", o.gps_timeout_s, 0.1, 3600.0);
   if (o.odometry_scale_estimation && !o.gps_bias_estimation)
   {
     throw ParameterError("odometry_scale_estimation", "needs gps_bias_estimation (it shares the GPS bias model)");
