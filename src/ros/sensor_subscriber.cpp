@@ -216,21 +216,26 @@ bool SensorSubscriber::convertOdometry(const nav_msgs::Odometry& message, double
   return true;
 }
 
+template <typename Use>
+bool SensorSubscriber::withTransform(const std::string& target, const std_msgs::Header& header, Use use)
+{
+  Eigen::Isometry3d target_from_frame;
+  if (!lookup(target, header.frame_id, header.stamp, target_from_frame))
+  {
+    return false;
+  }
+  use(target_from_frame);
+  return true;
+}
+
 void SensorSubscriber::onPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& message)
 {
   const double time_s = stampSeconds(message->header.stamp);
   convertOrWait([this, message, time_s]() {
-    Eigen::Isometry3d world_from_frame;
-    if (!wantsAny(kPositionOffset, 6))
-    {
-      return true;
-    }
-    if (!lookup(frames_.world, message->header.frame_id, message->header.stamp, world_from_frame))
-    {
-      return false;
-    }
-    handlePose(time_s, world_from_frame, message->pose);
-    return true;
+    return !wantsAny(kPositionOffset, 6) ||
+           withTransform(frames_.world, message->header, [&](const Eigen::Isometry3d& world_from_frame) {
+             handlePose(time_s, world_from_frame, message->pose);
+           });
   });
 }
 
@@ -238,17 +243,10 @@ void SensorSubscriber::onTwist(const geometry_msgs::TwistWithCovarianceStamped::
 {
   const double time_s = stampSeconds(message->header.stamp);
   convertOrWait([this, message, time_s]() {
-    Eigen::Isometry3d base_from_sensor;
-    if (!wantsAny(kLinearVelocityOffset, 6))
-    {
-      return true;
-    }
-    if (!lookup(frames_.base_link, message->header.frame_id, message->header.stamp, base_from_sensor))
-    {
-      return false;
-    }
-    handleTwist(time_s, base_from_sensor, message->twist);
-    return true;
+    return !wantsAny(kLinearVelocityOffset, 6) ||
+           withTransform(frames_.base_link, message->header, [&](const Eigen::Isometry3d& base_from_sensor) {
+             handleTwist(time_s, base_from_sensor, message->twist);
+           });
   });
 }
 

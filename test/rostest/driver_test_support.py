@@ -72,6 +72,13 @@ class DiagnosticsWatcher(object):
                         return entry.value
         return None
 
+    def values_of(self, name_prefix):
+        """key -> value of the latest status whose name starts with name_prefix ({} before there is one)."""
+        for name, status in list(self.latest.items()):
+            if name.startswith(name_prefix):
+                return {entry.key: entry.value for entry in status.values}
+        return {}
+
     def wait_for_value(self, status_suffix, key, predicate, timeout_s=10.0):
         def matches():
             value = self.value(status_suffix, key)

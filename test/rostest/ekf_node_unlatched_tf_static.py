@@ -15,7 +15,6 @@ import unittest
 
 import rosbag
 import rospy
-from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
@@ -23,7 +22,7 @@ from sensor_msgs.msg import Imu
 from tf2_msgs.msg import TFMessage
 
 import junit_runner
-from driver_test_support import wait_for
+from driver_test_support import DiagnosticsWatcher
 from wheelchair_localization.bag_replay import wait_for_subscriptions
 
 START_S = 1000.0
@@ -81,23 +80,9 @@ def write_bag(path):
     return imu_count
 
 
-class SensorDiagnostics(object):
-    """The latest diagnostics values of one node's sensor status."""
-
-    def __init__(self):
-        self.latest = {}
-        self._subscriber = rospy.Subscriber('/diagnostics', DiagnosticArray, self._on_array, queue_size=100)
-
-    def _on_array(self, array):
-        for status in array.status:
-            self.latest[status.name] = status
-
-    def values(self, node, sensor):
-        prefix = node.lstrip('/') + ': sensor ' + sensor
-        for name, status in list(self.latest.items()):
-            if name.startswith(prefix):
-                return {entry.key: entry.value for entry in status.values}
-        return {}
+def sensor_values(diagnostics, node, sensor):
+    """The latest diagnostics of one node's sensor status."""
+    return diagnostics.values_of(node.lstrip('/') + ': sensor ' + sensor)
 
 
 class UnlatchedStaticTransform(unittest.TestCase):
@@ -106,7 +91,7 @@ class UnlatchedStaticTransform(unittest.TestCase):
         cls.directory = tempfile.mkdtemp(prefix='wcl_unlatched_tf_')
         cls.bag = os.path.join(cls.directory, 'unlatched_tf_static.bag')
         cls.imu_count = write_bag(cls.bag)
-        cls.diagnostics = SensorDiagnostics()
+        cls.diagnostics = DiagnosticsWatcher()
         cls.outputs = {node: [] for node in NODES}
         for node, topic in zip(NODES, ('/odometry/filtered', '/odometry/filtered_robot_localization')):
             rospy.Subscriber(topic, Odometry, cls.outputs[node].append, queue_size=1000)
@@ -121,7 +106,8 @@ class UnlatchedStaticTransform(unittest.TestCase):
         deadline = time.monotonic() + 20.0
 
         def reported():
-            return all(cls.diagnostics.values(node, 'imu0').get('messages') == str(cls.imu_count) for node in NODES)
+            return all(sensor_values(cls.diagnostics, node, 'imu0').get('messages') == str(cls.imu_count)
+                       for node in NODES)
         while time.monotonic() < deadline and not reported():
             end_s += 0.01
             clock.publish(Clock(clock=rospy.Time.from_sec(end_s)))
@@ -136,7 +122,7 @@ class UnlatchedStaticTransform(unittest.TestCase):
         shutil.rmtree(cls.directory, ignore_errors=True)
 
     def check_every_imu_message_fused(self, node):
-        values = self.diagnostics.values(node, 'imu0')
+        values = sensor_values(self.diagnostics, node, 'imu0')
         self.assertEqual(values.get('messages'), str(self.imu_count), '%s: %r' % (node, values))
         self.assertEqual(values.get('dropped: no transform'), '0', node)
         self.assertEqual(values.get('waiting for a transform'), '0', node)

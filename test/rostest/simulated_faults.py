@@ -207,7 +207,8 @@ class SimulatedFaults(unittest.TestCase):
         for device in ('imu', 'encoders', 'gps'):
             self.assertGreaterEqual(int(latest[DRIVER_STATUS[device]]['disconnects']), 1, device)
         # The filters saw the clock jump and kept their estimates.
-        filters = [values for name, values in latest.items() if name.startswith(('ekf_odom: filter', 'ekf_map: filter'))]
+        filters = [values for name, values in latest.items()
+                   if name.startswith(('ekf_odom: filter', 'ekf_map: filter'))]
         self.assertEqual(len(filters), 2)
         for values in filters:
             self.assertEqual(values['clock jumps back'], '1')

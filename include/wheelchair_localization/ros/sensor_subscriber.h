@@ -87,6 +87,10 @@ private:
   void convertOrWait(F convert);
   bool lookup(const std::string& target, const std::string& frame_id, const ros::Time& stamp,
               Eigen::Isometry3d& target_from_source);
+  // Looks up target <- header.frame_id at the header's stamp and hands it to `use` (void(const
+  // Eigen::Isometry3d&)); false, having called nothing, when the transform is missing.
+  template <typename Use>
+  bool withTransform(const std::string& target, const std_msgs::Header& header, Use use);
   void dropWaiting(const ros::Time& now);
   bool convertOdometry(const nav_msgs::Odometry& message, double time_s);
   bool convertImu(const sensor_msgs::Imu& message, double time_s);
