@@ -95,7 +95,6 @@ void EkfNode::cycle(const ros::Time& now, const ros::Time& previous_cycle)
 
 void EkfNode::onTimeJumpedBack(const ros::Time& now, const ros::Time& previous_cycle)
 {
-  ++time_jumps_;
   const double jump_s = (previous_cycle - now).toSec();
   if (parameters_.reset_on_time_jump)
   {
@@ -109,7 +108,7 @@ void EkfNode::onTimeJumpedBack(const ros::Time& now, const ros::Time& previous_c
     ROS_WARN_STREAM("ekf_node: time jumped back by " << jump_s << " s; the estimate is kept and now holds at "
                                                       << now.toSec() << " (reset_on_time_jump would reset it)");
     scheduler_.restampState(now.toSec(), previous_cycle.toSec());
-      for (auto& sensor : sensors_)
+    for (auto& sensor : sensors_)
     {
       sensor->reset();
     }
@@ -124,7 +123,9 @@ void EkfNode::reportChairFallbacks(const ros::Time& now)
 {
   const chair::ChairModelStatus status = chair_model_->status(now.toSec());
   const bool silent[3] = { status.imu_silent, status.odometry_silent, status.gps_silent };
-  const char* what[3] = { "no gyro (IMU silent): the wheels' yaw rate is fused (prefer_gyro_yaw_rate suspended)",
+  const char* what[3] = { chair_model_->options().prefer_gyro_yaw_rate
+                              ? "no gyro (IMU silent): the wheels' yaw rate is fused (prefer_gyro_yaw_rate suspended)"
+                              : "no gyro (IMU silent)",
                           "no wheel odometry: zero-velocity updates and gyro-bias learning paused, the IMU keeps "
                           "the heading",
                           "no GPS: position from the wheels and the IMU alone" };

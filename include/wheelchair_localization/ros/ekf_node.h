@@ -67,7 +67,6 @@ private:
   bool enabled_ = true;
   std::uint64_t last_published_revision_ = ~std::uint64_t(0);
   ros::Time last_transform_stamp_;
-  std::uint64_t time_jumps_ = 0;
   bool chair_fallback_active_[3] = { false, false, false };  // IMU, wheel odometry, GPS silent
 };
 
