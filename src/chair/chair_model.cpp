@@ -94,10 +94,9 @@ ChairModel::ChairModel(const ChairModelOptions& options)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
   , odometry_scale_(withGpsBias(options))
   , first_measurement_time_s_(kNever)
-  , last_gyro_time_s_(kNever)
-  , last_odometry_time_s_(kNever)
-  , last_gps_time_s_(kNever)
 {
+  last_stamp_s_.fill(kNever);
+  last_arrival_s_.fill(kNever);
 }
 
 void ChairModel::reset()
@@ -114,7 +113,36 @@ void ChairModel::restartClock()
   zero_velocity_.forget();
   gps_pending_ = false;
   last_compass_time_s_ = -1.0;
-  first_measurement_time_s_ = last_gyro_time_s_ = last_odometry_time_s_ = last_gps_time_s_ = kNever;
+  first_measurement_time_s_ = kNever;
+  last_stamp_s_.fill(kNever);
+  last_arrival_s_.fill(kNever);
+}
+
+namespace
+{
+constexpr int kGyro = 0, kWheels = 1, kGps = 2;
+}  // namespace
+
+int ChairModel::reliedOnSensor(const Measurement& measurement) const
+{
+  if (measurement.sensor_id == options_.imu_sensor_id)
+  {
+    return findRow(measurement, filter::kVyaw) >= 0 ? kGyro : -1;
+  }
+  if (measurement.sensor_id == options_.odometry_sensor_id)
+  {
+    return kWheels;
+  }
+  return measurement.sensor_id == options_.gps_sensor_id ? kGps : -1;
+}
+
+void ChairModel::noteArrival(const Measurement& measurement, double arrival_s)
+{
+  const int sensor = reliedOnSensor(measurement);
+  if (sensor >= 0)
+  {
+    last_arrival_s_[sensor] = std::max(last_arrival_s_[sensor], arrival_s);
+  }
 }
 
 bool ChairModel::heardWithin(double last_time_s, double now_s, double timeout_s)
@@ -141,21 +169,14 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   gyro_bias_.predict(time_s);
   gps_bias_.predict(time_s);
   gps_pending_ = false;
-  if (measurement.sensor_id == options_.imu_sensor_id && findRow(measurement, filter::kVyaw) >= 0)
+  const int sensor = reliedOnSensor(measurement);
+  if (sensor == kWheels && !heardWithin(last_stamp_s_[kWheels], time_s, options_.odometry_timeout_s))
   {
-    last_gyro_time_s_ = std::max(last_gyro_time_s_, time_s);
+    zero_velocity_.forget();  // a gap in the wheels' stamps: what they did in it is unknown
   }
-  else if (measurement.sensor_id == options_.odometry_sensor_id)
+  if (sensor >= 0)
   {
-    if (!heardWithin(last_odometry_time_s_, time_s, options_.odometry_timeout_s))
-    {
-      zero_velocity_.forget();  // what the wheels did in the gap is unknown
-    }
-    last_odometry_time_s_ = std::max(last_odometry_time_s_, time_s);
-  }
-  else if (measurement.sensor_id == options_.gps_sensor_id)
-  {
-    last_gps_time_s_ = std::max(last_gps_time_s_, time_s);
+    last_stamp_s_[sensor] = std::max(last_stamp_s_[sensor], time_s);
   }
   if (measurement.sensor_id == options_.gps_velocity_sensor_id)
   {
@@ -219,7 +240,7 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
   }
   if (options_.prefer_gyro_yaw_rate && yaw_rate_row >= 0)
   {
-    if (heardWithin(last_gyro_time_s_, measurement.time_s, options_.imu_timeout_s))
+    if (heardWithin(heardAt(kGyro), measurement.time_s, options_.imu_timeout_s))
     {
       removeRow(measurement, yaw_rate_row);
     }
@@ -272,7 +293,7 @@ void ChairModel::adjustAngularVelocity(Measurement& measurement)
       const double bias_gate = kStillRateGateSigma * kStillRateGateSigma * (variance + gyro_bias_.variance(axis));
       const double offset = value - gyro_bias_.bias(axis);
       if (zero_velocity_.stationary() &&
-          heardWithin(last_odometry_time_s_, measurement.time_s, options_.odometry_timeout_s) &&
+          heardWithin(last_stamp_s_[kWheels], measurement.time_s, options_.odometry_timeout_s) &&
           offset * offset <= bias_gate)
       {
         gyro_bias_.observeStill(axis, value, variance);
@@ -427,10 +448,10 @@ bool ChairModel::bringOdometryForward(const Measurement& measurement, double sta
 ChairModelStatus ChairModel::status(double now_s) const
 {
   ChairModelStatus status;
-  status.imu_silent = options_.imu_sensor_id >= 0 && silentAt(last_gyro_time_s_, now_s, options_.imu_timeout_s);
+  status.imu_silent = options_.imu_sensor_id >= 0 && silentAt(heardAt(kGyro), now_s, options_.imu_timeout_s);
   status.odometry_silent =
-      options_.odometry_sensor_id >= 0 && silentAt(last_odometry_time_s_, now_s, options_.odometry_timeout_s);
-  status.gps_silent = options_.gps_sensor_id >= 0 && silentAt(last_gps_time_s_, now_s, options_.gps_timeout_s);
+      options_.odometry_sensor_id >= 0 && silentAt(heardAt(kWheels), now_s, options_.odometry_timeout_s);
+  status.gps_silent = options_.gps_sensor_id >= 0 && silentAt(heardAt(kGps), now_s, options_.gps_timeout_s);
   status.wheel_yaw_rates_fused_for_silent_imu = wheel_yaw_rates_for_silent_imu_;
   status.stationary = zero_velocity_.stationary() && !status.odometry_silent;
   status.zero_velocity_updates = zero_velocity_updates_;

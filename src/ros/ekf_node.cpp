@@ -59,6 +59,10 @@ void EkfNode::enqueue(const filter::Measurement& measurement)
 {
   if (enabled_)
   {
+    if (chair_model_)
+    {
+      chair_model_->noteArrival(measurement, ros::Time::now().toSec());
+    }
     scheduler_.enqueue(measurement);
   }
 }

@@ -169,3 +169,22 @@ TEST(ChairModelDegrade, SetPoseResetsTheModel)
   scheduler.setState(filter::StateVector::Zero(), filter::StateMatrix::Identity() * 1e-4, 2.0);
   EXPECT_EQ(model.status(2.0).zero_velocity_updates, 0u);
 }
+
+TEST(ChairModelDegrade, ALateButLivingGyroIsNotTakenForSilent)
+{
+  ChairModel model(preferGyro());
+  const filter::Ekf ekf = initialisedFilter();
+  Measurement gyro = scalarMeasurement(filter::kVyaw, 0.3, 1e-5, 1.5, kImu);
+  ASSERT_TRUE(model.adjust(ekf, gyro));
+  // A loaded machine delivers the IMU in bursts: at 2.0 s the gyro's samples after 1.5 s are still on
+  // their way. Without word of their arrival the gyro looks silent...
+  EXPECT_TRUE(wheelYawRateKept(model, ekf, 2.0));
+  EXPECT_TRUE(model.status(2.0).imu_silent);
+  // ...but a sample of it reached the queue at 1.98 s: it is alive, and its rates will come.
+  model.noteArrival(scalarMeasurement(filter::kVyaw, 0.3, 1e-5, 1.6, kImu), 1.98);
+  EXPECT_FALSE(wheelYawRateKept(model, ekf, 2.02));
+  EXPECT_FALSE(model.status(2.02).imu_silent);
+  // An orientation sample's arrival says nothing of the gyro.
+  model.noteArrival(scalarMeasurement(filter::kYaw, 0.0, 1e-4, 2.5, kImu), 2.5);
+  EXPECT_TRUE(model.status(2.5).imu_silent);
+}

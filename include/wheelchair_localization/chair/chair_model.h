@@ -8,6 +8,8 @@
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_CHAIR_MODEL_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_CHAIR_MODEL_H
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -138,6 +140,10 @@ public:
   bool bringForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s) override;
   void reset() override;
   void restartClock() override;
+  // A measurement reached the filter's queue at arrival_s (ROS time). A sensor whose messages arrive
+  // is alive even while they are late (a loaded machine delivers them in bursts): silence is judged
+  // by the later of a sensor's last stamp and its last arrival.
+  void noteArrival(const filter::Measurement& measurement, double arrival_s);
 
   // As of now_s (the node's clock: silence is judged against it).
   ChairModelStatus status(double now_s) const;
@@ -152,6 +158,9 @@ private:
   static bool heardWithin(double last_time_s, double now_s, double timeout_s);
   // For the status: silent past the timeout, or never heard for the timeout since the first measurement.
   bool silentAt(double last_time_s, double now_s, double timeout_s) const;
+  // Which relied-on sensor a measurement is from: 0 gyro rates, 1 wheel odometry, 2 GPS, -1 none.
+  int reliedOnSensor(const filter::Measurement& measurement) const;
+  double heardAt(int sensor) const { return std::max(last_stamp_s_[sensor], last_arrival_s_[sensor]); }
   bool adjustOrientation(const filter::Ekf& predicted, filter::Measurement& measurement);
   bool adjustGps(const filter::Ekf& predicted, filter::Measurement& measurement);
 
@@ -170,9 +179,10 @@ private:
   double last_compass_time_s_ = -1.0;
   // When each relied-on sensor last spoke (measurement time; -inf: not since the start or a clock jump).
   double first_measurement_time_s_;
-  double last_gyro_time_s_;
-  double last_odometry_time_s_;
-  double last_gps_time_s_;
+  // Per relied-on sensor (gyro, wheel odometry, GPS; see reliedOnSensor): the last stamp processed and
+  // the last arrival noted (-inf: not since the start or a clock jump).
+  std::array<double, 3> last_stamp_s_;
+  std::array<double, 3> last_arrival_s_;
 };
 
 // Measurement row helpers: the row measuring `state_index`, or -1.
