@@ -150,11 +150,14 @@ void SensorSubscriber::convertOrWait(F convert)
   {
     dropWaiting(last_message_time_);  // the oldest gives way
   }
-  waiting_.push_back(Waiting{ last_message_time_, false, Conversion(std::move(convert)) });
+  waiting_.push_back(Waiting{ last_message_time_, Conversion(std::move(convert)) });
 }
 
 void SensorSubscriber::retryWaiting(const ros::Time& now)
 {
+  // Every waiting message arrived before this cycle and is tried again here (a transform that came in
+  // the same moment is found now); one still without its transform is dropped once it has waited out
+  // transform_timeout.
   while (!waiting_.empty())
   {
     Waiting& oldest = waiting_.front();
@@ -163,8 +166,7 @@ void SensorSubscriber::retryWaiting(const ros::Time& now)
       waiting_.pop_front();
       continue;
     }
-    const bool expired = oldest.retried && (now - oldest.received > transform_timeout_ || now < oldest.received);
-    oldest.retried = true;
+    const bool expired = now - oldest.received > transform_timeout_ || now < oldest.received;
     if (!expired)
     {
       return;  // the later ones wait behind it

@@ -4,7 +4,11 @@ without the latched flag, as conversion scripts write them: by the time the
 first IMU message needs the mount it has been published and is gone, so only a
 tf listener that exists from start-up has it (robot_localization's does). Both
 the chair configuration and the robot_localization one must fuse every IMU
-message of the bag, and the IMU's mount (turned 90 degrees) must be applied."""
+message of the bag, and the IMU's mount (turned 90 degrees) must be applied.
+
+The bag also carries the IMU as /imu/unmounted, in a frame no transform leads to: a chair filter fed that
+one drops every message, says so with the frame pair, and keeps its heading from the wheels' yaw rate
+instead of going blind."""
 import math
 import os
 import shutil
@@ -15,6 +19,7 @@ import unittest
 
 import rosbag
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
@@ -32,6 +37,7 @@ SPEED_MPS, YAW_RATE_RADPS = 0.5, 0.1
 # The IMU is mounted turned 90 degrees to the left: its x axis points along base_link's y.
 MOUNT_YAW_RAD = math.pi / 2
 NODES = ('/ekf_chair', '/ekf_robot_localization')
+UNMOUNTED_NODE = '/ekf_chair_unmounted'
 INPUT_TOPICS = ('/imu/data', '/wheel/odom')
 
 
@@ -66,6 +72,8 @@ def write_bag(path):
             imu.linear_acceleration.z = 9.80665
             imu.linear_acceleration_covariance = [2.5e-3, 0, 0, 0, 2.5e-3, 0, 0, 0, 2.5e-3]
             bag.write('/imu/data', imu, stamp)
+            imu.header.frame_id = 'unmounted_link'
+            bag.write('/imu/unmounted', imu, stamp)
             imu_count += 1
             if step % (IMU_HZ // ODOMETRY_HZ) == 0:
                 odometry = Odometry()
@@ -92,11 +100,19 @@ class UnlatchedStaticTransform(unittest.TestCase):
         cls.bag = os.path.join(cls.directory, 'unlatched_tf_static.bag')
         cls.imu_count = write_bag(cls.bag)
         cls.diagnostics = DiagnosticsWatcher()
-        cls.outputs = {node: [] for node in NODES}
-        for node, topic in zip(NODES, ('/odometry/filtered', '/odometry/filtered_robot_localization')):
+        cls.unmounted_statuses = []
+        rospy.Subscriber('/diagnostics', DiagnosticArray, lambda array: cls.unmounted_statuses.extend(
+            status for status in array.status if status.name.startswith(UNMOUNTED_NODE.lstrip('/'))),
+            queue_size=100)
+        outputs = {'/ekf_chair': '/odometry/filtered',
+                   '/ekf_robot_localization': '/odometry/filtered_robot_localization',
+                   UNMOUNTED_NODE: '/odometry/filtered_unmounted'}
+        cls.outputs = {node: [] for node in outputs}
+        for node, topic in outputs.items():
             rospy.Subscriber(topic, Odometry, cls.outputs[node].append, queue_size=1000)
         for node in NODES:
             assert wait_for_subscriptions(node, INPUT_TOPICS), '%s never subscribed to %s' % (node, INPUT_TOPICS)
+        assert wait_for_subscriptions(UNMOUNTED_NODE, ('/imu/unmounted', '/wheel/odom'))
         cls.tf_subscribed_before_any_lookup = {node: wait_for_subscriptions(node, ('/tf', '/tf_static'), timeout_s=1.0)
                                                for node in NODES}
         subprocess.run(['rosbag', 'play', '--clock', '--hz', '200', '-q', cls.bag], check=True, timeout=120)
@@ -107,7 +123,8 @@ class UnlatchedStaticTransform(unittest.TestCase):
 
         def reported():
             return all(sensor_values(cls.diagnostics, node, 'imu0').get('messages') == str(cls.imu_count)
-                       for node in NODES)
+                       for node in NODES) and \
+                sensor_values(cls.diagnostics, UNMOUNTED_NODE, 'imu0').get('dropped: no transform') == str(cls.imu_count)
         while time.monotonic() < deadline and not reported():
             end_s += 0.01
             clock.publish(Clock(clock=rospy.Time.from_sec(end_s)))
@@ -146,6 +163,23 @@ class UnlatchedStaticTransform(unittest.TestCase):
 
     def test_robot_localization_configuration_fuses_every_imu_message(self):
         self.check_every_imu_message_fused('/ekf_robot_localization')
+
+    def test_a_missing_mount_is_reported_and_the_chair_keeps_its_heading_from_the_wheels(self):
+        values = sensor_values(self.diagnostics, UNMOUNTED_NODE, 'imu0')
+        self.assertEqual(values.get('dropped: no transform'), str(self.imu_count), values)
+        self.assertEqual(values.get('missing transform'), 'unmounted_link -> base_link')
+        warned = [s for s in self.unmounted_statuses if 'sensor imu0' in s.name and s.level == DiagnosticStatus.WARN
+                  and 'no transform unmounted_link -> base_link' in s.message]
+        self.assertTrue(warned, 'the IMU status never went to WARN naming the frame pair')
+        model = [s for s in self.unmounted_statuses if s.name.endswith('wheelchair model')]
+        self.assertTrue(any(s.level == DiagnosticStatus.WARN and 'IMU silent' in s.message for s in model))
+        fused_for_silent = max(int({e.key: e.value for e in s.values}[
+            'wheel yaw rates fused while the gyro was silent']) for s in model)
+        self.assertGreater(fused_for_silent, 0.9 * DURATION_S * ODOMETRY_HZ)
+        final = self.outputs[UNMOUNTED_NODE][-1]
+        yaw = 2.0 * math.atan2(final.pose.pose.orientation.z, final.pose.pose.orientation.w)
+        true_yaw = YAW_RATE_RADPS * (final.header.stamp.to_sec() - START_S)
+        self.assertLess(abs(math.atan2(math.sin(yaw - true_yaw), math.cos(yaw - true_yaw))), 0.05)
 
 
 if __name__ == '__main__':

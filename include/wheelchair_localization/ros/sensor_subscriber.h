@@ -76,7 +76,6 @@ private:
   struct Waiting
   {
     ros::Time received;
-    bool retried;
     Conversion convert;
   };
 
