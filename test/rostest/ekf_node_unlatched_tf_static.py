@@ -122,9 +122,9 @@ class UnlatchedStaticTransform(unittest.TestCase):
         deadline = time.monotonic() + 20.0
 
         def reported():
-            return all(sensor_values(cls.diagnostics, node, 'imu0').get('messages') == str(cls.imu_count)
-                       for node in NODES) and \
-                sensor_values(cls.diagnostics, UNMOUNTED_NODE, 'imu0').get('dropped: no transform') == str(cls.imu_count)
+            count = str(cls.imu_count)
+            return all(sensor_values(cls.diagnostics, node, 'imu0').get('messages') == count for node in NODES) \
+                and sensor_values(cls.diagnostics, UNMOUNTED_NODE, 'imu0').get('dropped: no transform') == count
         while time.monotonic() < deadline and not reported():
             end_s += 0.01
             clock.publish(Clock(clock=rospy.Time.from_sec(end_s)))
