@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "wheelchair_localization/filter/angles.h"
+
 namespace wheelchair_localization
 {
 namespace chair
@@ -408,6 +410,10 @@ bool ChairModel::bringForward(const filter::Ekf& filter, Measurement& measuremen
   {
     return bringOdometryForward(measurement, state_time_s);
   }
+  if (measurement.sensor_id == options_.imu_sensor_id)
+  {
+    return bringImuForward(filter, measurement, state_time_s);
+  }
   if (measurement.sensor_id != options_.gps_sensor_id || !options_.gps_bias_estimation)
   {
     return false;
@@ -425,6 +431,24 @@ bool ChairModel::bringForward(const filter::Ekf& filter, Measurement& measuremen
     }
   }
   ++gps_fixes_restated_;
+  return true;
+}
+
+bool ChairModel::bringImuForward(const filter::Ekf& filter, Measurement& measurement, double state_time_s)
+{
+  const double lag_s = state_time_s - measurement.time_s;
+  if (lag_s > options_.imu_latency_limit_s)
+  {
+    return false;
+  }
+  // Rates and accelerations barely change in the lag; the heading has turned by the filter's yaw rate.
+  const int yaw_row = findRow(measurement, filter::kYaw);
+  if (yaw_row >= 0)
+  {
+    measurement.values(yaw_row) = filter::wrapAngle(measurement.values(yaw_row) +
+                                                    filter.state()(filter::kVyaw) * lag_s);
+  }
+  ++imu_restated_;
   return true;
 }
 
@@ -468,6 +492,7 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.gps_fixes_gated = gps_bias_.rejected();
   status.gps_fixes_restated = gps_fixes_restated_;
   status.odometry_restated = odometry_restated_;
+  status.imu_restated = imu_restated_;
   status.odometry_scale = odometry_scale_.scale();
   status.odometry_scale_std = std::sqrt(odometry_scale_.variance());
   status.odometry_scale_comparisons = odometry_scale_.comparisons();

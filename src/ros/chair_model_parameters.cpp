@@ -38,6 +38,7 @@ const std::set<std::string> kChairModelParameterNames = {
   "gps_innovation_gate",
   "gps_latency_limit",
   "odometry_latency_limit",
+  "imu_latency_limit",
   "odometry_scale_estimation",
   "odometry_scale_initial_std",
   "odometry_scale_random_walk",
@@ -105,6 +106,7 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
   o.gps_innovation_gate_sigma = readDouble(nh, "gps_innovation_gate", 4.0, 0.5, kInf);
   o.gps_latency_limit_s = readDouble(nh, "gps_latency_limit", 0.5, 0.0, 10.0);
   o.odometry_latency_limit_s = readDouble(nh, "odometry_latency_limit", 0.1, 0.0, 1.0);
+  o.imu_latency_limit_s = readDouble(nh, "imu_latency_limit", o.imu_latency_limit_s, 0.0, 1.0);
   o.odometry_scale_estimation = readBool(nh, "odometry_scale_estimation", false);
   o.odometry_scale.initial_std = readDouble(nh, "odometry_scale_initial_std", 0.02, 1e-6, 0.5);
   o.odometry_scale.random_walk_per_sqrt_s = readDouble(nh, "odometry_scale_random_walk", 1e-5, 0.0, 0.1);

@@ -95,6 +95,7 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("GPS fixes gated", s.gps_fixes_gated);
   status.add("late GPS fixes moved to the state time", s.gps_fixes_restated);
   status.add("late wheel speeds fused at the state time", s.odometry_restated);
+  status.add("late IMU samples moved to the state time", s.imu_restated);
   status.add("odometry scale", s.odometry_scale);
   status.add("odometry scale std", s.odometry_scale_std);
   status.add("odometry scale comparisons", s.odometry_scale_comparisons);

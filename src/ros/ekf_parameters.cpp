@@ -226,8 +226,8 @@ filter::SchedulerOptions EkfNodeParameters::schedulerOptions() const
   }
   if (chair_model.any())
   {
-    options.late_measurement_limit_s =
-        std::max(options.late_measurement_limit_s, chair_model.odometry_latency_limit_s);
+    options.late_measurement_limit_s = std::max(
+        { options.late_measurement_limit_s, chair_model.odometry_latency_limit_s, chair_model.imu_latency_limit_s });
   }
   return options;
 }

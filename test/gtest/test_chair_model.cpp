@@ -392,15 +392,25 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
   ASSERT_TRUE(model.bringForward(scheduler.filter(), fix, 10.0));
   EXPECT_NEAR(fix.values(0), 0.0, 1e-9);
   EXPECT_NEAR(fix.values(1), 0.3, 1e-9);  // 0.2 s late, 1.5 m/s north
-  // Wheel speeds are fused at the state time when a little late (0.05 s), not when 0.2 s late; an
-  // IMU sample never.
+  // Wheel speeds are fused at the state time when a little late (0.05 s), not when 0.2 s late; IMU
+  // samples up to 0.25 s late, the yaw moved along by the filter's yaw rate.
   Measurement wheels = scalarMeasurement(filter::kVx, 1.0, 1e-3, 9.8, kOdometry);
   EXPECT_FALSE(model.bringForward(scheduler.filter(), wheels, 10.0));
   wheels.time_s = 9.95;
   EXPECT_TRUE(model.bringForward(scheduler.filter(), wheels, 10.0));
   EXPECT_EQ(model.status(10.0).odometry_restated, 1u);
   Measurement imu = scalarMeasurement(filter::kVyaw, 0.1, 1e-3, 9.95, kImu);
-  EXPECT_FALSE(model.bringForward(scheduler.filter(), imu, 10.0));
+  EXPECT_TRUE(model.bringForward(scheduler.filter(), imu, 10.0));
+  EXPECT_DOUBLE_EQ(imu.values(0), 0.1);  // a rate is a rate
+  filter::StateVector turning = state;
+  turning(filter::kVyaw) = 0.5;
+  scheduler.setState(turning, filter::StateMatrix::Identity() * 1e-4, 10.0);
+  Measurement compass = scalarMeasurement(filter::kYaw, 1.0, 1e-3, 9.8, kImu);
+  ASSERT_TRUE(model.bringForward(scheduler.filter(), compass, 10.0));
+  EXPECT_NEAR(compass.values(0), 1.0 + 0.5 * 0.2, 1e-12);
+  compass.time_s = 9.7;
+  EXPECT_FALSE(model.bringForward(scheduler.filter(), compass, 10.0));
+  EXPECT_EQ(model.status(10.0).imu_restated, 2u);
 
   // Through the scheduler: with a limit, the late fix is moved along and fused; without one it is
   // corrected without prediction, as robot_localization does, where it pulls the chair back south.

@@ -18,6 +18,7 @@ ChairModelOptions preferGyro()
 {
   ChairModelOptions options = allOn();
   options.prefer_gyro_yaw_rate = true;
+  options.imu_timeout_s = 0.25;  // the times below are chosen around it
   return options;
 }
 

@@ -80,6 +80,12 @@ struct ChairModelOptions
   // Wheel speeds that reach the filter after it has moved on (an IMU sample with a later stamp came
   // first) are fused at the filter's time up to this lag (s): a chair's speed barely changes in it.
   double odometry_latency_limit_s = 0.1;
+  // IMU samples that reach the filter after it has moved on (a loaded machine delivers them in bursts)
+  // are fused at the filter's time up to this lag (s), the yaw moved along by the filter's yaw rate:
+  // corrected where it stood it would pull the heading back by the turn made meanwhile. At 0.25 s the
+  // restated yaw errs by at most 1/2 * 1 rad/s^2 * (0.25 s)^2 = 0.03 rad at the chair's largest yaw
+  // acceleration.
+  double imu_latency_limit_s = 0.25;
 
   // The odometry's common scale learnt from GPS displacements (needs gps_bias_estimation, whose
   // bias parameters it shares) and applied to the wheels' speeds.
@@ -91,12 +97,14 @@ struct ChairModelOptions
   // blind: without the gyro's yaw rate the wheels' is fused again (prefer_gyro_yaw_rate suspended);
   // without wheel odometry the chair is not known to be still (no zero-velocity updates, no
   // gyro-bias learning); without GPS the map filter carries on with the wheels and the IMU.
-  // The IMU and wheel defaults are 25 and 12 sample periods of the Orientus at 100 Hz and the
-  // encoder board at 50 Hz: far beyond scheduling jitter, and short enough that predicting the
-  // heading through the gap at the last yaw rate errs by at most 0.5 * 1 rad/s^2 * (0.25 s)^2 =
-  // 0.03 rad at the chair's largest yaw acceleration. The GPS default is three missed 1 Hz fixes.
-  double imu_timeout_s = 0.25;
-  double odometry_timeout_s = 0.25;
+  // The IMU and wheel defaults, half a second, are 50 and 25 sample periods of the Orientus at 100 Hz
+  // and the encoder board at 50 Hz: longer than a driver held up on a loaded computer delivers
+  // nothing (simulated runs at 4x saw a quarter of a second of simulated time), short against a
+  // device really lost; predicting the heading through the gap at the last yaw rate errs by at most
+  // 1/2 * 1 rad/s^2 * (0.5 s)^2 = 0.13 rad at the chair's largest yaw acceleration, far less in
+  // steady turns. The GPS default is three missed 1 Hz fixes.
+  double imu_timeout_s = 0.5;
+  double odometry_timeout_s = 0.5;
   double gps_timeout_s = 3.0;
 
   bool any() const
@@ -124,6 +132,7 @@ struct ChairModelStatus
   std::uint64_t gps_fixes_gated = 0;
   std::uint64_t gps_fixes_restated = 0;
   std::uint64_t odometry_restated = 0;
+  std::uint64_t imu_restated = 0;
   double odometry_scale = 1.0;
   double odometry_scale_std = 0.0;
   std::uint64_t odometry_scale_comparisons = 0;
@@ -153,6 +162,7 @@ private:
   void adjustOdometry(const filter::Ekf& predicted, filter::Measurement& measurement);
   void observeGroundSpeed(const filter::Measurement& measurement);
   bool bringOdometryForward(const filter::Measurement& measurement, double state_time_s);
+  bool bringImuForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s);
   void adjustAngularVelocity(filter::Measurement& measurement);
   // Whether the sensor last spoke within `timeout_s` of now_s (false if it never spoke).
   static bool heardWithin(double last_time_s, double now_s, double timeout_s);
@@ -174,6 +184,7 @@ private:
   std::uint64_t yaw_samples_skipped_ = 0;
   std::uint64_t gps_fixes_restated_ = 0;
   std::uint64_t odometry_restated_ = 0;
+  std::uint64_t imu_restated_ = 0;
   std::uint64_t wheel_yaw_rates_for_silent_imu_ = 0;
   bool gps_pending_ = false;
   double last_compass_time_s_ = -1.0;
