@@ -23,7 +23,9 @@ find_package(catkin REQUIRED COMPONENTS
   tf2
   tf2_eigen
   tf2_geometry_msgs
+  tf2_msgs
   tf2_ros
+  topic_tools
 )
 find_package(Eigen3 REQUIRED)
 # Debian's libgeographiclib-dev ships its find module outside CMake's default path.
@@ -39,7 +41,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_navsat
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs rospy
-                 sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
+                 sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_msgs tf2_ros topic_tools
   DEPENDS EIGEN3 GeographicLib
 )
 

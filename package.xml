@@ -24,6 +24,8 @@
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>tf2_eigen</depend>
+  <depend>tf2_msgs</depend>
+  <depend>topic_tools</depend>
   <depend>eigen</depend>
   <depend>geographiclib</depend>
 

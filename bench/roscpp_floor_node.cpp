@@ -6,6 +6,10 @@
 //                            ros::spin(); cycles from /clock (simulated time)
 //                            or a ros::Timer: the usual roscpp node.
 //   _design:=network_thread  ekf_node's own loop (NetworkThreadCycles).
+//   _tf:=none|broadcast|listen  none (the default); broadcast odom -> base_link
+//                            every cycle, as ekf_node does; listen: that and a tf
+//                            listener from start-up on the node's queue, as
+//                            ekf_node has (it receives its own broadcasts).
 // Topics come from the same parameters as ekf_node's (odomN, imuN, poseN,
 // twistN) and `frequency`, so it runs from an ekf_node configuration.
 #include <algorithm>
@@ -19,8 +23,10 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
+#include <tf2_ros/transform_broadcaster.h>
 
 #include "wheelchair_localization/ros/network_thread_cycles.h"
+#include "wheelchair_localization/ros/transform_lookup.h"
 
 namespace
 {
@@ -30,9 +36,18 @@ using wheelchair_localization::ros_interface::NetworkThreadCycles;
 class FloorNode
 {
 public:
-  FloorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ros::CallbackQueue* queue, double frequency_hz)
-    : period_(1.0 / frequency_hz)
+  FloorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ros::CallbackQueue* queue, double frequency_hz,
+            const std::string& tf)
+    : period_(1.0 / frequency_hz), transforms_(queue)
   {
+    if (tf != "none")
+    {
+      broadcaster_.reset(new tf2_ros::TransformBroadcaster());
+    }
+    if (tf == "listen")
+    {
+      transforms_.listen();
+    }
     ros::NodeHandle sensor_nh(nh);
     sensor_nh.setCallbackQueue(queue);
     for (int i = 0; i < 10; ++i)
@@ -57,6 +72,15 @@ public:
     odometry.header.frame_id = "odom";
     odometry.child_frame_id = "base_link";
     publisher_.publish(odometry);
+    if (broadcaster_)
+    {
+      geometry_msgs::TransformStamped transform;
+      transform.header = odometry.header;
+      transform.child_frame_id = odometry.child_frame_id;
+      transform.transform.rotation.w = 1.0;
+      transforms_.addOwn(transform);  // as ekf_node does
+      broadcaster_->sendTransform(transform);
+    }
   }
 
   // The conventional design's cycle source under simulated time.
@@ -84,6 +108,8 @@ private:
   }
 
   ros::Duration period_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> broadcaster_;
+  wheelchair_localization::ros_interface::TransformLookup transforms_;
   std::vector<ros::Subscriber> subscribers_;
   ros::Publisher publisher_;
   long received_since_cycle_ = 0;
@@ -110,9 +136,13 @@ int main(int argc, char** argv)
   private_nh.param("frequency", frequency_hz, frequency_hz);
   std::string design = "conventional";
   private_nh.param("design", design, design);
-  if (!(frequency_hz > 0.0) || (design != "conventional" && design != "network_thread"))
+  std::string tf = "none";
+  private_nh.param("tf", tf, tf);
+  if (!(frequency_hz > 0.0) || (design != "conventional" && design != "network_thread") ||
+      (tf != "none" && tf != "broadcast" && tf != "listen"))
   {
-    ROS_FATAL("roscpp_floor_node: frequency must be > 0 and design one of conventional, network_thread");
+    ROS_FATAL("roscpp_floor_node: frequency must be > 0, design one of conventional, network_thread, and tf one "
+              "of none, broadcast, listen");
     return 2;
   }
   if (design == "network_thread")
@@ -120,11 +150,11 @@ int main(int argc, char** argv)
     std::unique_ptr<FloorNode> node;
     NetworkThreadCycles cycles(nh, frequency_hz,
                                [&node](const ros::Time& now, const ros::Time&) { node->cycle(now); });
-    node.reset(new FloorNode(nh, private_nh, &cycles.queue(), frequency_hz));
+    node.reset(new FloorNode(nh, private_nh, &cycles.queue(), frequency_hz, tf));
     cycles.spin();
     return 0;
   }
-  FloorNode node(nh, private_nh, nullptr, frequency_hz);
+  FloorNode node(nh, private_nh, nullptr, frequency_hz, tf);
   ros::Subscriber clock_subscriber;
   ros::Timer timer;
   if (ros::Time::isSimTime())

@@ -22,9 +22,11 @@ std::uint64_t totalRejected(const filter::SensorCounters& c)
 
 EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
                                const std::vector<std::unique_ptr<SensorSubscriber>>& sensors,
-                               double sensor_timeout_s, const chair::ChairModel* chair_model)
+                               const TransformLookup& transforms, double sensor_timeout_s,
+                               const chair::ChairModel* chair_model)
   : scheduler_(scheduler)
   , sensors_(sensors)
+  , transforms_(transforms)
   , chair_model_(chair_model)
   , silence_warning_s_(std::max(kMinSilenceWarning_s, sensor_timeout_s))
   , rejected_at_last_report_(sensors.size(), 0)
@@ -122,6 +124,8 @@ void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& s
   status.add("queued measurements", scheduler_.queuedCount());
   status.add("late measurements beyond the history", scheduler_.rewindsBeyondHistory());
   status.add("clock jumps back", time_jumps_);
+  status.add("tf: own broadcasts not received again", transforms_.ownMessagesSkipped());
+  status.add("tf: lookups without a transform", transforms_.failures());
   status.add("last clock jump back (s)", last_time_jump_s_);
 }
 

@@ -39,7 +39,8 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   }
   if (parameters_.print_diagnostics)
   {
-    diagnostics_.reset(new EkfDiagnostics(scheduler_, sensors_, parameters_.sensor_timeout_s, chair_model_.get()));
+    diagnostics_.reset(
+        new EkfDiagnostics(scheduler_, sensors_, transforms_, parameters_.sensor_timeout_s, chair_model_.get()));
   }
   odometry_publisher_ = nh.advertise<nav_msgs::Odometry>("odometry/filtered", 20);
   if (parameters_.publish_acceleration)
@@ -193,8 +194,10 @@ void EkfNode::publishTransform(const filter::StateVector& state, const ros::Time
   const Eigen::Isometry3d world_from_base = statePose(state);
   if (parameters_.world_frame == parameters_.odom_frame)
   {
-    tf_broadcaster_.sendTransform(
-        makeTransform(world_from_base, tf_stamp, parameters_.odom_frame, parameters_.base_link_frame));
+    const geometry_msgs::TransformStamped transform =
+        makeTransform(world_from_base, tf_stamp, parameters_.odom_frame, parameters_.base_link_frame);
+    transforms_.addOwn(transform);
+    tf_broadcaster_.sendTransform(transform);
     return;
   }
   // world is map: publish map -> odom so that map -> odom -> base_link equals our estimate.
@@ -207,8 +210,10 @@ void EkfNode::publishTransform(const filter::StateVector& state, const ros::Time
                                                            << parameters_.odom_frame << " not published");
     return;
   }
-  tf_broadcaster_.sendTransform(makeTransform(world_from_base * odom_from_base.inverse(), tf_stamp,
-                                              parameters_.map_frame, parameters_.odom_frame));
+  const geometry_msgs::TransformStamped transform = makeTransform(
+      world_from_base * odom_from_base.inverse(), tf_stamp, parameters_.map_frame, parameters_.odom_frame);
+  transforms_.addOwn(transform);
+  tf_broadcaster_.sendTransform(transform);
 }
 
 void EkfNode::applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose)

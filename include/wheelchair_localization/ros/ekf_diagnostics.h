@@ -22,8 +22,8 @@ class EkfDiagnostics
 public:
   // chair_model: nullptr when the wheelchair options are off.
   EkfDiagnostics(const filter::FusionScheduler& scheduler,
-                 const std::vector<std::unique_ptr<SensorSubscriber>>& sensors, double sensor_timeout_s,
-                 const chair::ChairModel* chair_model = nullptr);
+                 const std::vector<std::unique_ptr<SensorSubscriber>>& sensors, const TransformLookup& transforms,
+                 double sensor_timeout_s, const chair::ChairModel* chair_model = nullptr);
   // Rate-limited by diagnostic_updater (about 1 Hz); cheap to call every cycle.
   void update() { updater_.update(); }
   // diagnostic_updater waits for the clock to pass its next due time, which after a jump back is
@@ -37,6 +37,7 @@ private:
 
   const filter::FusionScheduler& scheduler_;
   const std::vector<std::unique_ptr<SensorSubscriber>>& sensors_;
+  const TransformLookup& transforms_;
   const chair::ChairModel* chair_model_;
   double silence_warning_s_;
   std::uint64_t time_jumps_ = 0;

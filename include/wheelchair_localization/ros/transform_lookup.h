@@ -8,8 +8,10 @@
 #include <Eigen/Geometry>
 #include <ros/callback_queue.h>
 #include <ros/time.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <ros/message_event.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_listener.h>
+#include <topic_tools/shape_shifter.h>
 
 namespace wheelchair_localization
 {
@@ -25,6 +27,13 @@ namespace ros_interface
 // receive it is the one waiting): a measurement waits in its SensorSubscriber
 // instead. A lookup at the message's time that fails falls back to the latest
 // transform, as robot_localization does, so a static mount published once works.
+//
+// The listener is our own, not tf2_ros's: it receives /tf untyped (ShapeShifter,
+// the bytes only) and skips the node's own broadcasts, which tf2_ros's would
+// deserialise and insert for every cycle (bench/replay: a sixth of a do-nothing
+// node's cost); the node hands its own transforms to addOwn() instead, so the
+// buffer still holds every transform the node could look up. Everything from
+// other publishers, and all of /tf_static, is deserialised and kept.
 class TransformLookup
 {
 public:
@@ -32,18 +41,28 @@ public:
 
   void listen();
   void clear() { buffer_.clear(); }
+  // A transform this node broadcasts, into the buffer directly (its copy on /tf is skipped).
+  void addOwn(const geometry_msgs::TransformStamped& transform);
 
   // target_from_source: maps coordinates in `source` into `target`.
   bool lookup(const std::string& target, const std::string& source, const ros::Time& time,
               Eigen::Isometry3d& target_from_source);
 
   std::uint64_t failures() const { return failures_; }  // lookups that found no transform
+  std::uint64_t ownMessagesSkipped() const { return own_skipped_; }
 
 private:
+  void onTransforms(const ros::MessageEvent<topic_tools::ShapeShifter const>& event, bool is_static);
+
   tf2_ros::Buffer buffer_;
-  std::unique_ptr<tf2_ros::TransformListener> listener_;
   ros::CallbackQueue* queue_;
+  ros::Subscriber tf_subscriber_;
+  ros::Subscriber tf_static_subscriber_;
+  std::string own_name_;
+  ros::Time last_update_;  // ROS time of the last message: a jump back clears the buffer, as tf2_ros does
+  bool listening_ = false;
   std::uint64_t failures_ = 0;
+  std::uint64_t own_skipped_ = 0;
 };
 
 // What navsat_transform_node reports at start-up for a non-zero transform_timeout (ekf_node honours
