@@ -13,6 +13,7 @@ from nav_msgs.msg import Odometry, Path
 from visualization_msgs.msg import Marker
 
 from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.visualization.path_thinning import append_bounded
 
 
 class TrajectoryPaths(object):
@@ -64,9 +65,7 @@ class TrajectoryPaths(object):
                 return
         path.header.frame_id = self.fixed_frame
         path.header.stamp = odometry.header.stamp
-        path.poses.append(pose)
-        if len(path.poses) > self.max_poses:
-            del path.poses[:len(path.poses) - self.max_poses]
+        append_bounded(path.poses, pose, self.max_poses)
         self.publishers[topic].publish(path)
 
 
@@ -79,7 +78,9 @@ def main():
         if not isinstance(topics, list) or not topics or not all(isinstance(t, str) and t for t in topics):
             raise ParameterError('parameter ~odometry_topics must be a non-empty list of topic names')
         spacing = reader.number('min_spacing_m', 0.05, minimum=0.0, maximum=100.0)
-        max_poses = reader.number('max_poses', 20000, minimum=10, maximum=10 ** 7, integer=True)
+        # 4000 poses a path: 200 m at full resolution (older stretches thinned), about 1.6 MB of
+        # rospy messages a path, so that a run of hours holds its memory (make soak).
+        max_poses = reader.number('max_poses', 4000, minimum=10, maximum=10 ** 7, integer=True)
     except ParameterError as error:
         rospy.logfatal('%s: %s', rospy.get_name(), error)
         sys.exit(2)
