@@ -28,7 +28,16 @@ def test_rss_growth_is_measured_from_the_end_of_the_first_minute():
     row = soak.summarize({'/node': samples}, 2.0)['/node']
     assert row['rss_start_mb'] == pytest.approx(100.0)
     assert row['growth_mb_per_h'] == pytest.approx(1.0)
+    assert row['growth_second_half_mb_per_h'] == pytest.approx(1.0)
     assert '/node' in soak.format_table({'/node': row})
+
+
+def test_a_cache_that_fills_early_shows_no_growth_in_the_second_half():
+    # 10 MB gained in the first simulated 20 minutes, then flat: bounded, not a leak.
+    samples = [(60.0 + 60.0 * i, 1.0 * i, 50.0 + min(i, 20) * 0.5) for i in range(120)]
+    row = soak.summarize({'/node': samples}, 2.0)['/node']
+    assert row['growth_mb_per_h'] > 5.0
+    assert row['growth_second_half_mb_per_h'] == pytest.approx(0.0)
 
 
 def test_a_route_is_repeated_until_it_lasts_the_soak(tmp_path):

@@ -8,7 +8,8 @@ slows down when the drivers cannot keep up: a rate is held when the simulated ti
 second is within 5% of it over the outdoor quad), then runs the soak at that rate on a private
 master, sampling every node's CPU time and RSS each time the simulator reports 10 simulated
 seconds. Prints per node: RSS at the end of the first simulated minute and at the end, its growth
-per hour, CPU per simulated minute over the first and the last 10 minutes, and the trend of a
+per hour (and over the second half alone: a cache that filled early is bounded, a leak still
+grows), CPU per simulated minute over the first and the last 10 minutes, and the trend of a
 least-squares line through the CPU of every minute, as a change over the run in percent of the
 mean. Targets: growth under 5 MB per node per hour and no upward trend (under +10%)."""
 import argparse
@@ -181,9 +182,14 @@ def summarize(samples_by_node, hours):
         first = [s for s in samples if s[0] >= 60.0][:1] or samples[:1]
         start_rss, end_rss = first[0][2], samples[-1][2]
         span_h = (samples[-1][0] - first[0][0]) / 3600.0
+        # The second half alone tells a cache that filled early (bounded) from a leak (still growing).
+        middle_s = 0.5 * (first[0][0] + samples[-1][0])
+        middle = [s for s in samples if s[0] >= middle_s][:1] or samples[-1:]
+        half_h = (samples[-1][0] - middle[0][0]) / 3600.0
         rows[name] = OrderedDict([
             ('rss_start_mb', start_rss), ('rss_end_mb', end_rss),
             ('growth_mb_per_h', (end_rss - start_rss) / span_h if span_h > 0 else float('nan')),
+            ('growth_second_half_mb_per_h', (end_rss - middle[0][2]) / half_h if half_h > 0 else float('nan')),
             ('cpu_ms_per_min_first', 1000.0 * float(np.mean(minutes[:10])) if minutes else float('nan')),
             ('cpu_ms_per_min_last', 1000.0 * float(np.mean(minutes[-10:])) if minutes else float('nan')),
             ('cpu_trend_percent', trend_percent(minutes)),
@@ -193,14 +199,14 @@ def summarize(samples_by_node, hours):
 
 
 def format_table(rows):
-    lines = ['%-24s %10s %10s %12s %14s %14s %9s' % ('node', 'RSS start', 'RSS end', 'growth', 'CPU/sim min',
-                                                     'CPU/sim min', 'CPU'),
-             '%-24s %10s %10s %12s %14s %14s %9s' % ('', 'MB', 'MB', 'MB/h', 'first 10, ms', 'last 10, ms',
-                                                     'trend')]
+    heading = '%-24s %10s %10s %10s %12s %14s %14s %9s'
+    lines = [heading % ('node', 'RSS start', 'RSS end', 'growth', 'growth', 'CPU/sim min', 'CPU/sim min', 'CPU'),
+             heading % ('', 'MB', 'MB', 'MB/h', '2nd half', 'first 10, ms', 'last 10, ms', 'trend')]
     for name, row in rows.items():
-        lines.append('%-24s %10.1f %10.1f %+12.2f %14.0f %14.0f %+8.1f%%' % (
-            name, row['rss_start_mb'], row['rss_end_mb'], row['growth_mb_per_h'], row['cpu_ms_per_min_first'],
-            row['cpu_ms_per_min_last'], row['cpu_trend_percent']))
+        lines.append('%-24s %10.1f %10.1f %+10.2f %+12.2f %14.0f %14.0f %+8.1f%%' % (
+            name, row['rss_start_mb'], row['rss_end_mb'], row['growth_mb_per_h'],
+            row['growth_second_half_mb_per_h'], row['cpu_ms_per_min_first'], row['cpu_ms_per_min_last'],
+            row['cpu_trend_percent']))
     return '\n'.join(lines)
 
 
@@ -274,6 +280,11 @@ def main(argv=None):
         for name, node_samples in samples.items():
             for minute, cpu_s in enumerate(per_minute(node_samples)):
                 out.write('%s,%d,%.1f\n' % (name, minute, 1000.0 * cpu_s))
+    with open(os.path.join(directory, 'soak_rss.csv'), 'w') as out:
+        out.write('node,simulated_s,rss_mb\n')
+        for name, node_samples in samples.items():
+            for sim_s, _, rss_mb in node_samples:
+                out.write('%s,%.0f,%.2f\n' % (name, sim_s, rss_mb))
     leaks = [n for n, r in rows.items() if not r['growth_mb_per_h'] < RSS_GROWTH_LIMIT_MB_PER_H]
     trends = [n for n, r in rows.items() if not r['cpu_trend_percent'] < CPU_TREND_LIMIT_PERCENT]
     print('\nRSS growth under %.0f MB per node per hour: %s' % (
@@ -281,7 +292,7 @@ def main(argv=None):
     print('no upward CPU trend (under +%.0f%% over the run): %s' % (
         CPU_TREND_LIMIT_PERCENT, 'met' if not trends else 'NOT met by ' + ', '.join(trends)))
     print('nodes that died or restarted: %s' % (', '.join(restarted) or 'none'))
-    print('per-minute CPU in %s' % os.path.join(directory, 'soak_cpu_per_minute.csv'))
+    print('per-minute CPU and RSS over time in %s (soak_cpu_per_minute.csv, soak_rss.csv)' % directory)
     return 0 if not leaks and not trends and not restarted else 1
 
 

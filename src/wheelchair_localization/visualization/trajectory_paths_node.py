@@ -78,9 +78,9 @@ def main():
         if not isinstance(topics, list) or not topics or not all(isinstance(t, str) and t for t in topics):
             raise ParameterError('parameter ~odometry_topics must be a non-empty list of topic names')
         spacing = reader.number('min_spacing_m', 0.05, minimum=0.0, maximum=100.0)
-        # 4000 poses a path: 200 m at full resolution (older stretches thinned), about 1.6 MB of
+        # 2000 poses a path: 100 m at full resolution (older stretches thinned), about 1.1 MB of
         # rospy messages a path, so that a run of hours holds its memory (make soak).
-        max_poses = reader.number('max_poses', 4000, minimum=10, maximum=10 ** 7, integer=True)
+        max_poses = reader.number('max_poses', 2000, minimum=10, maximum=10 ** 7, integer=True)
     except ParameterError as error:
         rospy.logfatal('%s: %s', rospy.get_name(), error)
         sys.exit(2)
