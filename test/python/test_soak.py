@@ -40,6 +40,29 @@ def test_a_cache_that_fills_early_shows_no_growth_in_the_second_half():
     assert row['growth_second_half_mb_per_h'] == pytest.approx(0.0)
 
 
+def test_the_cpu_trend_is_judged_against_the_machine_speed_of_the_same_minutes():
+    # The host slows down by a quarter over the run: every process, the simulator too, costs more
+    # per simulated minute; only the node whose own work grows shows a relative trend.
+    slowdown = [1.0 + 0.25 * i / 59.0 for i in range(60)]
+    def samples(cost_per_minute):
+        cpu, out = 0.0, [(0.0, 0.0, 10.0)]
+        for minute, cost in enumerate(cost_per_minute):
+            cpu += cost
+            out.append((60.0 * (minute + 1), cpu, 10.0))
+        return out
+    rows = soak.summarize({
+        soak.SPEED_REFERENCE: samples([5.0 * f for f in slowdown]),
+        '/steady': samples([1.0 * f for f in slowdown]),
+        '/growing': samples([1.0 * f * (1.0 + 0.3 * i / 59.0) for i, f in enumerate(slowdown)]),
+    }, 1.0)
+    assert rows['/steady']['cpu_trend_percent'] > 20.0
+    assert rows['/steady']['cpu_trend_relative_percent'] == pytest.approx(0.0, abs=1e-6)
+    assert rows['/growing']['cpu_trend_relative_percent'] > soak.CPU_TREND_LIMIT_PERCENT
+    assert rows[soak.SPEED_REFERENCE]['cpu_trend_relative_percent'] != rows[soak.SPEED_REFERENCE][
+        'cpu_trend_relative_percent']  # NaN: the reference is not judged against itself
+    assert '(reference)' in soak.format_table(rows)
+
+
 def test_a_route_is_repeated_until_it_lasts_the_soak(tmp_path):
     path, duration_s = soak.route_lasting(os.path.join(ROOT, 'config', 'routes', 'outdoor_quad.yaml'), 600.0,
                                           str(tmp_path))

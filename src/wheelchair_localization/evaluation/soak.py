@@ -11,7 +11,7 @@ seconds. Prints per node: RSS at the end of the first simulated minute and at th
 per hour (and over the second half alone: a cache that filled early is bounded, a leak still
 grows), CPU per simulated minute over the first and the last 10 minutes, and the trend of a
 least-squares line through the CPU of every minute, as a change over the run in percent of the
-mean. Targets: growth under 5 MB per node per hour and no upward trend (under +10%)."""
+mean, raw and relative to the machine's speed (SPEED_REFERENCE). Targets: growth under 5 MB per node per hour and no upward trend (under +10%)."""
 import argparse
 import math
 import os
@@ -37,6 +37,11 @@ DONE = re.compile(r'route done after ([0-9.]+) s simulated \(([0-9.]+) s wall\)'
 RSS_GROWTH_LIMIT_MB_PER_H = 5.0
 CPU_TREND_LIMIT_PERCENT = 10.0
 HELD_FRACTION = 0.95
+# The simulator does the same work in every simulated minute (the same route, the same sensor
+# rates), so its CPU per simulated minute measures the machine's speed: on these VMs it moved by
+# -2% to +22% between runs of the same code as the host got busier. Each node's trend is judged
+# relative to it; the simulator's own (raw) trend is printed, so a change in it shows.
+SPEED_REFERENCE = '/wheelchair_simulator'
 
 
 def read_rss_mb(pid):
@@ -173,8 +178,18 @@ def per_minute(samples):
     return list(np.diff(at_edges))
 
 
-def summarize(samples_by_node, hours):
+def relative_to(minutes, reference_minutes):
+    """Per-minute CPU divided by the reference's in the same minutes (as many as both have)."""
+    count = min(len(minutes), len(reference_minutes))
+    reference = np.asarray(reference_minutes[:count], dtype=float)
+    if count == 0 or not np.all(reference > 0):
+        return []
+    return list(np.asarray(minutes[:count], dtype=float) / reference)
+
+
+def summarize(samples_by_node, hours, reference=SPEED_REFERENCE):
     rows = OrderedDict()
+    reference_minutes = per_minute(samples_by_node.get(reference, []))
     for name, samples in samples_by_node.items():
         if len(samples) < 2:
             continue
@@ -193,20 +208,25 @@ def summarize(samples_by_node, hours):
             ('cpu_ms_per_min_first', 1000.0 * float(np.mean(minutes[:10])) if minutes else float('nan')),
             ('cpu_ms_per_min_last', 1000.0 * float(np.mean(minutes[-10:])) if minutes else float('nan')),
             ('cpu_trend_percent', trend_percent(minutes)),
+            ('cpu_trend_relative_percent', trend_percent(relative_to(minutes, reference_minutes))
+             if name != reference else float('nan')),
             ('minutes', len(minutes)),
         ])
     return rows
 
 
 def format_table(rows):
-    heading = '%-24s %10s %10s %10s %12s %14s %14s %9s'
-    lines = [heading % ('node', 'RSS start', 'RSS end', 'growth', 'growth', 'CPU/sim min', 'CPU/sim min', 'CPU'),
-             heading % ('', 'MB', 'MB', 'MB/h', '2nd half', 'first 10, ms', 'last 10, ms', 'trend')]
+    heading = '%-24s %10s %10s %10s %10s %13s %13s %9s %9s'
+    lines = [heading % ('node', 'RSS start', 'RSS end', 'growth', 'growth', 'CPU/sim min', 'CPU/sim min', 'CPU',
+                        'CPU trend'),
+             heading % ('', 'MB', 'MB', 'MB/h', '2nd half', 'first 10, ms', 'last 10, ms', 'trend',
+                        'vs speed')]
     for name, row in rows.items():
-        lines.append('%-24s %10.1f %10.1f %+10.2f %+12.2f %14.0f %14.0f %+8.1f%%' % (
+        relative = row['cpu_trend_relative_percent']
+        lines.append('%-24s %10.1f %10.1f %+10.2f %+10.2f %13.0f %13.0f %+8.1f%% %9s' % (
             name, row['rss_start_mb'], row['rss_end_mb'], row['growth_mb_per_h'],
             row['growth_second_half_mb_per_h'], row['cpu_ms_per_min_first'], row['cpu_ms_per_min_last'],
-            row['cpu_trend_percent']))
+            row['cpu_trend_percent'], '%+.1f%%' % relative if relative == relative else '(reference)'))
     return '\n'.join(lines)
 
 
@@ -286,11 +306,14 @@ def main(argv=None):
             for sim_s, _, rss_mb in node_samples:
                 out.write('%s,%.0f,%.2f\n' % (name, sim_s, rss_mb))
     leaks = [n for n, r in rows.items() if not r['growth_mb_per_h'] < RSS_GROWTH_LIMIT_MB_PER_H]
-    trends = [n for n, r in rows.items() if not r['cpu_trend_percent'] < CPU_TREND_LIMIT_PERCENT]
+    trends = [n for n, r in rows.items()
+              if n != SPEED_REFERENCE and not r['cpu_trend_relative_percent'] < CPU_TREND_LIMIT_PERCENT]
     print('\nRSS growth under %.0f MB per node per hour: %s' % (
         RSS_GROWTH_LIMIT_MB_PER_H, 'met' if not leaks else 'NOT met by ' + ', '.join(leaks)))
-    print('no upward CPU trend (under +%.0f%% over the run): %s' % (
-        CPU_TREND_LIMIT_PERCENT, 'met' if not trends else 'NOT met by ' + ', '.join(trends)))
+    speed = rows.get(SPEED_REFERENCE, {}).get('cpu_trend_percent', float('nan'))
+    print('no upward CPU trend (under +%.0f%% over the run, relative to the machine\'s speed; the simulator, '
+          'constant work per simulated minute, moved %+.1f%%): %s' % (
+              CPU_TREND_LIMIT_PERCENT, speed, 'met' if not trends else 'NOT met by ' + ', '.join(trends)))
     print('nodes that died or restarted: %s' % (', '.join(restarted) or 'none'))
     print('per-minute CPU and RSS over time in %s (soak_cpu_per_minute.csv, soak_rss.csv)' % directory)
     return 0 if not leaks and not trends and not restarted else 1
