@@ -70,8 +70,8 @@ void TransformLookup::onTransforms(const ros::MessageEvent<topic_tools::ShapeShi
   }
   catch (const topic_tools::ShapeShifterException& error)
   {
-    ROS_WARN_STREAM_THROTTLE(5.0, (is_static ? "/tf_static" : "/tf") << " from " << publisher
-                                                                     << " is not a tf2_msgs/TFMessage: " << error.what());
+    ROS_WARN_STREAM_THROTTLE(5.0, (is_static ? "/tf_static" : "/tf")
+                                      << " from " << publisher << " is not a tf2_msgs/TFMessage: " << error.what());
     return;
   }
   for (const geometry_msgs::TransformStamped& transform : message->transforms)

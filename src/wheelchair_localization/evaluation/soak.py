@@ -11,7 +11,8 @@ seconds. Prints per node: RSS at the end of the first simulated minute and at th
 per hour (and over the second half alone: a cache that filled early is bounded, a leak still
 grows), CPU per simulated minute over the first and the last 10 minutes, and the trend of a
 least-squares line through the CPU of every minute, as a change over the run in percent of the
-mean, raw and relative to the machine's speed (SPEED_REFERENCE). Targets: growth under 5 MB per node per hour and no upward trend (under +10%)."""
+mean, raw and relative to the machine's speed (SPEED_REFERENCE). Targets: growth under 5 MB per
+node per hour and no upward trend (under +10%)."""
 import argparse
 import math
 import os
@@ -38,8 +39,8 @@ RSS_GROWTH_LIMIT_MB_PER_H = 5.0
 CPU_TREND_LIMIT_PERCENT = 10.0
 HELD_FRACTION = 0.95
 # The simulator does the same work in every simulated minute (the same route, the same sensor
-# rates), so its CPU per simulated minute measures the machine's speed: on these VMs it moved by
-# -2% to +22% between runs of the same code as the host got busier. Each node's trend is judged
+# rates), so its CPU per simulated minute measures the machine's speed: on these VMs it rose by
+# 1.5% to 22% within a run of the same code as the host got busier. Each node's trend is judged
 # relative to it; the simulator's own (raw) trend is printed, so a change in it shows.
 SPEED_REFERENCE = '/wheelchair_simulator'
 
@@ -226,7 +227,7 @@ def format_table(rows):
         lines.append('%-24s %10.1f %10.1f %+10.2f %+10.2f %13.0f %13.0f %+8.1f%% %9s' % (
             name, row['rss_start_mb'], row['rss_end_mb'], row['growth_mb_per_h'],
             row['growth_second_half_mb_per_h'], row['cpu_ms_per_min_first'], row['cpu_ms_per_min_last'],
-            row['cpu_trend_percent'], '%+.1f%%' % relative if relative == relative else '(reference)'))
+            row['cpu_trend_percent'], '(reference)' if math.isnan(relative) else '%+.1f%%' % relative))
     return '\n'.join(lines)
 
 

@@ -7,10 +7,8 @@ every n/4 appends)."""
 
 def thin_older_half(poses):
     """Drops every second pose of the older half of `poses` in place, keeping the first."""
-    half = len(poses) // 2
-    older = poses[:half]
-    # [0::2] keeps index 0 (the start of the run); the newer half is untouched.
-    poses[:half] = older[0::2]
+    # Odd indices below the half go: index 0 (the start of the run) stays, the newer half is untouched.
+    del poses[1:len(poses) // 2:2]
 
 
 def append_bounded(poses, pose, max_poses):
