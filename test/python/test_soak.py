@@ -63,6 +63,19 @@ def test_the_cpu_trend_is_judged_against_the_machine_speed_of_the_same_minutes()
     assert '(reference)' in soak.format_table(rows)
 
 
+def test_wakes_per_simulated_minute_are_summarized_beside_the_cpu():
+    # 600 wake-ups per simulated minute at first, rising to 900: the work per minute grew.
+    samples, wakes = [], 0.0
+    for minute in range(60):
+        samples.append((60.0 * minute, 0.1 * minute, 20.0, wakes))
+        wakes += 600.0 + 300.0 * minute / 59.0
+    row = soak.summarize({'/node': samples}, 1.0)['/node']
+    assert row['wakes_per_min_first'] == pytest.approx(600.0 + 300.0 * 4.5 / 59.0)
+    assert row['wakes_trend_percent'] > 30.0
+    assert 'wakes' in soak.format_table({'/node': row})
+    assert 'wakes_trend_percent' not in soak.summarize({'/node': [s[:3] for s in samples]}, 1.0)['/node']
+
+
 def test_a_route_is_repeated_until_it_lasts_the_soak(tmp_path):
     path, duration_s = soak.route_lasting(os.path.join(ROOT, 'config', 'routes', 'outdoor_quad.yaml'), 600.0,
                                           str(tmp_path))

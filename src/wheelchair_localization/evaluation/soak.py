@@ -11,7 +11,8 @@ seconds. Prints per node: RSS at the end of the first simulated minute and at th
 per hour (and over the second half alone: a cache that filled early is bounded, a leak still
 grows), CPU per simulated minute over the first and the last 10 minutes, and the trend of a
 least-squares line through the CPU of every minute, as a change over the run in percent of the
-mean, raw and relative to the machine's speed (SPEED_REFERENCE). Targets: growth under 5 MB per
+mean, raw and relative to the machine's speed (SPEED_REFERENCE), and the same for its wake-ups
+(context switches) per simulated minute, a count of work that the host's speed does not move. Targets: growth under 5 MB per
 node per hour and no upward trend (under +10%)."""
 import argparse
 import math
@@ -45,12 +46,38 @@ HELD_FRACTION = 0.95
 SPEED_REFERENCE = '/wheelchair_simulator'
 
 
-def read_rss_mb(pid):
+def read_rss_mb_and_wakes(pid):
+    """RSS in MB and the context switches so far (voluntary + involuntary, summed over its threads).
+
+    Context switches count the times the process slept or was preempted: unlike CPU time they do
+    not depend on how fast the host runs, so a node whose work per simulated minute grows (more
+    wake-ups, more messages) shows it there even while the host's speed moves. /proc/<pid>/status
+    counts the main thread only, and ekf_node works in roscpp's network thread: every thread is read."""
+    rss_mb, wakes = float('nan'), 0
     with open('/proc/%d/status' % pid) as status:
         for line in status:
             if line.startswith('VmRSS:'):
-                return int(line.split()[1]) / 1024.0
-    return float('nan')
+                rss_mb = int(line.split()[1]) / 1024.0
+    task_directory = '/proc/%d/task' % pid
+    for task in os.listdir(task_directory):
+        try:
+            with open(os.path.join(task_directory, task, 'status')) as status:
+                for line in status:
+                    if line.startswith(('voluntary_ctxt_switches:', 'nonvoluntary_ctxt_switches:')):
+                        wakes += int(line.split()[1])
+        except OSError:  # a thread that ended while we read (its switches are lost with it)
+            continue
+    return rss_mb, wakes
+
+
+def read_host_busy_and_steal_s():
+    """The host's CPU seconds busy (all but idle and iowait) and stolen by the hypervisor, summed over cores."""
+    with open('/proc/stat') as stat:
+        fields = [int(f) for f in stat.readline().split()[1:]]
+    ticks = float(clock_ticks_per_s())
+    idle = fields[3] + fields[4]
+    steal = fields[7] if len(fields) > 7 else 0
+    return (sum(fields[:8]) - idle - steal) / ticks, steal / ticks
 
 
 def read_cpu_s(pid):
@@ -168,12 +195,13 @@ def trend_percent(values):
     return 100.0 * slope * (len(values) - 1) / np.mean(values)
 
 
-def per_minute(samples):
-    """[(sim_s, cpu_s, rss_mb)] -> CPU seconds in each whole simulated minute (linear between samples)."""
+def per_minute(samples, field=1):
+    """[(sim_s, cpu_s, rss_mb[, wakes])] -> the increase of a cumulative field (CPU seconds by default)
+    in each whole simulated minute (linear between samples)."""
     if len(samples) < 2:
         return []
     times = np.array([s[0] for s in samples])
-    cpu = np.array([s[1] for s in samples])
+    cpu = np.array([s[field] for s in samples], dtype=float)
     edges = np.arange(60.0 * math.ceil(times[0] / 60.0), times[-1] + 1e-9, 60.0)
     at_edges = np.interp(edges, times, cpu)
     return list(np.diff(at_edges))
@@ -213,21 +241,30 @@ def summarize(samples_by_node, hours, reference=SPEED_REFERENCE):
              if name != reference else float('nan')),
             ('minutes', len(minutes)),
         ])
+        if all(len(s) > 3 for s in samples):
+            wakes = per_minute(samples, field=3)
+            rows[name].update([
+                ('wakes_per_min_first', float(np.mean(wakes[:10])) if wakes else float('nan')),
+                ('wakes_per_min_last', float(np.mean(wakes[-10:])) if wakes else float('nan')),
+                ('wakes_trend_percent', trend_percent(wakes)),
+            ])
     return rows
 
 
 def format_table(rows):
-    heading = '%-24s %10s %10s %10s %10s %13s %13s %9s %9s'
+    heading = '%-24s %10s %10s %10s %10s %13s %13s %9s %11s %12s %12s %9s'
     lines = [heading % ('node', 'RSS start', 'RSS end', 'growth', 'growth', 'CPU/sim min', 'CPU/sim min', 'CPU',
-                        'CPU trend'),
+                        'CPU trend', 'wakes/sim', 'wakes/sim', 'wakes'),
              heading % ('', 'MB', 'MB', 'MB/h', '2nd half', 'first 10, ms', 'last 10, ms', 'trend',
-                        'vs speed')]
+                        'vs speed', 'min first 10', 'min last 10', 'trend')]
     for name, row in rows.items():
         relative = row['cpu_trend_relative_percent']
-        lines.append('%-24s %10.1f %10.1f %+10.2f %+10.2f %13.0f %13.0f %+8.1f%% %9s' % (
+        lines.append('%-24s %10.1f %10.1f %+10.2f %+10.2f %13.0f %13.0f %+8.1f%% %11s %12.0f %12.0f %+8.1f%%' % (
             name, row['rss_start_mb'], row['rss_end_mb'], row['growth_mb_per_h'],
             row['growth_second_half_mb_per_h'], row['cpu_ms_per_min_first'], row['cpu_ms_per_min_last'],
-            row['cpu_trend_percent'], '(reference)' if math.isnan(relative) else '%+.1f%%' % relative))
+            row['cpu_trend_percent'], '(reference)' if math.isnan(relative) else '%+.1f%%' % relative,
+            row.get('wakes_per_min_first', float('nan')), row.get('wakes_per_min_last', float('nan')),
+            row.get('wakes_trend_percent', float('nan'))))
     return '\n'.join(lines)
 
 
@@ -258,6 +295,7 @@ def main(argv=None):
         arguments.route, duration_s, duration_s / 3600.0, rate, duration_s / rate / 60.0, directory), flush=True)
     launch = Launch(route, rate, os.path.join(directory, 'soak.log'))
     samples = OrderedDict((name, []) for name in NODES)
+    host_samples = []
     pids = {}
     gone = set()
     done = None
@@ -273,11 +311,12 @@ def main(argv=None):
                 sim_s = float(progress.group(1))
                 if not pids:
                     pids = launch.pids()
+                host_samples.append((sim_s,) + read_host_busy_and_steal_s())
                 for name, pid in pids.items():
                     if name in gone:
                         continue
                     try:
-                        samples[name].append((sim_s, read_cpu_s(pid), read_rss_mb(pid)))
+                        samples[name].append((sim_s, read_cpu_s(pid)) + read_rss_mb_and_wakes(pid))
                     except OSError:  # died (a respawned node comes back under another pid)
                         gone.add(name)
                         print('   %s (pid %d) is gone at %.0f s simulated' % (name, pid, sim_s), flush=True)
@@ -301,10 +340,20 @@ def main(argv=None):
         for name, node_samples in samples.items():
             for minute, cpu_s in enumerate(per_minute(node_samples)):
                 out.write('%s,%d,%.1f\n' % (name, minute, 1000.0 * cpu_s))
+    with open(os.path.join(directory, 'soak_wakes_per_minute.csv'), 'w') as out:
+        out.write('node,minute,wakes\n')
+        for name, node_samples in samples.items():
+            for minute, wakes in enumerate(per_minute(node_samples, field=3)):
+                out.write('%s,%d,%.0f\n' % (name, minute, wakes))
+    with open(os.path.join(directory, 'soak_host_per_minute.csv'), 'w') as out:
+        out.write('minute,busy_cpu_s,stolen_cpu_s\n')
+        for minute, (busy_s, stolen_s) in enumerate(zip(per_minute(host_samples, field=1),
+                                                         per_minute(host_samples, field=2))):
+            out.write('%d,%.2f,%.2f\n' % (minute, busy_s, stolen_s))
     with open(os.path.join(directory, 'soak_rss.csv'), 'w') as out:
         out.write('node,simulated_s,rss_mb\n')
         for name, node_samples in samples.items():
-            for sim_s, _, rss_mb in node_samples:
+            for sim_s, _, rss_mb, _ in node_samples:
                 out.write('%s,%.0f,%.2f\n' % (name, sim_s, rss_mb))
     leaks = [n for n, r in rows.items() if not r['growth_mb_per_h'] < RSS_GROWTH_LIMIT_MB_PER_H]
     trends = [n for n, r in rows.items()
@@ -316,7 +365,8 @@ def main(argv=None):
           'constant work per simulated minute, moved %+.1f%%): %s' % (
               CPU_TREND_LIMIT_PERCENT, speed, 'met' if not trends else 'NOT met by ' + ', '.join(trends)))
     print('nodes that died or restarted: %s' % (', '.join(restarted) or 'none'))
-    print('per-minute CPU and RSS over time in %s (soak_cpu_per_minute.csv, soak_rss.csv)' % directory)
+    print('per-minute CPU, wakes, host load and RSS over time in %s (soak_cpu_per_minute.csv, '
+          'soak_wakes_per_minute.csv, soak_host_per_minute.csv, soak_rss.csv)' % directory)
     return 0 if not leaks and not trends and not restarted else 1
 
 
