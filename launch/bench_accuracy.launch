@@ -4,6 +4,8 @@
        bench/accuracy; no tf from the filters (they would fight over it). -->
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
+  <!-- fixed (the error models' defaults) or randomized (sim/randomized_world.py: the seed draws the errors). -->
+  <arg name="world" default="fixed"/>
   <arg name="rate" default="3"/>
   <arg name="gps" default="false"/>
   <arg name="record" default=""/>
@@ -20,6 +22,7 @@
     <arg name="gps" value="$(arg gps)"/>
     <arg name="route" value="$(arg route)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="imu_dropouts" value="$(arg imu_dropouts)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>

@@ -8,6 +8,8 @@
   <arg name="imu_port" default="/dev/ttyUSB0"/>
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
+  <!-- sim:=true only: fixed or randomized (sim/randomized_world.py: the seed draws the errors). -->
+  <arg name="world" default="fixed"/>
   <arg name="rate" default="1.0"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <!-- sim:=true only: timed device faults, a file of config/faults/ by name or a path. -->
@@ -28,6 +30,7 @@
     <arg name="imu_port" value="$(arg imu_port)"/>
     <arg name="route" value="$(arg route)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
     <arg name="faults" value="$(arg faults)"/>

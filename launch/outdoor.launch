@@ -8,6 +8,8 @@
   <arg name="gps_port" default="/dev/ttyUSB1"/>
   <arg name="route" default="outdoor_quad"/>
   <arg name="seed" default="1"/>
+  <!-- sim:=true only: fixed or randomized (sim/randomized_world.py: the seed draws the errors). -->
+  <arg name="world" default="fixed"/>
   <arg name="rate" default="1.0"/>
   <arg name="imu_dropouts" default="false"/>
   <!-- sim:=true only: timed device faults, a file of config/faults/ by name or a path. -->
@@ -33,6 +35,7 @@
     <arg name="gps_port" value="$(arg gps_port)"/>
     <arg name="route" value="$(arg route)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="imu_dropouts" value="$(arg imu_dropouts)"/>
     <arg name="faults" value="$(arg faults)"/>

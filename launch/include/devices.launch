@@ -9,6 +9,8 @@
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
+  <!-- sim:=true only: fixed (the error models' defaults) or randomized (the seed's own world). -->
+  <arg name="world" default="fixed"/>
   <arg name="rate" default="1.0"/>
   <arg name="imu_dropouts" default="false"/>
   <arg name="wait_for_topics" default="[]"/>
@@ -32,6 +34,7 @@
         required="$(arg exit_when_done)" output="screen">
     <param name="route" value="$(arg route)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="world" value="$(arg world)"/>
     <param name="rate" value="$(arg rate)"/>
     <param name="with_gps" value="$(arg gps)"/>
     <param name="encoder_port" value="$(arg encoder_device)"/>

@@ -74,6 +74,8 @@ class OrientusEmulator(object):
         self.rng = rng
         self.power_cycle()
         self.gyro_bias_frd = rng.normal(0.0, errors.gyro_bias_std_radps, 3)
+        if errors.gyro_turn_on_bias_radps > 0.0:  # drawn only when set: the default stream stays as it was
+            self.gyro_bias_frd += errors.gyro_turn_on_bias_radps * rng.choice((-1.0, 1.0), 3)
         amplitude = errors.indoor_disturbance_amplitude_rad if indoor else errors.outdoor_disturbance_amplitude_rad
         self.disturbance = MagneticDisturbance(amplitude, errors.disturbance_wavelength_m, rng)
         self.heading_error_rad = None

@@ -28,7 +28,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 
 from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
-from wheelchair_localization.sim import error_models
+from wheelchair_localization.sim import error_models, randomized_world
 from wheelchair_localization.sim.chair_simulator import DEFAULT_GEOMETRY, ChairGeometry, ChairSimulator
 from wheelchair_localization.sim.faults import FaultError, FaultTimeline, parse_faults
 from wheelchair_localization.sim.pty_device import PtyDevice
@@ -139,8 +139,17 @@ def load_parameters(reader):
         raise ParameterError('parameter ~wait_for_topics must be a list of topic names')
     with_gps = reader.choice('with_gps', 'auto', ('auto', True, False))
     runs_with_gps = route.environment == 'outdoor' if with_gps == 'auto' else with_gps
+    seed = reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True)
+    # fixed: error_models' defaults; randomized: the seed's world (sim/randomized_world.py). ~*_errors
+    # override either, field by field.
+    if reader.choice('world', 'fixed', ('fixed', 'randomized')) == 'randomized':
+        world = randomized_world.draw_world(seed)
+        error_defaults = (world.wheel_errors, world.imu_errors, world.gps_errors)
+    else:
+        error_defaults = (error_models.DEFAULT_WHEEL_ERRORS, error_models.DEFAULT_IMU_ERRORS,
+                          error_models.DEFAULT_GPS_ERRORS)
     return SimulatorParameters(
-        route=route, seed=reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True),
+        route=route, seed=seed,
         rate=reader.number('rate', 1.0, minimum=0.01, maximum=100.0),
         step_s=reader.number('step_s', 0.005, minimum=1e-4, maximum=0.02),
         clock_period_s=reader.number('clock_period_s', 0.01, minimum=1e-4, maximum=0.1),
@@ -153,9 +162,9 @@ def load_parameters(reader):
         encoder_baud=reader.baud('encoder_baud', 115200), imu_baud=reader.baud('imu_baud', 115200),
         gps_baud=reader.baud('gps_baud', 4800), with_gps=None if with_gps == 'auto' else with_gps,
         geometry=geometry,
-        wheel_errors=_error_model('wheel_errors', error_models.DEFAULT_WHEEL_ERRORS),
-        imu_errors=_error_model('imu_errors', error_models.DEFAULT_IMU_ERRORS),
-        gps_errors=_error_model('gps_errors', error_models.DEFAULT_GPS_ERRORS),
+        wheel_errors=_error_model('wheel_errors', error_defaults[0]),
+        imu_errors=_error_model('imu_errors', error_defaults[1]),
+        gps_errors=_error_model('gps_errors', error_defaults[2]),
         world_frame=reader.frame_id('world_frame', 'world'),
         estimate_frame=reader.frame_id('estimate_frame', 'odom'),
         wait_for_topics=wait_for_topics,

@@ -1,0 +1,111 @@
+"""Randomized worlds: the seed split, the draw's ranges and reproducibility, and the turn-on gyro
+bias the IMU emulator gains for it."""
+import math
+
+import numpy as np
+import pytest
+
+from wheelchair_localization.sim import error_models, randomized_world
+from wheelchair_localization.sim.chair_motion import TruePose
+from wheelchair_localization.sim.device_emulators import OrientusEmulator
+
+WORLDS = [randomized_world.draw_world(seed) for seed in randomized_world.development_seeds(400)]
+
+
+def test_development_and_held_out_seeds_never_meet():
+    development = set(randomized_world.development_seeds(50))
+    held_out = set(randomized_world.held_out_seeds(50))
+    assert not development & held_out
+    assert not any(randomized_world.is_held_out(s) for s in development)
+    assert all(randomized_world.is_held_out(s) for s in held_out)
+    assert randomized_world.draw_world(held_out.pop()).held_out
+    with pytest.raises(ValueError, match='development seeds'):
+        randomized_world.development_seeds(10, first=randomized_world.HELD_OUT_FIRST_SEED - 5)
+    with pytest.raises(ValueError, match='seed'):
+        randomized_world.draw_world(-1)
+
+
+def test_a_seed_always_draws_the_same_world_and_seeds_differ():
+    assert randomized_world.draw_world(17) == randomized_world.draw_world(17)
+    assert randomized_world.draw_world(17).gps_errors != randomized_world.draw_world(18).gps_errors
+
+
+def spread(values):
+    return min(values), max(values)
+
+
+@pytest.mark.parametrize('group, field, low, high', [
+    ('wheel_errors', 'wheel_base_ratio', 0.97, 1.03),
+    ('wheel_errors', 'turn_scrub_std', 0.0, 0.03),
+    ('imu_errors', 'gyro_turn_on_bias_radps', 0.0, math.radians(0.3)),
+    ('imu_errors', 'indoor_disturbance_amplitude_rad', 0.0, math.radians(15.0)),
+    ('imu_errors', 'outdoor_disturbance_amplitude_rad', 0.0, math.radians(5.0)),
+    ('imu_errors', 'disturbance_wavelength_m', 2.0, 20.0),
+    ('gps_errors', 'correlated_std_m', 0.5, 5.0),
+    ('gps_errors', 'correlated_time_constant_s', 30.0, 900.0),
+    ('gps_errors', 'velocity_noise_std_mps', 0.05, 0.3),
+])
+def test_each_parameter_spans_its_stated_range(group, field, low, high):
+    values = [getattr(getattr(world, group), field) for world in WORLDS]
+    lowest, highest = spread(values)
+    assert low <= lowest and highest <= high
+    width = high - low
+    assert lowest < low + 0.05 * width and highest > high - 0.05 * width  # 400 draws reach both ends
+
+
+def test_the_ranges_are_wider_than_the_defaults_the_filter_was_tuned_beside():
+    # The fixed world's defaults lie inside the randomized ranges (its Doppler noise, 0.05 m/s, is the
+    # range's lower end: the real capture shows more).
+    for group, defaults in (('wheel_errors', error_models.DEFAULT_WHEEL_ERRORS),
+                            ('imu_errors', error_models.DEFAULT_IMU_ERRORS),
+                            ('gps_errors', error_models.DEFAULT_GPS_ERRORS)):
+        for field in ('correlated_std_m', 'correlated_time_constant_s', 'indoor_disturbance_amplitude_rad',
+                      'wheel_base_ratio', 'white_std_m', 'gyro_noise_std_radps'):
+            if field not in defaults._fields:
+                continue
+            lowest, highest = spread([getattr(getattr(world, group), field) for world in WORLDS])
+            assert lowest < getattr(defaults, field) < highest, field
+
+
+def test_scale_and_left_right_difference_make_the_two_wheel_diameters():
+    scales = [0.5 * (w.wheel_errors.left_diameter_ratio + w.wheel_errors.right_diameter_ratio) for w in WORLDS]
+    differences = [w.wheel_errors.left_diameter_ratio - w.wheel_errors.right_diameter_ratio for w in WORLDS]
+    assert 0.98 <= min(scales) and max(scales) <= 1.02
+    assert max(abs(d) for d in differences) <= 0.006 * 1.02 + 1e-12
+    assert min(differences) < 0 < max(differences)
+
+
+def test_ordered_pairs_are_ordered():
+    for world in WORLDS[:50]:
+        for low, high in (world.gps_errors.outage_duration_s, world.gps_errors.multipath_jump_m,
+                          world.imu_errors.dropout_duration_s):
+            assert low <= high
+
+
+def bias_of(errors, seed):
+    imu = OrientusEmulator(errors, np.random.default_rng(seed), indoor=False)
+    return imu.gyro_bias_frd.copy()
+
+
+def test_the_turn_on_bias_has_its_magnitude_on_every_axis():
+    quiet = error_models.DEFAULT_IMU_ERRORS._replace(gyro_bias_std_radps=0.0, gyro_turn_on_bias_radps=0.004)
+    signs = set()
+    for seed in range(20):
+        bias = bias_of(quiet, seed)
+        assert np.abs(bias) == pytest.approx([0.004] * 3)
+        signs.update(np.sign(bias))
+    assert signs == {-1.0, 1.0}
+
+
+def test_without_a_turn_on_bias_the_emulator_draws_what_it_drew_before():
+    # The default world's random stream is unchanged by the new parameter: fixed-world runs stay as they were.
+    expected = np.random.default_rng(5).normal(0.0, error_models.DEFAULT_IMU_ERRORS.gyro_bias_std_radps, 3)
+    assert bias_of(error_models.DEFAULT_IMU_ERRORS, 5) == pytest.approx(expected)
+
+
+def test_a_randomized_world_drives_the_emulator():
+    world = randomized_world.draw_world(3)
+    imu = OrientusEmulator(world.imu_errors, np.random.default_rng(3), indoor=True)
+    for _ in range(10):
+        imu.update(0.005, TruePose(1.0, 2.0, 0.3), 0.5, 0.1, 0.0, 'smooth')
+    assert imu._sample is not None and all(np.isfinite(imu._sample[3]))
