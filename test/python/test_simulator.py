@@ -58,7 +58,7 @@ def test_bad_routes_are_refused_with_the_reason(document, message):
         parse_route(document)
 
 
-@pytest.mark.parametrize('name', ['umbmark_cw', 'umbmark_ccw', 'corridor_loop', 'outdoor_quad'])
+@pytest.mark.parametrize('name', ['umbmark_cw', 'umbmark_ccw', 'corridor_loop', 'outdoor_quad', 'outdoor_curves'])
 def test_the_chair_closes_each_loop_within_its_limits(name):
     the_route = route(name)
     motion = ChairMotion(the_route)
@@ -72,10 +72,11 @@ def test_the_chair_closes_each_loop_within_its_limits(name):
             assert abs(speed - previous_speed) / dt <= DEFAULT_LIMITS.linear_acceleration_mps2 + 1e-6
         previous_speed = speed
         distance += abs(sample.distance_m)
-        assert sample.distance_m == 0.0 or sample.heading_change_rad == 0.0  # straight or on the spot
+        if not any(segment.kind == 'arc' for segment in the_route.segments):
+            assert sample.distance_m == 0.0 or sample.heading_change_rad == 0.0  # straight or on the spot
     assert top_speed <= the_route.cruise_speed_mps + 1e-9
     assert distance == pytest.approx(route_length_m(the_route), abs=1e-9)
-    assert math.hypot(motion.pose.x_m, motion.pose.y_m) < 1e-9
+    assert math.hypot(motion.pose.x_m, motion.pose.y_m) < 1e-6  # arc lengths are given to 1 um
     assert abs(motion.pose.yaw_rad) < 1e-9
 
 

@@ -1,12 +1,14 @@
 """The simulated C300's true motion along a route: a differential-drive body
 that accelerates and brakes within limits, drives each segment's distance or
-turns each segment's angle, and stops between segments, as a driver on a
-joystick would. ROS-free.
+turns each segment's angle (or both, along an arc), and stops between
+segments, as a driver on a joystick would. ROS-free.
 
-Each segment follows a trapezoidal (or, when short, triangular) speed profile,
-and the step that ends a segment is cut so the segment's distance or angle is
-met exactly: the square closes to rounding error, so any loop-closure error in
-an estimate is the estimate's.
+Each segment follows a trapezoidal (or, when short, triangular) speed profile;
+straights and arcs in the same direction are driven through without stopping
+(the chair slows only as far as the next one's speed needs). The step that
+ends a segment is cut so the segment's distance or angle is met exactly: the
+square closes to rounding error, so any loop-closure error in an estimate is
+the estimate's.
 """
 import math
 from collections import namedtuple
@@ -41,6 +43,35 @@ class ChairMotion(object):
     def segment(self):
         return None if self.finished else self.route.segments[self.segment_index]
 
+    def _limits_of(self, segment):
+        """(cruise rate, acceleration) of a moving segment: m/s and m/s^2, or rad/s and rad/s^2 on the spot."""
+        if segment.kind == 'turn':
+            return self.route.turn_rate_radps, self.limits.angular_acceleration_radps2
+        cruise = self.route.cruise_speed_mps
+        if segment.kind == 'arc':  # the yaw rate of a bend stays within the route's turn rate, as a rider's would
+            cruise = min(cruise, self.route.turn_rate_radps / abs(segment.curvature_per_m))
+        return cruise, self.limits.linear_acceleration_mps2
+
+    def _rolls_on(self, index):
+        """Whether the chair keeps rolling from segment `index` into the next (straights and arcs in the
+        same direction: a rider does not stop between a straight and the bend after it)."""
+        segments = self.route.segments
+        if index + 1 >= len(segments):
+            return False
+        here, after = segments[index], segments[index + 1]
+        rolling = ('forward', 'arc')
+        return here.kind in rolling and after.kind in rolling and (here.amount >= 0) == (after.amount >= 0)
+
+    def _exit_rate(self, index):
+        """The fastest speed at which segment `index` may end, so that every later limit can still be met."""
+        limit, chain = 0.0, []
+        while self._rolls_on(index + len(chain)):
+            chain.append(index + len(chain) + 1)
+        for later in reversed(chain):  # from the end of the chain, where the chair stops
+            cruise, acceleration = self._limits_of(self.route.segments[later])
+            limit = min(cruise, math.sqrt(limit * limit + 2.0 * acceleration * abs(self.route.segments[later].amount)))
+        return limit
+
     def step(self, dt_s):
         """Advance dt_s seconds; returns the MotionSample of the step (speeds at its end)."""
         segment = self.segment
@@ -52,14 +83,12 @@ class ChairMotion(object):
                 self.segment_index += 1
                 self._done_in_segment = 0.0
             return MotionSample(self.pose, 0.0, 0.0, 0.0, 0.0, 0.0, segment)
-        if segment.kind == 'forward':
-            cruise, acceleration = self.route.cruise_speed_mps, self.limits.linear_acceleration_mps2
-        else:
-            cruise, acceleration = self.route.turn_rate_radps, self.limits.angular_acceleration_radps2
+        cruise, acceleration = self._limits_of(segment)
+        exit_rate = self._exit_rate(self.segment_index)
         total = abs(segment.amount)
         remaining = total - self._done_in_segment
-        # Fastest rate from which the chair can still stop within what remains.
-        stoppable = math.sqrt(max(0.0, 2.0 * acceleration * remaining))
+        # Fastest rate from which the chair can still slow to the exit rate within what remains.
+        stoppable = math.sqrt(max(0.0, exit_rate * exit_rate + 2.0 * acceleration * remaining))
         target = min(cruise, stoppable)
         previous_rate = self._rate
         if target > self._rate:
@@ -68,30 +97,53 @@ class ChairMotion(object):
             self._rate = max(target, self._rate - acceleration * dt_s)
         # Never stall a few millimetres short: keep a crawl until the segment is met.
         rate = max(self._rate, min(0.02 * cruise, remaining / dt_s))
-        progress = min(remaining, 0.5 * (previous_rate + rate) * dt_s)
+        wanted = 0.5 * (previous_rate + rate) * dt_s
+        progress = min(remaining, wanted)
         if progress <= 0.0:
             progress = min(remaining, rate * dt_s)
-        self._done_in_segment += progress
         sign = 1.0 if segment.amount >= 0 else -1.0
-        distance = sign * progress if segment.kind == 'forward' else 0.0
-        heading_change = sign * progress if segment.kind == 'turn' else 0.0
-        self._integrate(distance, heading_change)
-        self.distance_travelled_m += abs(distance)
-        linear_velocity = sign * self._rate if segment.kind == 'forward' else 0.0
-        angular_velocity = sign * self._rate if segment.kind == 'turn' else 0.0
-        linear_acceleration = sign * (self._rate - previous_rate) / dt_s if segment.kind == 'forward' else 0.0
+        moves = segment.kind in ('forward', 'arc')
+        linear_acceleration = sign * (self._rate - previous_rate) / dt_s if moves else 0.0
+        distance, heading_change = self._advance(segment, progress)
+        self._done_in_segment += progress
         if self._done_in_segment >= total - 1e-12:
+            rolls_on = self._rolls_on(self.segment_index)
             self.segment_index += 1
             self._done_in_segment = 0.0
-            self._rate = 0.0
-            linear_velocity = angular_velocity = 0.0
+            if rolls_on:  # the rest of the step's travel is made on the next segment
+                segment = self.segment
+                carried = min(wanted - progress, abs(segment.amount))
+                more_distance, more_heading = self._advance(segment, carried)
+                self._done_in_segment = carried
+                distance += more_distance
+                heading_change += more_heading
+            else:
+                self._rate = 0.0
+        curvature = segment.curvature_per_m if segment.kind == 'arc' else 0.0
+        linear_velocity = sign * self._rate if moves else 0.0
+        angular_velocity = sign * self._rate if segment.kind == 'turn' else curvature * self._rate
         return MotionSample(self.pose, linear_velocity, angular_velocity, linear_acceleration, distance,
                             heading_change, segment)
 
+    def _advance(self, segment, progress):
+        """Moves the pose by `progress` (m or rad) along a segment; returns (distance_m, heading_change_rad)."""
+        sign = 1.0 if segment.amount >= 0 else -1.0
+        if segment.kind == 'turn':
+            distance, heading_change = 0.0, sign * progress
+        else:  # an arc turns by its curvature per metre rolled, in the same sense forwards and in reverse
+            distance = sign * progress
+            heading_change = segment.curvature_per_m * progress if segment.kind == 'arc' else 0.0
+        self._integrate(distance, heading_change)
+        self.distance_travelled_m += abs(distance)
+        return distance, heading_change
+
     def _integrate(self, distance_m, heading_change_rad):
         x, y, yaw = self.pose
-        # Segments are either straight or on the spot, so the motion of one step is exact.
-        x += distance_m * math.cos(yaw)
-        y += distance_m * math.sin(yaw)
+        # Along a chord of the step's circle (exact for straights, turns on the spot and arcs alike).
+        chord_yaw = yaw + 0.5 * heading_change_rad
+        half = 0.5 * heading_change_rad
+        chord_m = distance_m * (math.sin(half) / half if abs(half) > 1e-9 else 1.0)
+        x += chord_m * math.cos(chord_yaw)
+        y += chord_m * math.sin(chord_yaw)
         yaw = math.atan2(math.sin(yaw + heading_change_rad), math.cos(yaw + heading_change_rad))
         self.pose = TruePose(x, y, yaw)

@@ -2,9 +2,11 @@
 
 A route is a list of segments, each `forward_m: d` (drive straight d metres,
 negative reverses), `turn_deg: a` (turn on the spot, positive is
-counter-clockwise) or `pause_s: t` (stand still, as a rider does), optionally tagged with the ground `surface` (smooth,
-carpet, brick) and the GPS sky view (`gps: open | obstructed`). `repeat`
-drives the segment list several times. ROS-free.
+counter-clockwise), `arc_m: d` with `turn_deg: a` (drive d metres while turning
+by a, on a circle: bends, S-bends and figure eights are arcs in turn) or
+`pause_s: t` (stand still, as a rider does), optionally tagged with the ground
+`surface` (smooth, carpet, brick) and the GPS sky view (`gps: open |
+obstructed`). `repeat` drives the segment list several times. ROS-free.
 """
 import math
 from collections import namedtuple
@@ -15,7 +17,9 @@ SURFACES = ('smooth', 'carpet', 'brick')
 GPS_VIEWS = ('open', 'obstructed')
 ENVIRONMENTS = ('indoor', 'outdoor')
 
-Segment = namedtuple('Segment', 'kind amount surface gps_view')  # kind 'forward' (m), 'turn' (rad), 'pause' (s)
+# kind 'forward' (m), 'turn' (rad), 'pause' (s) or 'arc' (m, turning by curvature_per_m rad per metre).
+Segment = namedtuple('Segment', 'kind amount surface gps_view curvature_per_m', defaults=(0.0,))
+MIN_ARC_RADIUS_M = 0.5  # a C300 turning about a point half a metre beside its axle centre
 GeodeticOrigin = namedtuple('GeodeticOrigin', 'latitude_deg longitude_deg altitude_m')
 Route = namedtuple('Route', 'name environment origin cruise_speed_mps turn_rate_radps segments')
 
@@ -61,14 +65,22 @@ def parse_route(document, where='route'):
     segments = []
     for index, raw in enumerate(raw_segments):
         at = '%s segment %d' % (where, index + 1)
-        if not isinstance(raw, dict) or len({'forward_m', 'turn_deg', 'pause_s'} & set(raw)) != 1:
-            raise RouteError('%s: needs exactly one of forward_m, turn_deg or pause_s' % at)
-        unknown = set(raw) - {'forward_m', 'turn_deg', 'pause_s', 'surface', 'gps'}
+        kinds = {'forward_m', 'turn_deg', 'pause_s', 'arc_m'} & set(raw) if isinstance(raw, dict) else set()
+        if not (len(kinds) == 1 or kinds == {'arc_m', 'turn_deg'}):
+            raise RouteError('%s: needs exactly one of forward_m, turn_deg or pause_s, or arc_m with turn_deg' % at)
+        unknown = set(raw) - {'forward_m', 'turn_deg', 'pause_s', 'arc_m', 'surface', 'gps'}
         if unknown:
             raise RouteError('%s: unknown keys %s' % (at, ', '.join(sorted(unknown))))
         surface = _choice(raw, 'surface', 'smooth', SURFACES, at)
         gps_view = _choice(raw, 'gps', 'open', GPS_VIEWS, at)
-        if 'forward_m' in raw:
+        if 'arc_m' in raw:
+            length_m = _number(raw, 'arc_m', 0, -1e5, 1e5, at)
+            turn_rad = math.radians(_number(raw, 'turn_deg', 0, -3600, 3600, at))
+            if length_m == 0 or abs(turn_rad) * MIN_ARC_RADIUS_M > abs(length_m):
+                raise RouteError('%s: an arc needs arc_m != 0 and a radius arc_m / turn of at least %g m' % (
+                    at, MIN_ARC_RADIUS_M))
+            segments.append(Segment('arc', length_m, surface, gps_view, turn_rad / abs(length_m)))
+        elif 'forward_m' in raw:
             segments.append(Segment('forward', _number(raw, 'forward_m', 0, -1e5, 1e5, at), surface, gps_view))
         elif 'pause_s' in raw:
             segments.append(Segment('pause', _number(raw, 'pause_s', 0, 0, 3600, at), surface, gps_view))
@@ -88,4 +100,4 @@ def load_route(path):
 
 
 def route_length_m(route):
-    return sum(abs(segment.amount) for segment in route.segments if segment.kind == 'forward')
+    return sum(abs(segment.amount) for segment in route.segments if segment.kind in ('forward', 'arc'))
