@@ -1,5 +1,5 @@
-"""Randomized worlds: the seed split, the draw's ranges and reproducibility, and the turn-on gyro
-bias the IMU emulator gains for it."""
+"""Randomized worlds: the seed split, the draw's ranges and reproducibility, the start pose and
+standstill, and the turn-on gyro bias the IMU emulator gains for them."""
 import math
 
 import numpy as np
@@ -7,7 +7,9 @@ import pytest
 
 from wheelchair_localization.sim import error_models, randomized_world
 from wheelchair_localization.sim.chair_motion import TruePose
+from wheelchair_localization.sim.chair_simulator import ChairSimulator
 from wheelchair_localization.sim.device_emulators import OrientusEmulator
+from wheelchair_localization.sim.routes import RouteError, parse_route
 
 WORLDS = [randomized_world.draw_world(seed) for seed in randomized_world.development_seeds(400)]
 
@@ -109,3 +111,32 @@ def test_a_randomized_world_drives_the_emulator():
     for _ in range(10):
         imu.update(0.005, TruePose(1.0, 2.0, 0.3), 0.5, 0.1, 0.0, 'smooth')
     assert imu._sample is not None and all(np.isfinite(imu._sample[3]))
+
+
+def test_worlds_start_anywhere_facing_any_way_with_and_without_a_standstill():
+    starts = [w.start for w in WORLDS]
+    span = randomized_world.START_SPAN_M
+    assert all(abs(p.x_m) <= span and abs(p.y_m) <= span for p in starts)
+    assert min(p.yaw_rad for p in starts) < -3.0 and max(p.yaw_rad for p in starts) > 3.0
+    still = sum(w.starts_still for w in WORLDS)
+    assert 0.4 * len(WORLDS) < still < 0.6 * len(WORLDS)
+
+
+def test_a_world_places_the_route_and_drops_its_leading_standstill_when_the_rider_sets_off_at_once():
+    route = parse_route({'segments': [{'pause_s': 3.0}, {'forward_m': 2.0}, {'pause_s': 1.0}, {'turn_deg': 90}]})
+    world = randomized_world.draw_world(5)
+    moving_at_once = randomized_world.place(route, world._replace(starts_still=False))
+    assert [s.kind for s in moving_at_once.segments] == ['forward', 'pause', 'turn']
+    assert randomized_world.place(route, world._replace(starts_still=True)).segments == route.segments
+    simulator = ChairSimulator(moving_at_once, 5, world.wheel_errors, world.imu_errors, world.gps_errors)
+    assert tuple(simulator.motion.pose) == tuple(world.start)
+    simulator.step()
+    assert simulator.truth.linear_velocity_mps > 0.0  # moving from the first step
+
+
+def test_a_route_may_say_where_the_chair_starts():
+    route = parse_route({'start': {'x_m': 4.0, 'y_m': -2.0, 'yaw_deg': 90.0}, 'segments': [{'forward_m': 1.0}]})
+    assert route.start == (4.0, -2.0, pytest.approx(math.pi / 2))
+    assert parse_route({'segments': [{'forward_m': 1.0}]}).start == (0.0, 0.0, 0.0)
+    with pytest.raises(RouteError, match='start'):
+        parse_route({'start': {'x': 1.0}, 'segments': [{'forward_m': 1.0}]})

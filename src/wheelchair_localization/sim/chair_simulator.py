@@ -30,7 +30,7 @@ class ChairSimulator(object):
         # One generator per error source: adding a draw to one model leaves the others' streams unchanged.
         # (SeedSequence children depend on their index only: a fourth stream leaves the first three as they were.)
         streams = np.random.SeedSequence(seed).spawn(4)
-        self.motion = ChairMotion(route, start=TruePose(0.0, 0.0, 0.0))
+        self.motion = ChairMotion(route, start=TruePose(*route.start))
         self.wheels = WheelTravelModel(wheel_errors, geometry.wheel_base_m, geometry.encoder_wheel_diameter_m,
                                        geometry.counts_per_revolution, np.random.default_rng(streams[0]))
         self.board = EncoderBoardEmulator(geometry.counts_per_revolution)

@@ -16,6 +16,7 @@ from collections import namedtuple
 import numpy as np
 
 from wheelchair_localization.sim import error_models
+from wheelchair_localization.sim.routes import StartPose
 
 # Development seeds are 1 .. HELD_OUT_FIRST_SEED - 1; held-out seeds start at HELD_OUT_FIRST_SEED.
 HELD_OUT_FIRST_SEED = 1000000
@@ -105,7 +106,13 @@ GPS_RANGES = (
     ('velocity_noise_std_mps', _uniform(0.05, 0.3)),
 )
 
-World = namedtuple('World', 'seed held_out wheel_errors imu_errors gps_errors')
+# Where the chair starts: anywhere within START_SPAN_M of the origin, facing any way (the filter's
+# default start, the origin facing east, is then never the truth), and half the time without the
+# standstill a route begins with (a rider who sets off at once gives the filter no still moment).
+START_SPAN_M = 30.0
+STANDSTILL_PROBABILITY = 0.5
+
+World = namedtuple('World', 'seed held_out wheel_errors imu_errors gps_errors start starts_still')
 
 
 def _draw(ranges, rng):
@@ -121,7 +128,22 @@ def draw_world(seed):
     scale, difference = wheel.pop('scale'), wheel.pop('left_right_difference')
     wheel['left_diameter_ratio'] = scale * (1.0 + 0.5 * difference)
     wheel['right_diameter_ratio'] = scale * (1.0 - 0.5 * difference)
+    imu = _draw(IMU_RANGES, rng)
+    gps = _draw(GPS_RANGES, rng)
+    start = StartPose(float(rng.uniform(-START_SPAN_M, START_SPAN_M)), float(rng.uniform(-START_SPAN_M, START_SPAN_M)),
+                      float(rng.uniform(-math.pi, math.pi)))
     return World(seed, is_held_out(seed),
                  error_models.merge(error_models.DEFAULT_WHEEL_ERRORS, wheel, 'randomized world'),
-                 error_models.merge(error_models.DEFAULT_IMU_ERRORS, _draw(IMU_RANGES, rng), 'randomized world'),
-                 error_models.merge(error_models.DEFAULT_GPS_ERRORS, _draw(GPS_RANGES, rng), 'randomized world'))
+                 error_models.merge(error_models.DEFAULT_IMU_ERRORS, imu, 'randomized world'),
+                 error_models.merge(error_models.DEFAULT_GPS_ERRORS, gps, 'randomized world'),
+                 start, bool(rng.random() < STANDSTILL_PROBABILITY))
+
+
+def place(route, world):
+    """The route as this world drives it: from the world's start pose, and without its leading
+    standstill when the world's rider sets off at once."""
+    segments = list(route.segments)
+    if not world.starts_still:
+        while len(segments) > 1 and segments[0].kind == 'pause':
+            segments.pop(0)
+    return route._replace(start=world.start, segments=tuple(segments))

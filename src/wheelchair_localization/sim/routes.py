@@ -6,7 +6,9 @@ counter-clockwise), `arc_m: d` with `turn_deg: a` (drive d metres while turning
 by a, on a circle: bends, S-bends and figure eights are arcs in turn) or
 `pause_s: t` (stand still, as a rider does), optionally tagged with the ground
 `surface` (smooth, carpet, brick) and the GPS sky view (`gps: open |
-obstructed`). `repeat` drives the segment list several times. ROS-free.
+obstructed`). `repeat` drives the segment list several times. `start: {x_m, y_m,
+yaw_deg}` places the chair in the world (ENU, yaw from east; default the
+origin, facing east). ROS-free.
 """
 import math
 from collections import namedtuple
@@ -21,7 +23,9 @@ ENVIRONMENTS = ('indoor', 'outdoor')
 Segment = namedtuple('Segment', 'kind amount surface gps_view curvature_per_m', defaults=(0.0,))
 MIN_ARC_RADIUS_M = 0.5  # a C300 turning about a point half a metre beside its axle centre
 GeodeticOrigin = namedtuple('GeodeticOrigin', 'latitude_deg longitude_deg altitude_m')
-Route = namedtuple('Route', 'name environment origin cruise_speed_mps turn_rate_radps segments')
+StartPose = namedtuple('StartPose', 'x_m y_m yaw_rad')
+Route = namedtuple('Route', 'name environment origin cruise_speed_mps turn_rate_radps segments start',
+                   defaults=(StartPose(0.0, 0.0, 0.0),))
 
 # Where an indoor route is on Earth does not matter, but the IMU's magnetic model needs a place.
 DEFAULT_ORIGIN = GeodeticOrigin(-27.4975, 153.0137, 20.0)
@@ -59,6 +63,12 @@ def parse_route(document, where='route'):
     cruise = _number(document, 'cruise_speed_mps', 1.0, 0.05, 7.0 / 3.6, where)
     turn_rate = math.radians(_number(document, 'turn_rate_dps', 40.0, 1.0, 180.0, where))
     repeat = int(_number(document, 'repeat', 1, 1, 1000, where))
+    start_doc = document.get('start', {}) or {}
+    if not isinstance(start_doc, dict) or set(start_doc) - {'x_m', 'y_m', 'yaw_deg'}:
+        raise RouteError('%s: start must be a mapping of x_m, y_m, yaw_deg' % where)
+    start = StartPose(_number(start_doc, 'x_m', 0.0, -1e5, 1e5, where + ' start'),
+                      _number(start_doc, 'y_m', 0.0, -1e5, 1e5, where + ' start'),
+                      math.radians(_number(start_doc, 'yaw_deg', 0.0, -360.0, 360.0, where + ' start')))
     raw_segments = document.get('segments')
     if not isinstance(raw_segments, list) or not raw_segments:
         raise RouteError('%s: segments must be a non-empty list' % where)
@@ -87,7 +97,7 @@ def parse_route(document, where='route'):
         else:
             segments.append(Segment('turn', math.radians(_number(raw, 'turn_deg', 0, -3600, 3600, at)), surface,
                                     gps_view))
-    return Route(name, environment, origin, cruise, turn_rate, tuple(segments * repeat))
+    return Route(name, environment, origin, cruise, turn_rate, tuple(segments * repeat), start)
 
 
 def load_route(path):

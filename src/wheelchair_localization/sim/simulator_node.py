@@ -140,10 +140,11 @@ def load_parameters(reader):
     with_gps = reader.choice('with_gps', 'auto', ('auto', True, False))
     runs_with_gps = route.environment == 'outdoor' if with_gps == 'auto' else with_gps
     seed = reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True)
-    # fixed: error_models' defaults; randomized: the seed's world (sim/randomized_world.py). ~*_errors
-    # override either, field by field.
+    # fixed: error_models' defaults, the route's start; randomized: the seed's world (sim/randomized_world.py:
+    # errors, start pose, standstill or not). ~*_errors override either, field by field.
     if reader.choice('world', 'fixed', ('fixed', 'randomized')) == 'randomized':
         world = randomized_world.draw_world(seed)
+        route = randomized_world.place(route, world)
         error_defaults = (world.wheel_errors, world.imu_errors, world.gps_errors)
     else:
         error_defaults = (error_models.DEFAULT_WHEEL_ERRORS, error_models.DEFAULT_IMU_ERRORS,
@@ -295,7 +296,10 @@ class SimulatorNode(object):
         transform.header.stamp = self.stamp()
         transform.header.frame_id = self.parameters.world_frame
         transform.child_frame_id = self.parameters.estimate_frame
-        transform.transform.rotation.w = 1.0  # the chair starts at the world origin, facing east
+        # The estimate's frame starts where the chair does; its yaw is the compass', as the world's is.
+        transform.transform.translation.x = self.parameters.route.start.x_m
+        transform.transform.translation.y = self.parameters.route.start.y_m
+        transform.transform.rotation.w = 1.0
         self.static_broadcaster.sendTransform(transform)
 
     def publish_truth(self):
