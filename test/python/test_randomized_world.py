@@ -140,3 +140,22 @@ def test_a_route_may_say_where_the_chair_starts():
     assert parse_route({'segments': [{'forward_m': 1.0}]}).start == (0.0, 0.0, 0.0)
     with pytest.raises(RouteError, match='start'):
         parse_route({'start': {'x': 1.0}, 'segments': [{'forward_m': 1.0}]})
+
+
+def steady_heading_error(coupling, bias_radps, time_constant_s=4.0, seconds=40.0):
+    errors = error_models.DEFAULT_IMU_ERRORS._replace(
+        gyro_noise_std_radps=0.0, gyro_bias_std_radps=0.0, gyro_bias_walk_radps_per_sqrt_s=0.0,
+        gyro_turn_on_bias_radps=bias_radps, heading_noise_std_rad=0.0, outdoor_disturbance_amplitude_rad=0.0,
+        ahrs_time_constant_s=time_constant_s, ahrs_gyro_coupling=coupling)
+    imu = OrientusEmulator(errors, np.random.default_rng(2), indoor=False)
+    for step in range(int(seconds / 0.005)):  # a slow turn on the spot, as a gyro bias shows in any motion
+        imu.update(0.005, TruePose(0.0, 0.0, 0.1 * step * 0.005), 0.0, 0.1, 0.0, 'smooth')
+    return imu.heading_error_rad, imu.gyro_bias_frd[2]
+
+
+def test_a_coupled_ahrs_heading_carries_the_gyro_bias_times_its_time_constant():
+    error, bias = steady_heading_error(1, math.radians(0.3))
+    assert error == pytest.approx(bias * 4.0, rel=0.01)  # 1.2 deg at 0.3 deg/s and 4 s
+    uncoupled, _ = steady_heading_error(0, math.radians(0.3))
+    assert uncoupled == pytest.approx(0.0, abs=1e-12)
+    assert all(w.imu_errors.ahrs_gyro_coupling == 1 for w in WORLDS[:20])

@@ -14,6 +14,10 @@ from wheelchair_localization.sim.error_models import EventProcess, GaussMarkov, 
 GRAVITY_MPS2 = 9.80665
 
 
+def _wrap(angle_rad):
+    return math.atan2(math.sin(angle_rad), math.cos(angle_rad))
+
+
 class EncoderBoardEmulator(object):
     """The Galileo board: x4 counts of both skate wheels, framed every period."""
 
@@ -79,6 +83,7 @@ class OrientusEmulator(object):
         amplitude = errors.indoor_disturbance_amplitude_rad if indoor else errors.outdoor_disturbance_amplitude_rad
         self.disturbance = MagneticDisturbance(amplitude, errors.disturbance_wavelength_m, rng)
         self.heading_error_rad = None
+        self.ahrs_heading_rad = None  # the device's own heading (ahrs_gyro_coupling)
         self.dropout = EventProcess(errors.dropout_duration_s, rng)
         self.unix_time_start_s = unix_time_start_s
         self.samples_over_range = 0
@@ -135,28 +140,47 @@ class OrientusEmulator(object):
         over_range = self.dropout.step(dt_s, errors.dropout_rate_per_s if brick else 0.0) is not None
         over_range = over_range or self.t_s < self.over_range_until_s
         target = self.disturbance.heading_error_rad(pose.x_m, pose.y_m)
-        if self.heading_error_rad is None:
-            self.heading_error_rad = target
-        self.heading_error_rad += (target - self.heading_error_rad) * min(1.0, dt_s / errors.ahrs_time_constant_s)
         true_heading = 0.5 * math.pi - pose.yaw_rad
-        heading = true_heading + self.heading_error_rad + rng.normal(0.0, errors.heading_noise_std_rad)
-        heading = math.atan2(math.sin(heading), math.cos(heading))
+        pull = min(1.0, dt_s / errors.ahrs_time_constant_s)
+        if errors.ahrs_gyro_coupling:
+            # Draws in this order only here: the uncoupled model's random stream stays as it was.
+            gyro_frd = self._gyro_frd(angular_velocity_radps)
+            magnetic_heading = true_heading + target
+            if self.ahrs_heading_rad is None:
+                self.ahrs_heading_rad = magnetic_heading
+            # FRD z is down: the gyro's z rate is the heading's rate (clockwise from north).
+            predicted = self.ahrs_heading_rad + gyro_frd[2] * dt_s
+            self.ahrs_heading_rad = _wrap(predicted + pull * _wrap(magnetic_heading - predicted))
+            self.heading_error_rad = _wrap(self.ahrs_heading_rad - true_heading)
+            heading = _wrap(self.ahrs_heading_rad + rng.normal(0.0, errors.heading_noise_std_rad))
+            field_heading = magnetic_heading  # the magnetometer sees the disturbed field now, not the AHRS' view
+        else:
+            if self.heading_error_rad is None:
+                self.heading_error_rad = target
+            self.heading_error_rad += (target - self.heading_error_rad) * pull
+            heading = _wrap(true_heading + self.heading_error_rad + rng.normal(0.0, errors.heading_noise_std_rad))
+            field_heading = heading
         accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
         # Specific force in FRD: forward acceleration, centripetal (to the left, FRD -y), and -g along down.
         accel_frd = np.array([linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps, -GRAVITY_MPS2])
         accel_frd += rng.normal(0.0, accel_noise, 3)
-        gyro_frd = np.array([0.0, 0.0, -angular_velocity_radps]) + self.gyro_bias_frd + \
-            rng.normal(0.0, errors.gyro_noise_std_radps, 3)
+        if not errors.ahrs_gyro_coupling:
+            gyro_frd = self._gyro_frd(angular_velocity_radps)
         system_status = 0
         if over_range:
             system_status |= (1 << 6) | (1 << 7)
             accel_frd = np.clip(accel_frd * 25.0, -self.ACCELEROMETER_RANGE_MPS2, self.ACCELEROMETER_RANGE_MPS2)
             self.samples_over_range += 1
         # The magnetometer sees the Earth's field turned by the disturbance, in the body frame.
-        c, s = math.cos(heading), math.sin(heading)
+        c, s = math.cos(field_heading), math.sin(field_heading)
         field = self.EARTH_FIELD_NED_MGAUSS
         mag_frd = np.array([c * field[0] + s * field[1], -s * field[0] + c * field[1], field[2]])
         self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd)
+
+    def _gyro_frd(self, angular_velocity_radps):
+        """The gyro's sample: the true rate (FRD: about down, so a left turn is negative), bias and noise."""
+        return np.array([0.0, 0.0, -angular_velocity_radps]) + self.gyro_bias_frd + \
+            self.rng.normal(0.0, self.errors.gyro_noise_std_radps, 3)
 
     def output(self, t_s):
         data, self.pending = self.pending, b''

@@ -32,9 +32,13 @@ ImuErrors = namedtuple('ImuErrors', [
     'dropout_rate_per_s',         # over-range events per second on brick (0 disables)
     'dropout_duration_s',         # (min, max) of one event
     'gyro_turn_on_bias_radps',    # added to the drawn bias: this magnitude with a random sign per axis
+    # 1: the device's heading is its own filter of its gyro and magnetometer (it integrates its gyro and is
+    # pulled to the magnetic heading over ahrs_time_constant_s), so its error carries the gyro's bias and
+    # noise as a real AHRS's does; 0: the disturbance low-passed over that time, independent of the gyro.
+    'ahrs_gyro_coupling',
 ])
 DEFAULT_IMU_ERRORS = ImuErrors(0.0035, 0.002, 2e-6, 0.05, 1.5, math.radians(0.2), math.radians(6.0),
-                               math.radians(1.0), 9.0, 1.0, 0.0, (0.5, 2.5), 0.0)
+                               math.radians(1.0), 9.0, 1.0, 0.0, (0.5, 2.5), 0.0, 0)
 
 GpsErrors = namedtuple('GpsErrors', [
     'correlated_std_m',           # first-order Gauss-Markov per horizontal axis
