@@ -52,9 +52,14 @@ GpsErrors = namedtuple('GpsErrors', [
     'multipath_jump_m',           # (min, max) size
     'multipath_duration_s',       # (min, max)
     'velocity_noise_std_mps',     # Doppler velocity, per horizontal axis (the BU-353 is specified to 0.1 m/s)
+    # SiRF static navigation: while the chair is slower than this, the receiver holds its position and
+    # its course (the real capture's course stays frozen at 181.39 deg while its speed wanders up to
+    # 0.6 m/s); 0 turns it off.
+    'static_speed_threshold_mps',
+    'static_zero_speed_probability',  # of those slow epochs, the share reported at speed 0.00 (8 of 25 there)
 ])
 DEFAULT_GPS_ERRORS = GpsErrors(2.0, 300.0, 0.5, 1.8, 0.9, 2.2, 1.0 / 40.0, (4.0, 12.0), 1.0 / 300.0, (4.0, 10.0),
-                               (3.0, 12.0), 0.05)
+                               (3.0, 12.0), 0.05, 0.0, 0.0)
 
 
 def merge(defaults, overrides, where):

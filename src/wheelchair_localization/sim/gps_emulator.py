@@ -65,6 +65,9 @@ class Bu353Emulator(object):
         self.outage_epochs = 0
         self.cold_start_epochs = 0
         self.last_error_enu_m = np.zeros(3)
+        self.held_course_deg = None
+        self.held_position_enu_m = None  # static navigation's pinned (reported) antenna position
+        self.static_epochs = 0
 
     def cold_start(self, until_s):
         """The receiver has lost its almanac and ephemeris: no-fix epochs until route time until_s."""
@@ -104,7 +107,17 @@ class Bu353Emulator(object):
         if self.multipath.value is not None:
             error = error + self.multipath.value
         self.last_error_enu_m = error
-        east, north, up = np.asarray(antenna_enu_m) + error
+        reported_enu_m = np.asarray(antenna_enu_m) + error
+        true_speed_mps = math.hypot(*velocity_enu_mps[:2])
+        static = true_speed_mps < self.errors.static_speed_threshold_mps
+        if static:
+            self.static_epochs += 1
+            if self.held_position_enu_m is None:
+                self.held_position_enu_m = reported_enu_m
+            reported_enu_m = self.held_position_enu_m
+        else:
+            self.held_position_enu_m = None
+        east, north, up = reported_enu_m
         geodesic = Geodesic.WGS84.Direct(self.origin.latitude_deg, self.origin.longitude_deg,
                                          math.degrees(math.atan2(east, north)), math.hypot(east, north))
         latitude, north_south = _latitude(geodesic['lat2'])
@@ -119,6 +132,12 @@ class Bu353Emulator(object):
         east_mps, north_mps = np.asarray(velocity_enu_mps[:2]) + noise
         speed = math.hypot(east_mps, north_mps)
         course = math.degrees(math.atan2(east_mps, north_mps)) % 360.0
+        if static:
+            course = self.held_course_deg if self.held_course_deg is not None else course
+            if self.errors.static_zero_speed_probability > 0.0 and \
+                    self.rng.random() < self.errors.static_zero_speed_probability:
+                speed = 0.0
+        self.held_course_deg = course
         self.fixes += 1
         sats = ','.join('%02d' % s for s in satellites) + ',' * (12 - len(satellites))
         return ''.join(nmea_sentence(body) for body in (

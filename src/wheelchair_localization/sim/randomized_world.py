@@ -106,6 +106,10 @@ GPS_RANGES = (
     ('multipath_duration_s', _ordered_pair(2.0, 20.0)),
     # Doppler velocity noise 0.05-0.3 m/s per axis (the BU-353 capture shows about 0.1 when still).
     ('velocity_noise_std_mps', _uniform(0.05, 0.3)),
+    # Static navigation: off in a third of the worlds, else below 0.2-0.8 m/s (the capture holds its
+    # course while its noisy speed reads up to 0.6 m/s).
+    ('static_speed_threshold_mps', lambda rng: 0.0 if rng.random() < 1.0 / 3.0 else float(rng.uniform(0.2, 0.8))),
+    ('static_zero_speed_probability', _uniform(0.0, 0.5)),
 )
 
 # Where the chair starts: anywhere within START_SPAN_M of the origin, facing any way (the filter's
