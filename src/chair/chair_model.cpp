@@ -326,7 +326,18 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   }
   if (options_.compass_correlation_time_s > 0.0)
   {
-    const double interval_s = last_compass_time_s_ >= 0.0 ? measurement.time_s - last_compass_time_s_ : 0.0;
+    const bool first = last_compass_time_s_ < 0.0;
+    const double interval_s = first ? 0.0 : measurement.time_s - last_compass_time_s_;
+    if (!first && interval_s <= 0.0)
+    {
+      // Stamped with (or before) the last compass sample: a driver that stamps on arrival gives a burst one
+      // stamp. It adds nothing to what that sample said about an error correlated over seconds, and fused
+      // uninflated it would make the heading as confident as a burst is long (the heading NEES of the
+      // simulated runs reached 19 when bursts were frequent).
+      ++compass_repeats_skipped_;
+      removeRow(measurement, row);
+      return measurement.size() > 0;
+    }
     last_compass_time_s_ = measurement.time_s;
     if (interval_s > 0.0 && interval_s < options_.compass_correlation_time_s)
     {
@@ -486,6 +497,7 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.compass_disturbed = yaw_gate_.disturbed();
   status.compass_disturbances = yaw_gate_.disturbances();
   status.yaw_samples_skipped = yaw_samples_skipped_;
+  status.compass_repeats_skipped = compass_repeats_skipped_;
   status.gyro_gaps = yaw_gate_.rateGaps();
   status.gps_bias_m[0] = gps_bias_.bias(0);
   status.gps_bias_m[1] = gps_bias_.bias(1);

@@ -91,6 +91,7 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("gyro bias z (rad/s)", s.gyro_bias_radps[2]);
   status.add("compass disturbances", s.compass_disturbances);
   status.add("yaw samples skipped", s.yaw_samples_skipped);
+  status.add("compass samples repeating a stamp (not fused)", s.compass_repeats_skipped);
   status.add("gyro gaps (compass window restarted)", s.gyro_gaps);
   status.add("GPS bias x (m)", s.gps_bias_m[0]);
   status.add("GPS bias y (m)", s.gps_bias_m[1]);

@@ -456,3 +456,29 @@ TEST(ChairModel, TheCompassIsFusedWithAtLeastItsFloorButKeepsALargerVariance)
   ASSERT_TRUE(model.adjust(ekf, poor));
   EXPECT_DOUBLE_EQ(0.04, poor.covariance(chair::findRow(poor, filter::kYaw), chair::findRow(poor, filter::kYaw)));
 }
+
+TEST(ChairModel, ACompassSampleRepeatingTheLastStampAddsNothingToACorrelatedHeading)
+{
+  ChairModelOptions options;
+  options.imu_sensor_id = kImu;
+  options.compass_correlation_time_s = 5.0;
+  ChairModel model(options);
+  filter::Ekf ekf(planarOptions());
+  ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
+  const double variance = 0.01;
+  Measurement first = twoRows(filter::kYaw, 0.3, filter::kVyaw, 0.0, variance, 1.0, kImu);
+  ASSERT_TRUE(model.adjust(ekf, first));
+  EXPECT_DOUBLE_EQ(variance, first.covariance(chair::findRow(first, filter::kYaw), chair::findRow(first, filter::kYaw)));
+  // A burst stamped on arrival: the same stamp again. The yaw row goes, the gyro's rate stays.
+  Measurement repeat = twoRows(filter::kYaw, 0.3, filter::kVyaw, 0.0, variance, 1.0, kImu);
+  ASSERT_TRUE(model.adjust(ekf, repeat));
+  EXPECT_LT(chair::findRow(repeat, filter::kYaw), 0);
+  EXPECT_GE(chair::findRow(repeat, filter::kVyaw), 0);
+  EXPECT_EQ(1u, model.status(1.0).compass_repeats_skipped);
+  // The next stamp, 20 ms on, is inflated by the correlation time over its interval, as always.
+  Measurement next = twoRows(filter::kYaw, 0.3, filter::kVyaw, 0.0, variance, 1.02, kImu);
+  ASSERT_TRUE(model.adjust(ekf, next));
+  const int row = chair::findRow(next, filter::kYaw);
+  ASSERT_GE(row, 0);
+  EXPECT_NEAR(variance * 5.0 / 0.02, next.covariance(row, row), 1e-9);
+}

@@ -127,6 +127,8 @@ struct ChairModelStatus
   bool compass_disturbed = false;
   std::uint64_t compass_disturbances = 0;
   std::uint64_t yaw_samples_skipped = 0;  // skipped or down-weighted
+  // Compass samples stamped with or before the last one (compass_correlation_time_s): not fused.
+  std::uint64_t compass_repeats_skipped = 0;
   std::uint64_t gyro_gaps = 0;            // the compass window restarted after a gap in the gyro's rates
   double gps_bias_m[2] = { 0.0, 0.0 };
   std::uint64_t gps_fixes_gated = 0;
@@ -182,6 +184,7 @@ private:
   OdometryScaleEstimator odometry_scale_;
   std::uint64_t zero_velocity_updates_ = 0;
   std::uint64_t yaw_samples_skipped_ = 0;
+  std::uint64_t compass_repeats_skipped_ = 0;
   std::uint64_t gps_fixes_restated_ = 0;
   std::uint64_t odometry_restated_ = 0;
   std::uint64_t imu_restated_ = 0;
