@@ -129,7 +129,7 @@ def test_a_world_places_the_route_and_drops_its_leading_standstill_when_the_ride
     assert [s.kind for s in moving_at_once.segments] == ['forward', 'pause', 'turn']
     assert randomized_world.place(route, world._replace(starts_still=True)).segments == route.segments
     simulator = ChairSimulator(moving_at_once, 5, world.wheel_errors, world.imu_errors, world.gps_errors)
-    assert tuple(simulator.motion.pose) == tuple(world.start)
+    assert tuple(simulator.motion.pose)[:3] == tuple(world.start)
     simulator.step()
     assert simulator.truth.linear_velocity_mps > 0.0  # moving from the first step
 

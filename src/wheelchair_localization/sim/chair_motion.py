@@ -13,13 +13,18 @@ the estimate's.
 import math
 from collections import namedtuple
 
+from wheelchair_localization.sim import terrain
+
 ChairLimits = namedtuple('ChairLimits', 'max_speed_mps linear_acceleration_mps2 angular_acceleration_radps2')
 # The C300 is limited to 7 km/h; a comfortable seated ride accelerates gently.
 DEFAULT_LIMITS = ChairLimits(7.0 / 3.6, 0.5, 1.0)
 
-TruePose = namedtuple('TruePose', 'x_m y_m yaw_rad')
+# Roll, pitch and height come from the ground's slope (sim/terrain.py); 0 on the flat.
+TruePose = namedtuple('TruePose', 'x_m y_m yaw_rad z_m roll_rad pitch_rad', defaults=(0.0, 0.0, 0.0))
+# body_rates_radps: the body's (FLU) angular velocity, roll and pitch rates included (None: yaw rate only).
 MotionSample = namedtuple('MotionSample', 'pose linear_velocity_mps angular_velocity_radps '
-                                          'linear_acceleration_mps2 distance_m heading_change_rad segment')
+                                          'linear_acceleration_mps2 distance_m heading_change_rad segment '
+                                          'body_rates_radps', defaults=(None,))
 
 
 class ChairMotion(object):
@@ -34,6 +39,10 @@ class ChairMotion(object):
         self._done_in_segment = 0.0  # metres or radians of the current segment
         self._rate = 0.0  # current speed along the segment (m/s or rad/s, non-negative)
         self.distance_travelled_m = 0.0
+        self._ground = terrain.SlopeTransition()
+        self._entered_index = -1
+        self._enter_segment()
+        self.pose = self._on_ground(self.pose.x_m, self.pose.y_m, self.pose.yaw_rad, self.pose.z_m)
 
     @property
     def finished(self):
@@ -72,8 +81,33 @@ class ChairMotion(object):
             limit = min(cruise, math.sqrt(limit * limit + 2.0 * acceleration * abs(self.route.segments[later].amount)))
         return limit
 
+    def _enter_segment(self):
+        """A straight or an arc starts: the ground ahead is its plane, from the heading it starts with."""
+        if self.finished or self._entered_index == self.segment_index:
+            return
+        self._entered_index = self.segment_index
+        segment = self.segment
+        if segment.kind in ('forward', 'arc'):
+            self._ground.enter(terrain.world_gradient(segment.grade, segment.cross_slope, self.pose.yaw_rad))
+
+    def _on_ground(self, x_m, y_m, yaw_rad, z_m):
+        roll, pitch = terrain.attitude(self._ground.current(), yaw_rad)
+        return TruePose(x_m, y_m, yaw_rad, z_m, roll, pitch)
+
     def step(self, dt_s):
         """Advance dt_s seconds; returns the MotionSample of the step (speeds at its end)."""
+        before = self.pose
+        sample = self._step(dt_s)
+        if before.roll_rad == 0.0 and before.pitch_rad == 0.0 and self.pose.roll_rad == 0.0 and \
+                self.pose.pitch_rad == 0.0:
+            return sample  # on the flat the body turns about its vertical only: the yaw rate says it all
+        rates = terrain.body_rates(self.pose.roll_rad, self.pose.pitch_rad,
+                                   (self.pose.roll_rad - before.roll_rad) / dt_s,
+                                   (self.pose.pitch_rad - before.pitch_rad) / dt_s, sample.angular_velocity_radps)
+        return sample._replace(body_rates_radps=rates)
+
+    def _step(self, dt_s):
+        self._enter_segment()
         segment = self.segment
         if segment is None:
             return MotionSample(self.pose, 0.0, 0.0, 0.0, 0.0, 0.0, None)
@@ -111,6 +145,7 @@ class ChairMotion(object):
             self.segment_index += 1
             self._done_in_segment = 0.0
             if rolls_on:  # the rest of the step's travel is made on the next segment
+                self._enter_segment()
                 segment = self.segment
                 carried = min(wanted - progress, abs(segment.amount))
                 more_distance, more_heading = self._advance(segment, carried)
@@ -138,12 +173,17 @@ class ChairMotion(object):
         return distance, heading_change
 
     def _integrate(self, distance_m, heading_change_rad):
-        x, y, yaw = self.pose
-        # Along a chord of the step's circle (exact for straights, turns on the spot and arcs alike).
+        x, y, yaw, z = self.pose.x_m, self.pose.y_m, self.pose.yaw_rad, self.pose.z_m
+        # Along a chord of the step's circle (exact for straights, turns on the spot and arcs alike), on
+        # the slope: what the wheels roll is along the ground, its horizontal part moves the chair on the map.
         chord_yaw = yaw + 0.5 * heading_change_rad
         half = 0.5 * heading_change_rad
         chord_m = distance_m * (math.sin(half) / half if abs(half) > 1e-9 else 1.0)
+        if distance_m:
+            chord_m, rise_m = terrain.horizontal_and_rise(chord_m, self._ground.current(), chord_yaw)
+            z += rise_m
+            self._ground.advance(distance_m)
         x += chord_m * math.cos(chord_yaw)
         y += chord_m * math.sin(chord_yaw)
         yaw = math.atan2(math.sin(yaw + heading_change_rad), math.cos(yaw + heading_change_rad))
-        self.pose = TruePose(x, y, yaw)
+        self.pose = self._on_ground(x, y, yaw, z)

@@ -8,6 +8,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from wheelchair_localization.sim import terrain
 from wheelchair_localization.sim.chair_motion import ChairMotion, TruePose
 from wheelchair_localization.sim.device_emulators import EncoderBoardEmulator, OrientusEmulator
 from wheelchair_localization.sim.error_models import WheelTravelModel
@@ -49,8 +50,11 @@ class ChairSimulator(object):
 
     def antenna_enu_m(self, pose):
         dx, dy, dz = self.geometry.gps_antenna_offset_m
+        if pose.roll_rad != 0.0 or pose.pitch_rad != 0.0:  # the mast leans with the chair on a slope
+            offset = terrain.body_to_world(pose.roll_rad, pose.pitch_rad, pose.yaw_rad).dot((dx, dy, dz))
+            return np.array([pose.x_m, pose.y_m, pose.z_m]) + offset
         c, s = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-        return np.array([pose.x_m + c * dx - s * dy, pose.y_m + s * dx + c * dy, dz])
+        return np.array([pose.x_m + c * dx - s * dy, pose.y_m + s * dx + c * dy, pose.z_m + dz])
 
     def step(self):
         """Advance one step; returns the DeviceOutput bytes the step produced."""
@@ -65,7 +69,7 @@ class ChairSimulator(object):
         obstructed = segment is not None and segment.gps_view == 'obstructed'
         self.board.add_counts(self.wheels.counts(sample.distance_m, sample.heading_change_rad, segment))
         self.imu.update(dt, sample.pose, sample.linear_velocity_mps, sample.angular_velocity_radps,
-                        sample.linear_acceleration_mps2, surface)
+                        sample.linear_acceleration_mps2, surface, sample.body_rates_radps)
         self.truth = GroundTruth(self.t_s, sample.pose, sample.linear_velocity_mps, sample.angular_velocity_radps,
                                  index)
         gps_bytes = b''

@@ -9,6 +9,7 @@ import numpy as np
 
 from wheelchair_localization.protocols import anpp, anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors, SystemState
+from wheelchair_localization.sim import terrain
 from wheelchair_localization.sim.error_models import EventProcess, GaussMarkov, MagneticDisturbance
 
 GRAVITY_MPS2 = 9.80665
@@ -16,6 +17,14 @@ GRAVITY_MPS2 = 9.80665
 
 def _wrap(angle_rad):
     return math.atan2(math.sin(angle_rad), math.cos(angle_rad))
+
+
+def _level_to_body(roll_rad, pitch_rad):
+    """Rotates a vector from the heading-aligned level frame (FRD axes, no tilt) into the tilted body (FRD)."""
+    sr, cr = math.sin(roll_rad), math.cos(roll_rad)
+    sp, cp = math.sin(pitch_rad), math.cos(pitch_rad)
+    # (Ry(pitch) Rx(roll))^T for FRD Euler angles
+    return np.array([[cp, 0.0, -sp], [sr * sp, cr, sr * cp], [cr * sp, -sr, cr * cp]])
 
 
 class EncoderBoardEmulator(object):
@@ -131,9 +140,15 @@ class OrientusEmulator(object):
         always = (anpp.ID_DEVICE_INFORMATION, anpp.ID_MAGNETIC_CALIBRATION_VALUES)
         return packet_id in self.SENT_IDS + always and (self._sample is not None or packet_id in always)
 
-    def update(self, dt_s, pose, linear_velocity_mps, angular_velocity_radps, linear_acceleration_mps2, surface):
-        """The true motion of the last step -> the device's current sample."""
+    def update(self, dt_s, pose, linear_velocity_mps, angular_velocity_radps, linear_acceleration_mps2, surface,
+               body_rates_flu=None):
+        """The true motion of the last step -> the device's current sample. body_rates_flu: the body's
+        angular velocity on a slope (roll and pitch rates included); None on the flat (yaw rate only)."""
         errors, rng = self.errors, self.rng
+        rates = body_rates_flu if body_rates_flu is not None else (0.0, 0.0, angular_velocity_radps)
+        true_gyro_frd = np.array([rates[0], -rates[1], -rates[2]])
+        roll, pitch = getattr(pose, 'roll_rad', 0.0), getattr(pose, 'pitch_rad', 0.0)  # a flat pose has neither
+        tilted = roll != 0.0 or pitch != 0.0
         self.t_s += dt_s
         self.gyro_bias_frd += rng.normal(0.0, errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s), 3)
         brick = surface == 'brick'
@@ -144,12 +159,13 @@ class OrientusEmulator(object):
         pull = min(1.0, dt_s / errors.ahrs_time_constant_s)
         if errors.ahrs_gyro_coupling:
             # Draws in this order only here: the uncoupled model's random stream stays as it was.
-            gyro_frd = self._gyro_frd(angular_velocity_radps)
+            gyro_frd = self._gyro_frd(true_gyro_frd)
             magnetic_heading = true_heading + target
             if self.ahrs_heading_rad is None:
                 self.ahrs_heading_rad = magnetic_heading
-            # FRD z is down: the gyro's z rate is the heading's rate (clockwise from north).
-            predicted = self.ahrs_heading_rad + gyro_frd[2] * dt_s
+            # The device's heading moves with the true heading plus its gyro's error (FRD z is down: the
+            # heading's rate, clockwise from north, is the negative yaw rate).
+            predicted = self.ahrs_heading_rad + (gyro_frd[2] - true_gyro_frd[2] - angular_velocity_radps) * dt_s
             self.ahrs_heading_rad = _wrap(predicted + pull * _wrap(magnetic_heading - predicted))
             self.heading_error_rad = _wrap(self.ahrs_heading_rad - true_heading)
             heading = _wrap(self.ahrs_heading_rad + rng.normal(0.0, errors.heading_noise_std_rad))
@@ -162,10 +178,16 @@ class OrientusEmulator(object):
             field_heading = heading
         accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
         # Specific force in FRD: forward acceleration, centripetal (to the left, FRD -y), and -g along down.
-        accel_frd = np.array([linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps, -GRAVITY_MPS2])
+        if tilted:  # gravity's reaction turned into the tilted body
+            gravity = terrain.gravity_in_body(roll, pitch, GRAVITY_MPS2)
+            accel_frd = np.array([linear_acceleration_mps2 + gravity[0],
+                                  -linear_velocity_mps * angular_velocity_radps - gravity[1], -gravity[2]])
+        else:
+            accel_frd = np.array([linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps,
+                                  -GRAVITY_MPS2])
         accel_frd += rng.normal(0.0, accel_noise, 3)
         if not errors.ahrs_gyro_coupling:
-            gyro_frd = self._gyro_frd(angular_velocity_radps)
+            gyro_frd = self._gyro_frd(true_gyro_frd)
         system_status = 0
         if over_range:
             system_status |= (1 << 6) | (1 << 7)
@@ -175,12 +197,15 @@ class OrientusEmulator(object):
         c, s = math.cos(field_heading), math.sin(field_heading)
         field = self.EARTH_FIELD_NED_MGAUSS
         mag_frd = np.array([c * field[0] + s * field[1], -s * field[0] + c * field[1], field[2]])
-        self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd)
+        # FRD: roll as in FLU, pitch of the opposite sign (about the right axis, nose up positive).
+        roll_frd, pitch_frd = roll + 0.0, 0.0 - pitch
+        if tilted:
+            mag_frd = _level_to_body(roll_frd, pitch_frd).dot(mag_frd)
+        self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd, roll_frd, pitch_frd)
 
-    def _gyro_frd(self, angular_velocity_radps):
-        """The gyro's sample: the true rate (FRD: about down, so a left turn is negative), bias and noise."""
-        return np.array([0.0, 0.0, -angular_velocity_radps]) + self.gyro_bias_frd + \
-            self.rng.normal(0.0, self.errors.gyro_noise_std_radps, 3)
+    def _gyro_frd(self, true_rates_frd):
+        """The gyro's sample: the true rates (FRD: about down, so a left turn is negative), bias and noise."""
+        return true_rates_frd + self.gyro_bias_frd + self.rng.normal(0.0, self.errors.gyro_noise_std_radps, 3)
 
     def output(self, t_s):
         data, self.pending = self.pending, b''
@@ -202,11 +227,11 @@ class OrientusEmulator(object):
         if packet_id == anpp.ID_MAGNETIC_CALIBRATION_VALUES:
             stored = self.magnetic_calibration
             return anpp.encode_magnetic_calibration_values(stored.hard_iron_mgauss, stored.soft_iron, stored.permanent)
-        system_status, heading, accel, gyro, mag = self._sample
+        system_status, heading, accel, gyro, mag, roll, pitch = self._sample
         if packet_id == anpp.ID_STATUS:
             return anpp_device.encode_status(system_status, self.FILTER_STATUS)
         if packet_id == anpp.ID_EULER:
-            return anpp_device.encode_euler(0.0, 0.0, heading)
+            return anpp_device.encode_euler(roll, pitch, heading)
         if packet_id == anpp.ID_EULER_STD_DEV:
             return anpp_device.encode_euler_std_dev(math.radians(0.4), math.radians(0.4), math.radians(0.9))
         if packet_id == anpp.ID_RAW_SENSORS:
@@ -215,4 +240,4 @@ class OrientusEmulator(object):
         whole_s = int(t_s)
         return anpp_device.encode_system_state(SystemState(
             system_status, self.FILTER_STATUS, self.unix_time_start_s + whole_s, int((t_s - whole_s) * 1e6),
-            0.0, 0.0, 0.0, (0.0, 0.0, 0.0), tuple(accel), 1.0, 0.0, 0.0, heading, tuple(gyro), (0.0, 0.0, 0.0)))
+            0.0, 0.0, 0.0, (0.0, 0.0, 0.0), tuple(accel), 1.0, roll, pitch, heading, tuple(gyro), (0.0, 0.0, 0.0)))

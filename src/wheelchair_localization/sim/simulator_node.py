@@ -308,9 +308,19 @@ class SimulatorNode(object):
         message.header.stamp = self.stamp()
         message.header.frame_id = self.parameters.world_frame
         message.child_frame_id = 'base_link'
-        message.pose.pose.position.x, message.pose.pose.position.y = truth.pose.x_m, truth.pose.y_m
-        message.pose.pose.orientation.z = math.sin(0.5 * truth.pose.yaw_rad)
-        message.pose.pose.orientation.w = math.cos(0.5 * truth.pose.yaw_rad)
+        pose = truth.pose
+        message.pose.pose.position.x, message.pose.pose.position.y = pose.x_m, pose.y_m
+        message.pose.pose.position.z = pose.z_m
+        if pose.roll_rad == 0.0 and pose.pitch_rad == 0.0:
+            message.pose.pose.orientation.z = math.sin(0.5 * pose.yaw_rad)
+            message.pose.pose.orientation.w = math.cos(0.5 * pose.yaw_rad)
+        else:  # on a slope: Rz(yaw) Ry(pitch) Rx(roll)
+            q = message.pose.pose.orientation
+            cr, sr = math.cos(0.5 * pose.roll_rad), math.sin(0.5 * pose.roll_rad)
+            cp, sp = math.cos(0.5 * pose.pitch_rad), math.sin(0.5 * pose.pitch_rad)
+            cy, sy = math.cos(0.5 * pose.yaw_rad), math.sin(0.5 * pose.yaw_rad)
+            q.w, q.x = cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy
+            q.y, q.z = cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy
         message.twist.twist.linear.x = truth.linear_velocity_mps
         message.twist.twist.angular.z = truth.angular_velocity_radps
         self.truth_publisher.publish(message)
