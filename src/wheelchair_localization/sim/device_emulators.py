@@ -94,6 +94,9 @@ class OrientusEmulator(object):
         self.heading_error_rad = None
         self.ahrs_heading_rad = None  # the device's own heading (ahrs_gyro_coupling)
         self.dropout = EventProcess(errors.dropout_duration_s, rng)
+        # Drawn after the others, and only when used: the default world's stream stays as it was.
+        self.field_disturbance = [MagneticDisturbance(amplitude, errors.disturbance_wavelength_m, rng)
+                                  for _ in range(3)] if errors.field_disturbance_vector else None
         self.unix_time_start_s = unix_time_start_s
         self.samples_over_range = 0
         self.t_s = 0.0
@@ -154,8 +157,14 @@ class OrientusEmulator(object):
         brick = surface == 'brick'
         over_range = self.dropout.step(dt_s, errors.dropout_rate_per_s if brick else 0.0) is not None
         over_range = over_range or self.t_s < self.over_range_until_s
-        target = self.disturbance.heading_error_rad(pose.x_m, pose.y_m)
         true_heading = 0.5 * math.pi - pose.yaw_rad
+        if self.field_disturbance is not None:
+            field_ned = self.disturbed_field_ned(pose.x_m, pose.y_m)
+            earth = self.EARTH_FIELD_NED_MGAUSS
+            target = _wrap(math.atan2(field_ned[1], field_ned[0]) - math.atan2(earth[1], earth[0]))
+        else:
+            field_ned = None
+            target = self.disturbance.heading_error_rad(pose.x_m, pose.y_m)
         pull = min(1.0, dt_s / errors.ahrs_time_constant_s)
         if errors.ahrs_gyro_coupling:
             # Draws in this order only here: the uncoupled model's random stream stays as it was.
@@ -194,14 +203,23 @@ class OrientusEmulator(object):
             accel_frd = np.clip(accel_frd * 25.0, -self.ACCELEROMETER_RANGE_MPS2, self.ACCELEROMETER_RANGE_MPS2)
             self.samples_over_range += 1
         # The magnetometer sees the Earth's field turned by the disturbance, in the body frame.
+        if field_ned is not None:  # the disturbed field itself, seen at the true heading
+            field_heading, field = true_heading, field_ned
+        else:  # the Earth's field turned by the heading error
+            field = self.EARTH_FIELD_NED_MGAUSS
         c, s = math.cos(field_heading), math.sin(field_heading)
-        field = self.EARTH_FIELD_NED_MGAUSS
         mag_frd = np.array([c * field[0] + s * field[1], -s * field[0] + c * field[1], field[2]])
         # FRD: roll as in FLU, pitch of the opposite sign (about the right axis, nose up positive).
         roll_frd, pitch_frd = roll + 0.0, 0.0 - pitch
         if tilted:
             mag_frd = _level_to_body(roll_frd, pitch_frd).dot(mag_frd)
         self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd, roll_frd, pitch_frd)
+
+    def disturbed_field_ned(self, x_m, y_m):
+        """The Earth's field plus the field steel adds at (x, y) (field_disturbance_vector), NED, mGauss."""
+        earth = self.EARTH_FIELD_NED_MGAUSS
+        horizontal = math.hypot(earth[0], earth[1])
+        return earth + horizontal * np.array([f.heading_error_rad(x_m, y_m) for f in self.field_disturbance])
 
     def _gyro_frd(self, true_rates_frd):
         """The gyro's sample: the true rates (FRD: about down, so a left turn is negative), bias and noise."""

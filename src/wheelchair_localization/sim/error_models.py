@@ -36,9 +36,14 @@ ImuErrors = namedtuple('ImuErrors', [
     # pulled to the magnetic heading over ahrs_time_constant_s), so its error carries the gyro's bias and
     # noise as a real AHRS's does; 0: the disturbance low-passed over that time, independent of the gyro.
     'ahrs_gyro_coupling',
+    # 1: steel adds a field of its own, a smooth function of position in each of north, east and down
+    # (amplitudes relative to the horizontal field, the disturbance amplitude above): the heading error
+    # follows from it, and where it is large the field's magnitude and dip change too, as near a real
+    # beam; 0: the disturbance turns the field's heading only.
+    'field_disturbance_vector',
 ])
 DEFAULT_IMU_ERRORS = ImuErrors(0.0035, 0.002, 2e-6, 0.05, 1.5, math.radians(0.2), math.radians(6.0),
-                               math.radians(1.0), 9.0, 1.0, 0.0, (0.5, 2.5), 0.0, 0)
+                               math.radians(1.0), 9.0, 1.0, 0.0, (0.5, 2.5), 0.0, 0, 0)
 
 GpsErrors = namedtuple('GpsErrors', [
     'correlated_std_m',           # first-order Gauss-Markov per horizontal axis

@@ -85,6 +85,8 @@ IMU_RANGES = (
     ('ahrs_time_constant_s', _uniform(0.3, 5.0)),
     # A real AHRS: its heading integrates its own gyro, so a gyro bias b leaves it b * time constant off.
     ('ahrs_gyro_coupling', lambda rng: 1),
+    # Steel adds a field of its own: heading, magnitude and dip all change where it is near.
+    ('field_disturbance_vector', lambda rng: 1),
     ('dropout_rate_per_s', _uniform(0.0, 1.0 / 30.0)),
     ('dropout_duration_s', _ordered_pair(0.2, 3.0)),
 )
