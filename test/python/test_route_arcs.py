@@ -103,3 +103,15 @@ def test_perfect_wheels_dead_reckon_a_circle():
             if delta is not None:
                 odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
     assert math.hypot(odometry.x_m, odometry.y_m) < 0.05  # quantisation of 128 counts per revolution
+
+
+def test_a_doorway_caps_the_speed_and_the_chair_slows_before_it():
+    route = parse_route({'cruise_speed_mps': 1.2, 'segments': [{'forward_m': 6.0}, {'forward_m': 1.0, 'speed_mps': 0.4},
+                                                               {'forward_m': 6.0}]})
+    _, samples = drive(route)
+    through = [s.linear_velocity_mps for s in samples if s.segment.speed_mps]
+    # Slowed before it (within the few 5 ms steps of braking the last one carries in), not in it.
+    assert max(through) <= 0.4 + 3 * 0.5 * STEP_S and min(through) > 0.3
+    assert max(s.linear_velocity_mps for s in samples) == pytest.approx(1.2)
+    with pytest.raises(RouteError, match='speed_mps'):
+        parse_route({'segments': [{'turn_deg': 90, 'speed_mps': 0.3}]})

@@ -58,7 +58,8 @@ def test_bad_routes_are_refused_with_the_reason(document, message):
         parse_route(document)
 
 
-@pytest.mark.parametrize('name', ['umbmark_cw', 'umbmark_ccw', 'corridor_loop', 'outdoor_quad', 'outdoor_curves'])
+@pytest.mark.parametrize('name', ['umbmark_cw', 'umbmark_ccw', 'corridor_loop', 'outdoor_quad', 'outdoor_curves',
+                                  'corridor_doorways'])
 def test_the_chair_closes_each_loop_within_its_limits(name):
     the_route = route(name)
     motion = ChairMotion(the_route)

@@ -9,7 +9,8 @@ by a, on a circle: bends, S-bends and figure eights are arcs in turn) or
 obstructed`); straights and arcs may lie on a slope, `grade_pct` rising
 ahead (8.3 is a 1:12 ramp, negative descends) and `cross_slope_pct` rising to
 the left, taken as a plane from the heading where the segment starts (turns
-and pauses stay on the plane they are on). `repeat` drives the segment list several times. `start: {x_m, y_m,
+and pauses stay on the plane they are on), and may cap the chair's speed with
+`speed_mps` (a doorway, a crowd). `repeat` drives the segment list several times. `start: {x_m, y_m,
 yaw_deg}` places the chair in the world (ENU, yaw from east; default the
 origin, facing east). ROS-free.
 """
@@ -24,8 +25,9 @@ ENVIRONMENTS = ('indoor', 'outdoor')
 
 # kind 'forward' (m), 'turn' (rad), 'pause' (s) or 'arc' (m, turning by curvature_per_m rad per metre).
 # grade and cross_slope: rise per metre ahead and to the left where the segment starts (forward and arc).
-Segment = namedtuple('Segment', 'kind amount surface gps_view curvature_per_m grade cross_slope',
-                     defaults=(0.0, 0.0, 0.0))
+# speed_mps: a cap on the route's cruise speed along this segment (0: none).
+Segment = namedtuple('Segment', 'kind amount surface gps_view curvature_per_m grade cross_slope speed_mps',
+                     defaults=(0.0, 0.0, 0.0, 0.0))
 MIN_ARC_RADIUS_M = 0.5  # a C300 turning about a point half a metre beside its axle centre
 # Steeper than a C300 is rated to climb, and than any cross-slope a footpath is built with.
 MAX_GRADE_PCT = 20.0
@@ -87,7 +89,7 @@ def parse_route(document, where='route'):
         if not (len(kinds) == 1 or kinds == {'arc_m', 'turn_deg'}):
             raise RouteError('%s: needs exactly one of forward_m, turn_deg or pause_s, or arc_m with turn_deg' % at)
         unknown = set(raw) - {'forward_m', 'turn_deg', 'pause_s', 'arc_m', 'surface', 'gps', 'grade_pct',
-                              'cross_slope_pct'}
+                              'cross_slope_pct', 'speed_mps'}
         if unknown:
             raise RouteError('%s: unknown keys %s' % (at, ', '.join(sorted(unknown))))
         surface = _choice(raw, 'surface', 'smooth', SURFACES, at)
@@ -97,16 +99,20 @@ def parse_route(document, where='route'):
         if slope != (0.0, 0.0) and not ({'forward_m', 'arc_m'} & set(raw)):
             raise RouteError('%s: grade_pct and cross_slope_pct belong to forward_m or arc_m segments (a turn or '
                              'a pause stays on the plane it is on)' % at)
+        speed_cap = _number(raw, 'speed_mps', 0.0, 0.05, 7.0 / 3.6, at) if 'speed_mps' in raw else 0.0
+        if speed_cap and not ({'forward_m', 'arc_m'} & set(raw)):
+            raise RouteError('%s: speed_mps belongs to forward_m or arc_m segments' % at)
         if 'arc_m' in raw:
             length_m = _number(raw, 'arc_m', 0, -1e5, 1e5, at)
             turn_rad = math.radians(_number(raw, 'turn_deg', 0, -3600, 3600, at))
             if length_m == 0 or abs(turn_rad) * MIN_ARC_RADIUS_M > abs(length_m):
                 raise RouteError('%s: an arc needs arc_m != 0 and a radius arc_m / turn of at least %g m' % (
                     at, MIN_ARC_RADIUS_M))
-            segments.append(Segment('arc', length_m, surface, gps_view, turn_rad / abs(length_m), *slope))
+            segments.append(Segment('arc', length_m, surface, gps_view, turn_rad / abs(length_m), *slope,
+                                    speed_cap))
         elif 'forward_m' in raw:
             segments.append(Segment('forward', _number(raw, 'forward_m', 0, -1e5, 1e5, at), surface, gps_view, 0.0,
-                                    *slope))
+                                    *slope, speed_cap))
         elif 'pause_s' in raw:
             segments.append(Segment('pause', _number(raw, 'pause_s', 0, 0, 3600, at), surface, gps_view))
         else:
