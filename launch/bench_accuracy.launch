@@ -27,7 +27,7 @@
     <arg name="imu_dropouts" value="$(arg imu_dropouts)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
     <arg name="calibration_file" value="$(find wheelchair_localization)/config/umbmark_calibration.yaml"/>
-    <arg name="wait_for_topics" value="[/wheel/odom, /ground_truth/odom, /baseline/odometry/filtered]"/>
+    <arg name="wait_for_topics" value="[/wheel/odom, /imu/data, /ground_truth/odom, /baseline/odometry/filtered]"/>
   </include>
   <include file="$(find wheelchair_localization)/launch/include/bench_filters.launch" ns="baseline">
     <arg name="gps" value="$(arg gps)"/>

@@ -36,8 +36,10 @@
     <arg name="faults" value="$(arg faults)"/>
     <arg name="calibration_file" value="$(arg calibration_file)"/>
     <arg name="exit_when_done" value="$(arg exit_when_done)"/>
-    <arg name="wait_for_topics" value="[/odometry/filtered, /wheel/odom, /ground_truth/odom]"
+    <!-- The route starts once the filter (and a recorder) is connected to what it reads. -->
+    <arg name="wait_for_topics" value="[/odometry/filtered, /wheel/odom, /imu/data, /ground_truth/odom]"
          if="$(eval record != '')"/>
+    <arg name="wait_for_topics" value="[/wheel/odom, /imu/data]" unless="$(eval record != '')"/>
   </include>
   <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
     <rosparam command="load" file="$(arg ekf_config)"/>

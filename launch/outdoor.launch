@@ -14,8 +14,9 @@
   <arg name="imu_dropouts" default="false"/>
   <!-- sim:=true only: timed device faults, a file of config/faults/ by name or a path. -->
   <arg name="faults" default=""/>
-  <!-- sim:=true only: topics that must have a subscriber before the route starts, and how long to wait. -->
-  <arg name="sim_wait_for_topics" default="[]"/>
+  <!-- sim:=true only: topics whose subscribers must be connected before the route starts (by default what
+       the filters and navsat read), and how long to wait. -->
+  <arg name="sim_wait_for_topics" default="[/wheel/odom, /imu/data, /fix, /odometry/gps]"/>
   <arg name="sim_wait_timeout" default="60"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <arg name="calibration_file" default="$(find wheelchair_localization)/config/umbmark_calibration.yaml"/>
@@ -43,7 +44,7 @@
     <arg name="calibration_file" value="$(arg calibration_file)"/>
     <arg name="exit_when_done" value="$(arg exit_when_done)"/>
     <arg name="wait_for_topics"
-         value="[/odometry/filtered, /odometry/filtered_map, /odometry/gps, /wheel/odom, /ground_truth/odom, /fix]"
+         value="[/odometry/filtered, /odometry/filtered_map, /odometry/gps, /wheel/odom, /imu/data, /ground_truth/odom, /fix]"
          if="$(eval record != '')"/>
     <arg name="wait_for_topics" value="$(arg sim_wait_for_topics)" unless="$(eval record != '')"/>
     <arg name="wait_timeout" value="$(arg sim_wait_timeout)"/>

@@ -16,6 +16,7 @@ import os
 import sys
 import time
 import xml.etree.ElementTree as ElementTree
+import xmlrpc.client
 from collections import namedtuple
 
 import rosgraph
@@ -75,6 +76,15 @@ def _error_model(name, defaults):
             raise ParameterError('parameter ~%s/%s must be a non-negative number (or a [min, max] pair), got %r'
                                  % (name, field, value))
     return errors
+
+
+def connected_subscribers(node_uri, topic):
+    """The subscribers a publishing node reports connected on `topic` (its slave API's getBusInfo:
+    rospy and roscpp both list [id, destination, direction, transport, topic, connected, ...])."""
+    code, _, connections = xmlrpc.client.ServerProxy(node_uri).getBusInfo(rospy.get_name())
+    if code != 1:
+        return set()
+    return {c[1] for c in connections if len(c) > 5 and c[2] == 'o' and c[4] == topic and c[5]}
 
 
 def config_path(directory, name_or_path):
@@ -274,7 +284,6 @@ class SimulatorNode(object):
         while not rospy.is_shutdown() and time.monotonic() < deadline:
             self.publish_clock()
             if all(port.device.opened_by_driver() for port in ports) and self._topics_subscribed():
-                time.sleep(1.0)  # subscriptions registered; let the connections come up
                 return True
             time.sleep(0.1)
         rospy.logwarn('wheelchair_simulator: drivers or subscribers not all ready after %.0f s; starting anyway',
@@ -282,14 +291,26 @@ class SimulatorNode(object):
         return False
 
     def _topics_subscribed(self):
+        """Whether every topic of ~wait_for_topics has a subscriber and every publisher of it is connected
+        to every subscriber registered for it. Registration alone is not enough: a subscriber registered
+        with the master connects to the publishers afterwards, and what is published before that is lost
+        (on a loaded machine the filter once missed the wheels' first 15 simulated seconds that way)."""
         if not self.parameters.wait_for_topics:
             return True
         try:
-            _, subscribers, _ = rosgraph.Master(rospy.get_name()).getSystemState()
-        except Exception:  # master busy or restarting: ask again next time
+            master = rosgraph.Master(rospy.get_name())
+            publishers, subscribers, _ = master.getSystemState()
+            publishers, subscribers = dict(publishers), dict(subscribers)
+            for topic in (rospy.resolve_name(t) for t in self.parameters.wait_for_topics):
+                readers = set(subscribers.get(topic, []))
+                if not readers:
+                    return False
+                for node in publishers.get(topic, []):
+                    if not readers <= connected_subscribers(master.lookupNode(node), topic):
+                        return False
+            return True
+        except Exception:  # master busy, a node restarting or going: ask again next time
             return False
-        subscribed = {topic for topic, nodes in subscribers if nodes}
-        return all(rospy.resolve_name(t) in subscribed for t in self.parameters.wait_for_topics)
 
     def publish_world_frame(self):
         transform = TransformStamped()
