@@ -436,14 +436,29 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
   EXPECT_LT(north_m[0], north_m[1]);
 }
 
+// A model with only the IMU's compass options set, and a planar filter already started.
+struct CompassOnly
+{
+  explicit CompassOnly(ChairModelOptions options) : model(withImu(options)), ekf(planarOptions())
+  {
+    ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
+  }
+  static ChairModelOptions withImu(ChairModelOptions options)
+  {
+    options.imu_sensor_id = kImu;
+    return options;
+  }
+  ChairModel model;
+  filter::Ekf ekf;
+};
+
 TEST(ChairModel, TheCompassIsFusedWithAtLeastItsFloorButKeepsALargerVariance)
 {
   ChairModelOptions options;
-  options.imu_sensor_id = kImu;
   options.compass_std_floor_rad = 0.15;
-  ChairModel model(options);
-  filter::Ekf ekf(planarOptions());
-  ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
+  CompassOnly fixture(options);
+  ChairModel& model = fixture.model;
+  const filter::Ekf& ekf = fixture.ekf;
   // The device's clean-field accuracy (0.5 degrees) is raised to the floor, the yaw itself is kept.
   Measurement compass = scalarMeasurement(filter::kYaw, 0.3, std::pow(0.0087, 2), 0.0, kImu);
   ASSERT_TRUE(model.adjust(ekf, compass));
@@ -460,11 +475,10 @@ TEST(ChairModel, TheCompassIsFusedWithAtLeastItsFloorButKeepsALargerVariance)
 TEST(ChairModel, ACompassSampleRepeatingTheLastStampAddsNothingToACorrelatedHeading)
 {
   ChairModelOptions options;
-  options.imu_sensor_id = kImu;
   options.compass_correlation_time_s = 5.0;
-  ChairModel model(options);
-  filter::Ekf ekf(planarOptions());
-  ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
+  CompassOnly fixture(options);
+  ChairModel& model = fixture.model;
+  const filter::Ekf& ekf = fixture.ekf;
   const double variance = 0.01;
   Measurement first = twoRows(filter::kYaw, 0.3, filter::kVyaw, 0.0, variance, 1.0, kImu);
   ASSERT_TRUE(model.adjust(ekf, first));

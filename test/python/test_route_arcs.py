@@ -5,13 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
-from wheelchair_localization.protocols.encoder_counts import EncoderCountTracker
-from wheelchair_localization.protocols.galileo import GalileoDecoder
 from wheelchair_localization.sim import error_models
 from wheelchair_localization.sim.chair_motion import ChairMotion
 from wheelchair_localization.sim.chair_simulator import ChairSimulator
 from wheelchair_localization.sim.routes import RouteError, parse_route, route_length_m
+
+from dead_reckoning_support import decode_dead_reckoning
 
 STEP_S = 0.005
 PERFECT_WHEELS = error_models.DEFAULT_WHEEL_ERRORS._replace(
@@ -95,13 +94,7 @@ def test_perfect_wheels_dead_reckon_a_circle():
     circle = parse_route({'segments': [{'pause_s': 0.5}, {'arc_m': 2 * math.pi * 2.5, 'turn_deg': 360}]})
     simulator = ChairSimulator(circle, 1, PERFECT_WHEELS, error_models.DEFAULT_IMU_ERRORS,
                                error_models.DEFAULT_GPS_ERRORS, settle_s=0.5)
-    decoder, tracker = GalileoDecoder(), EncoderCountTracker(1e5, 1.0)
-    odometry = DiffDriveOdometry(DiffDriveGeometry(128, 0.12446, 0.56))
-    while not simulator.finished:
-        for frame in decoder.feed(simulator.step().encoders):
-            delta = tracker.update(frame)
-            if delta is not None:
-                odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
+    odometry = decode_dead_reckoning(simulator)
     assert math.hypot(odometry.x_m, odometry.y_m) < 0.05  # quantisation of 128 counts per revolution
 
 

@@ -12,9 +12,7 @@ from geographiclib.geodesic import Geodesic
 from wheelchair_localization.drivers.orientus_node import configuration_packets
 from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX, Fix, FixAssembler, Velocity
 from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
-from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
 from wheelchair_localization.protocols import anpp
-from wheelchair_localization.protocols.encoder_counts import EncoderCountTracker
 from wheelchair_localization.protocols.galileo import BootFrame, GalileoDecoder
 from wheelchair_localization.protocols.nmea import NmeaStreamParser
 from wheelchair_localization.sim import error_models
@@ -23,6 +21,8 @@ from wheelchair_localization.sim.chair_simulator import ChairSimulator
 from wheelchair_localization.sim.device_emulators import EncoderBoardEmulator, OrientusEmulator
 from wheelchair_localization.sim.gps_emulator import Bu353Emulator
 from wheelchair_localization.sim.routes import RouteError, load_route, parse_route, route_length_m
+
+from dead_reckoning_support import decode_dead_reckoning
 
 ROUTES = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'routes')
 PERFECT_WHEELS = error_models.DEFAULT_WHEEL_ERRORS._replace(
@@ -202,17 +202,6 @@ def test_gps_emulator_ground_speed_is_unbiased_while_moving():
     # when the noise was added to the speed's magnitude).
     assert abs(np.mean(speeds) - 1.5) < 0.01
     assert 0.03 < np.std(speeds) < 0.07
-
-
-def decode_dead_reckoning(simulator):
-    decoder, tracker = GalileoDecoder(), EncoderCountTracker(1e5, 1.0)
-    odometry = DiffDriveOdometry(DiffDriveGeometry(128, 0.12446, 0.56))
-    while not simulator.finished:
-        for frame in decoder.feed(simulator.step().encoders):
-            delta = tracker.update(frame)
-            if delta is not None:
-                odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
-    return odometry
 
 
 def test_perfect_wheels_dead_reckon_the_square_to_quantisation_and_errors_are_reproducible():

@@ -33,6 +33,7 @@ from wheelchair_localization.sim import error_models, randomized_world
 from wheelchair_localization.sim.chair_simulator import DEFAULT_GEOMETRY, ChairGeometry, ChairSimulator
 from wheelchair_localization.sim.faults import FaultError, FaultTimeline, parse_faults
 from wheelchair_localization.sim.pty_device import PtyDevice
+from wheelchair_localization.sim.route_generator import generate_route
 from wheelchair_localization.sim.routes import RouteError, load_route
 
 # 2026-12-14 00:00 UTC: simulated stamps look like real ones (and are never zero, which ROS reads as "unset").
@@ -102,6 +103,10 @@ def config_path(directory, name_or_path):
     return candidate
 
 
+# ~route: generated:FAMILY draws a closed route of that family from ~seed (indoor, outdoor, outdoor_long).
+GENERATED_ROUTE_PREFIX = 'generated:'
+
+
 def route_path(name_or_path):
     return config_path('routes', name_or_path)
 
@@ -130,9 +135,14 @@ def load_faults(value, with_gps):
 
 
 def load_parameters(reader):
+    route_name = reader.text('route', 'corridor_loop')
+    seed = reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True)
     try:
-        route = load_route(route_path(reader.text('route', 'corridor_loop')))
-    except RouteError as error:
+        if route_name.startswith(GENERATED_ROUTE_PREFIX):  # drawn from the seed (sim/route_generator.py)
+            route = generate_route(route_name[len(GENERATED_ROUTE_PREFIX):], seed)
+        else:
+            route = load_route(route_path(route_name))
+    except (RouteError, ValueError) as error:
         raise ParameterError('parameter ~route: %s' % error)
     antenna = DEFAULT_GEOMETRY.gps_antenna_offset_m
     description = rospy.get_param('robot_description', '')
@@ -149,7 +159,6 @@ def load_parameters(reader):
         raise ParameterError('parameter ~wait_for_topics must be a list of topic names')
     with_gps = reader.choice('with_gps', 'auto', ('auto', True, False))
     runs_with_gps = route.environment == 'outdoor' if with_gps == 'auto' else with_gps
-    seed = reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True)
     # fixed: error_models' defaults, the route's start; randomized: the seed's world (sim/randomized_world.py:
     # errors, start pose, standstill or not). ~*_errors override either, field by field.
     if reader.choice('world', 'fixed', ('fixed', 'randomized')) == 'randomized':
