@@ -44,7 +44,8 @@
     <arg name="calibration_file" value="$(arg calibration_file)"/>
     <arg name="exit_when_done" value="$(arg exit_when_done)"/>
     <arg name="wait_for_topics"
-         value="[/odometry/filtered, /odometry/filtered_map, /odometry/gps, /wheel/odom, /imu/data, /ground_truth/odom, /fix]"
+         value="[/odometry/filtered, /odometry/filtered_map, /odometry/gps, /wheel/odom, /imu/data,
+                 /ground_truth/odom, /fix]"
          if="$(eval record != '')"/>
     <arg name="wait_for_topics" value="$(arg sim_wait_for_topics)" unless="$(eval record != '')"/>
     <arg name="wait_timeout" value="$(arg sim_wait_timeout)"/>

@@ -482,7 +482,8 @@ TEST(ChairModel, ACompassSampleRepeatingTheLastStampAddsNothingToACorrelatedHead
   const double variance = 0.01;
   Measurement first = twoRows(filter::kYaw, 0.3, filter::kVyaw, 0.0, variance, 1.0, kImu);
   ASSERT_TRUE(model.adjust(ekf, first));
-  EXPECT_DOUBLE_EQ(variance, first.covariance(chair::findRow(first, filter::kYaw), chair::findRow(first, filter::kYaw)));
+  const int first_row = chair::findRow(first, filter::kYaw);
+  EXPECT_DOUBLE_EQ(variance, first.covariance(first_row, first_row));
   // A burst stamped on arrival: the same stamp again. The yaw row goes, the gyro's rate stays.
   Measurement repeat = twoRows(filter::kYaw, 0.3, filter::kVyaw, 0.0, variance, 1.0, kImu);
   ASSERT_TRUE(model.adjust(ekf, repeat));

@@ -12,8 +12,8 @@ per hour (and over the second half alone: a cache that filled early is bounded, 
 grows), CPU per simulated minute over the first and the last 10 minutes, and the trend of a
 least-squares line through the CPU of every minute, as a change over the run in percent of the
 mean, raw and relative to the machine's speed (SPEED_REFERENCE), and the same for its wake-ups
-(context switches) per simulated minute, a count of work that the host's speed does not move. Targets: growth under 5 MB per
-node per hour and no upward trend (under +10%)."""
+(context switches) per simulated minute, a count of work that the host's speed does not move.
+Targets: growth under 5 MB per node per hour and no upward trend (under +10%)."""
 import argparse
 import math
 import os

@@ -56,7 +56,9 @@ class ChairMotion(object):
         """(cruise rate, acceleration) of a moving segment: m/s and m/s^2, or rad/s and rad/s^2 on the spot."""
         if segment.kind == 'turn':
             return self.route.turn_rate_radps, self.limits.angular_acceleration_radps2
-        cruise = min(self.route.cruise_speed_mps, segment.speed_mps) if segment.speed_mps else self.route.cruise_speed_mps
+        cruise = self.route.cruise_speed_mps
+        if segment.speed_mps:  # a doorway
+            cruise = min(cruise, segment.speed_mps)
         if segment.kind == 'arc':  # the yaw rate of a bend stays within the route's turn rate, as a rider's would
             cruise = min(cruise, self.route.turn_rate_radps / abs(segment.curvature_per_m))
         return cruise, self.limits.linear_acceleration_mps2

@@ -90,4 +90,4 @@ class SlopeTransition(object):
         if self.travelled_m >= TRANSITION_M:
             return self.target
         f = self.travelled_m / TRANSITION_M
-        return (self.start[0] + f * (self.target[0] - self.start[0]), self.start[1] + f * (self.target[1] - self.start[1]))
+        return tuple(start + f * (target - start) for start, target in zip(self.start, self.target))
