@@ -116,6 +116,48 @@ def wait_for_subscriptions(node_name, topics, master_uri=None, timeout_s=30.0):
     return False
 
 
+def connected_subscribers(node_uri, topic, caller_id='/replay_probe'):
+    """The subscribers a publishing node reports connected on `topic` (its slave API's getBusInfo:
+    rospy and roscpp both list [id, destination, direction, transport, topic, connected, ...])."""
+    import xmlrpc.client
+    code, _, connections = xmlrpc.client.ServerProxy(node_uri).getBusInfo(caller_id)
+    if code != 1:
+        return set()
+    return {c[1] for c in connections if len(c) > 5 and c[2] == 'o' and c[4] == topic and c[5]}
+
+
+def topics_connected(master, topics, require_publisher=False):
+    """Whether every topic has a subscriber and each of its publishers is connected to every subscriber
+    registered for it (registration comes first; what is published before the connection is lost).
+    With require_publisher, a topic nobody publishes yet is not ready either."""
+    publishers, subscribers, _ = master.getSystemState()
+    publishers, subscribers = dict(publishers), dict(subscribers)
+    for topic in topics:
+        readers = set(subscribers.get(topic, []))
+        writers = publishers.get(topic, [])
+        if not readers or (require_publisher and not writers):
+            return False
+        for node in writers:
+            if not readers <= connected_subscribers(master.lookupNode(node), topic, master.caller_id):
+                return False
+    return True
+
+
+def wait_for_connections(topics, master_uri=None, timeout_s=30.0, require_publisher=True):
+    """True once topics_connected(...) holds (master busy or a node going: asked again)."""
+    import rosgraph
+    master = rosgraph.Master('/replay_probe', master_uri=master_uri)
+    deadline = time.time() + timeout_s
+    while time.time() < deadline:
+        try:
+            if topics_connected(master, topics, require_publisher):
+                return True
+        except Exception:  # master busy, a node restarting or going
+            pass
+        time.sleep(0.05)
+    return False
+
+
 EKF_NODE_COMMAND = ('rosrun', 'wheelchair_localization', 'ekf_node')
 
 

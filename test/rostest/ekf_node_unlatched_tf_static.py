@@ -18,17 +18,19 @@ import time
 import unittest
 
 import rosbag
+import rosgraph
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
+from std_srvs.srv import SetBool
 from tf2_msgs.msg import TFMessage
 
 import junit_runner
 from driver_test_support import DiagnosticsWatcher
-from wheelchair_localization.bag_replay import wait_for_subscriptions
+from wheelchair_localization.bag_replay import wait_for_connections, wait_for_subscriptions
 
 START_S = 1000.0
 DURATION_S = 20.0
@@ -88,6 +90,25 @@ def write_bag(path):
     return imu_count
 
 
+def play_bag_when_connected(bag, topics):
+    """rosbag play, started paused and let go once every subscriber of `topics` is connected to it: the
+    bag's one unlatched /tf_static message is lost to a subscriber not yet connected when it is sent
+    (rosbag's own 0.2 s delay after advertising was not enough on a loaded machine)."""
+    player = subprocess.Popen(['rosbag', 'play', '--clock', '--hz', '200', '-q', '--pause', bag],
+                              stdin=subprocess.DEVNULL)
+    try:
+        assert wait_for_connections(topics, timeout_s=60.0), 'rosbag play never connected to %s' % (topics,)
+        player_node = dict(rosgraph.Master('/unlatched_test').getSystemState()[0])['/tf_static'][0]
+        service = player_node + '/pause_playback'
+        rospy.wait_for_service(service, timeout=30.0)
+        rospy.ServiceProxy(service, SetBool)(False)
+        player.wait(timeout=120)
+    finally:
+        if player.poll() is None:
+            player.kill()
+    assert player.returncode == 0, 'rosbag play exited %s' % player.returncode
+
+
 def sensor_values(diagnostics, node, sensor):
     """The latest diagnostics of one node's sensor status."""
     return diagnostics.values_of(node.lstrip('/') + ': sensor ' + sensor)
@@ -115,7 +136,7 @@ class UnlatchedStaticTransform(unittest.TestCase):
         assert wait_for_subscriptions(UNMOUNTED_NODE, ('/imu/unmounted', '/wheel/odom'))
         cls.tf_subscribed_before_any_lookup = {node: wait_for_subscriptions(node, ('/tf', '/tf_static'), timeout_s=1.0)
                                                for node in NODES}
-        subprocess.run(['rosbag', 'play', '--clock', '--hz', '200', '-q', cls.bag], check=True, timeout=120)
+        play_bag_when_connected(cls.bag, ('/tf_static',) + INPUT_TOPICS + ('/imu/unmounted',))
         # The bag's clock stops with it: keep time moving until every node has reported all it received.
         clock = rospy.Publisher('/clock', Clock, queue_size=10)
         end_s = START_S + DURATION_S

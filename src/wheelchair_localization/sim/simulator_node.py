@@ -16,7 +16,6 @@ import os
 import sys
 import time
 import xml.etree.ElementTree as ElementTree
-import xmlrpc.client
 from collections import namedtuple
 
 import rosgraph
@@ -28,6 +27,7 @@ from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 
+from wheelchair_localization.bag_replay import topics_connected
 from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
 from wheelchair_localization.sim import error_models, randomized_world
 from wheelchair_localization.sim.chair_simulator import DEFAULT_GEOMETRY, ChairGeometry, ChairSimulator
@@ -77,15 +77,6 @@ def _error_model(name, defaults):
             raise ParameterError('parameter ~%s/%s must be a non-negative number (or a [min, max] pair), got %r'
                                  % (name, field, value))
     return errors
-
-
-def connected_subscribers(node_uri, topic):
-    """The subscribers a publishing node reports connected on `topic` (its slave API's getBusInfo:
-    rospy and roscpp both list [id, destination, direction, transport, topic, connected, ...])."""
-    code, _, connections = xmlrpc.client.ServerProxy(node_uri).getBusInfo(rospy.get_name())
-    if code != 1:
-        return set()
-    return {c[1] for c in connections if len(c) > 5 and c[2] == 'o' and c[4] == topic and c[5]}
 
 
 def config_path(directory, name_or_path):
@@ -307,17 +298,8 @@ class SimulatorNode(object):
         if not self.parameters.wait_for_topics:
             return True
         try:
-            master = rosgraph.Master(rospy.get_name())
-            publishers, subscribers, _ = master.getSystemState()
-            publishers, subscribers = dict(publishers), dict(subscribers)
-            for topic in (rospy.resolve_name(t) for t in self.parameters.wait_for_topics):
-                readers = set(subscribers.get(topic, []))
-                if not readers:
-                    return False
-                for node in publishers.get(topic, []):
-                    if not readers <= connected_subscribers(master.lookupNode(node), topic):
-                        return False
-            return True
+            return topics_connected(rosgraph.Master(rospy.get_name()),
+                                    [rospy.resolve_name(t) for t in self.parameters.wait_for_topics])
         except Exception:  # master busy, a node restarting or going: ask again next time
             return False
 
