@@ -436,17 +436,22 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
   EXPECT_LT(north_m[0], north_m[1]);
 }
 
-// A model with only the IMU's compass options set, and a planar filter already started.
+// A model with only the IMU's compass options set (a floor, a correlation time), and a planar filter already
+// started.
 struct CompassOnly
 {
-  explicit CompassOnly(ChairModelOptions options) : model(withImu(options)), ekf(planarOptions())
+  CompassOnly(double std_floor_rad, double correlation_time_s)
+    : model(options(std_floor_rad, correlation_time_s)), ekf(planarOptions())
   {
     ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
   }
-  static ChairModelOptions withImu(ChairModelOptions options)
+  static ChairModelOptions options(double std_floor_rad, double correlation_time_s)
   {
-    options.imu_sensor_id = kImu;
-    return options;
+    ChairModelOptions o;
+    o.imu_sensor_id = kImu;
+    o.compass_std_floor_rad = std_floor_rad;
+    o.compass_correlation_time_s = correlation_time_s;
+    return o;
   }
   ChairModel model;
   filter::Ekf ekf;
@@ -454,9 +459,7 @@ struct CompassOnly
 
 TEST(ChairModel, TheCompassIsFusedWithAtLeastItsFloorButKeepsALargerVariance)
 {
-  ChairModelOptions options;
-  options.compass_std_floor_rad = 0.15;
-  CompassOnly fixture(options);
+  CompassOnly fixture(0.15, 0.0);
   ChairModel& model = fixture.model;
   const filter::Ekf& ekf = fixture.ekf;
   // The device's clean-field accuracy (0.5 degrees) is raised to the floor, the yaw itself is kept.
@@ -474,9 +477,7 @@ TEST(ChairModel, TheCompassIsFusedWithAtLeastItsFloorButKeepsALargerVariance)
 
 TEST(ChairModel, ACompassSampleRepeatingTheLastStampAddsNothingToACorrelatedHeading)
 {
-  ChairModelOptions options;
-  options.compass_correlation_time_s = 5.0;
-  CompassOnly fixture(options);
+  CompassOnly fixture(0.0, 5.0);
   ChairModel& model = fixture.model;
   const filter::Ekf& ekf = fixture.ekf;
   const double variance = 0.01;
