@@ -89,20 +89,22 @@ class EncoderOdometryDriver(object):
         self.tf_broadcaster = tf2_ros.TransformBroadcaster() if parameters.publish_tf else None
         self.updater = node_support.diagnostics_updater('galileo_encoders@%s' % parameters.port, 'encoder board', self._diagnose)
         self.published = 0
+        self.clock = node_support.ClockGate('encoder_odometry')
 
     def _on_connect(self, link):
         # Bytes of a frame cut by the disconnection must not join the next frame.
         self.decoder.discard_partial()
 
     def on_bytes(self, data):
-        stamp = rospy.Time.now()
+        stamp = self.clock.stamp()
         for frame in self.decoder.feed(data):
             if isinstance(frame, BootFrame):
                 self._check_boot(frame)
             delta = self.tracker.update(frame)
             if delta is not None:
                 self.odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
-                self.publish(stamp)
+                if stamp is not None:
+                    self.publish(stamp)
 
     def _check_boot(self, boot):
         rospy.loginfo('encoder board booted: protocol %d, %d counts/rev, %d us period', boot.protocol_version,
@@ -152,7 +154,7 @@ class EncoderOdometryDriver(object):
 
     def _diagnose(self, stat):
         stat.summary(DiagnosticStatus.OK, 'counting')
-        if node_support.report_link(stat, self.link):
+        if node_support.report_link(stat, self.link, self.clock):
             if self.tracker.implausible or self.decoder.crc_errors:
                 stat.summary(DiagnosticStatus.WARN, 'rejected frames or deltas (see counts)')
         tracker, decoder = self.tracker, self.decoder

@@ -57,6 +57,7 @@ class NmeaGpsDriver(object):
         self.sirf_switch_commands = 0
         self._last_switch_s = -SIRF_SWITCH_INTERVAL_S
         self._sirf_seen = 0
+        self.clock = node_support.ClockGate('nmea_gps_driver')
         self.updater = node_support.diagnostics_updater('nmea_gps@%s' % parameters.port, 'gps', self._diagnose)
 
     def _on_connect(self, link):
@@ -64,9 +65,11 @@ class NmeaGpsDriver(object):
         self.assembler.forget_receiver()
 
     def on_bytes(self, data):
-        stamp = rospy.Time.now()
+        stamp = self.clock.stamp()
         for sentence in self.parser.feed(data):
             for record in self.assembler.feed(sentence):
+                if stamp is None:
+                    continue
                 if isinstance(record, Fix):
                     self._publish_fix(record, stamp)
                 elif isinstance(record, Velocity):
@@ -130,7 +133,7 @@ class NmeaGpsDriver(object):
             stat.summary(DiagnosticStatus.WARN, 'no fix')
         else:
             stat.summary(DiagnosticStatus.OK, 'fix')
-        node_support.report_link(stat, self.link)
+        node_support.report_link(stat, self.link, self.clock)
         node_support.add_counts(stat, (('sentences', parser.sentences), ('bad checksums', parser.bad_checksums),
                             ('parse errors', parser.parse_errors), ('garbage lines', parser.garbage_lines),
                             ('non-ASCII lines', parser.non_ascii_lines), ('spliced lines', parser.spliced_lines),

@@ -40,6 +40,28 @@ class ClockJumpSafeUpdater(diagnostic_updater.Updater):
             diagnostic_updater.Updater.update(self)
 
 
+class ClockGate(object):
+    """Stamps for what a driver decodes. Simulated time that has not started (/use_sim_time set, no /clock
+    heard yet) reads 0, and a message stamped 0 lies decades before the next one: a filter takes it for a
+    clock jump or a stale sensor. Until the clock starts, data is decoded (its state kept) but not
+    published; how much is counted for the diagnostics and said once in the log."""
+
+    def __init__(self, what):
+        self.what = what
+        self.held = 0
+
+    def stamp(self):
+        """rospy.Time.now(), or None while simulated time has not started."""
+        now = rospy.Time.now()
+        if not now.is_zero():
+            return now
+        self.held += 1
+        if self.held == 1:
+            rospy.logwarn('%s: simulated time has not started (no /clock yet): not publishing until it does',
+                          self.what)
+        return None
+
+
 def diagnostics_updater(hardware_id, task_name, task):
     updater = ClockJumpSafeUpdater()
     updater.setHardwareID(hardware_id)
@@ -53,8 +75,10 @@ def add_counts(stat, counts):
         stat.add(name, value)
 
 
-def report_link(stat, link):
+def report_link(stat, link, clock=None):
     """Adds the serial link's state to a diagnostic status; an absent device is an error."""
+    if clock is not None:
+        stat.add('reads before the clock started (not published)', clock.held)
     stat.add('port', link.port)
     stat.add('baud', link.baud)
     stat.add('connected', link.connected)

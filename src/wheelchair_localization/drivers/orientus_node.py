@@ -104,6 +104,7 @@ class OrientusDriver(object):
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
         self.device_information = None
         self.published = 0
+        self.clock = node_support.ClockGate('orientus_driver')
         self.updater = node_support.diagnostics_updater('orientus@%s' % parameters.port, 'orientus', self._diagnose)
 
     def _on_connect(self, link):
@@ -113,7 +114,7 @@ class OrientusDriver(object):
                 link.write(packet)
 
     def on_bytes(self, data):
-        stamp = rospy.Time.now()
+        stamp = self.clock.stamp()
         for packet in self.decoder.feed(data):
             record = self.interpreter.interpret(packet)
             if record is None:
@@ -125,6 +126,8 @@ class OrientusDriver(object):
                 rospy.logwarn('orientus refused packet %d (result %d)', record.packet_id, record.result)
                 continue
             sample, magnetic = self.assembler.feed(record)
+            if stamp is None:
+                continue
             if sample is not None:
                 self._publish_imu(sample, stamp)
             if magnetic is not None:
@@ -167,7 +170,7 @@ class OrientusDriver(object):
             stat.summary(DiagnosticStatus.WARN, ', '.join(flags))
         else:
             stat.summary(DiagnosticStatus.OK, 'streaming')
-        node_support.report_link(stat, self.link)
+        node_support.report_link(stat, self.link, self.clock)
         stat.add('system status', '0x%04x' % assembler.system_status)
         stat.add('filter status', '0x%04x' % assembler.filter_status)
         stat.add('orientation initialised', bool(assembler.filter_status & anpp.FILTER_STATUS_ORIENTATION_INITIALISED))

@@ -295,11 +295,10 @@ class SimulatorNode(object):
         to every subscriber registered for it. Registration alone is not enough: a subscriber registered
         with the master connects to the publishers afterwards, and what is published before that is lost
         (on a loaded machine the filter once missed the wheels' first 15 simulated seconds that way)."""
-        if not self.parameters.wait_for_topics:
-            return True
+        # /clock too: a driver not yet connected to it reads time 0 and holds its data back.
+        topics = ['/clock'] + [rospy.resolve_name(t) for t in self.parameters.wait_for_topics]
         try:
-            return topics_connected(rosgraph.Master(rospy.get_name()),
-                                    [rospy.resolve_name(t) for t in self.parameters.wait_for_topics])
+            return topics_connected(rosgraph.Master(rospy.get_name()), topics)
         except Exception:  # master busy, a node restarting or going: ask again next time
             return False
 
