@@ -27,6 +27,33 @@ def raw_sensors(gyro_frd=(0.0, 0.0, 0.1), accel_frd=(0.0, 0.0, -9.81), mag_mgaus
                                                                          + (30.0, 101325.0, 30.0))))
 
 
+def slave_state(device):
+    """What a failed wait reports about the pty (an open flake, see the issue notes): the slave's canonical
+    mode, the bytes waiting on it and the processes holding it."""
+    import fcntl
+    import os
+    import termios
+    try:
+        fd = os.open(device.slave_name, os.O_RDONLY | os.O_NOCTTY | os.O_NONBLOCK)
+        try:
+            canonical = bool(termios.tcgetattr(fd)[3] & termios.ICANON)
+            waiting = struct.unpack('i', fcntl.ioctl(fd, termios.FIONREAD, b'\0\0\0\0'))[0]
+        finally:
+            os.close(fd)
+    except (OSError, TypeError) as error:
+        return 'slave %s: %s' % (device.slave_name, error)
+    holders = []
+    for pid in filter(str.isdigit, os.listdir('/proc')):
+        try:
+            if any(os.readlink('/proc/%s/fd/%s' % (pid, fd_name)) == device.slave_name
+                   for fd_name in os.listdir('/proc/%s/fd' % pid)):
+                with open('/proc/%s/cmdline' % pid) as cmdline:
+                    holders.append('%s %s' % (pid, cmdline.read().replace('\0', ' ')[:80]))
+        except OSError:
+            continue
+    return 'slave %s canonical %s, %d bytes waiting, held by %s' % (device.slave_name, canonical, waiting, holders)
+
+
 def read_configuration(device):
     decoder = anpp.AnppDecoder()
     packets = []
@@ -50,6 +77,13 @@ class OrientusOverPty(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.device.close()
+
+    def why_nothing_arrived(self):
+        driver = self.diagnostics.values_of('orientus')
+        return 'no imu/data: driver %s; %s' % (
+            {k: driver.get(k) for k in ('connected', 'connects', 'bytes read', 'packets', 'crc errors',
+                                        'imu published', 'dropped: orientation not initialised')},
+            slave_state(self.device))
 
     def test_1_the_driver_configures_the_device(self):
         self.assertEqual(self.configuration.get(anpp.ID_PACKET_TIMER_PERIOD), struct.pack('<BBH', 0, 1, 1000))
@@ -75,7 +109,7 @@ class OrientusOverPty(unittest.TestCase):
         before, mag_before = self.imu.count(), self.mag.count()
         # Facing east (heading 90 deg) is ENU yaw 0; a yaw rate clockwise seen from above (FRD +z) is -z in FLU.
         self.device.write(system_state(heading=math.pi / 2) + raw_sensors())
-        self.assertTrue(self.imu.wait_for_count(before + 1))
+        self.assertTrue(self.imu.wait_for_count(before + 1), self.why_nothing_arrived())
         east = self.imu.last()
         self.assertAlmostEqual(2 * math.atan2(east.orientation.z, east.orientation.w), 0.0, places=5)
         self.assertAlmostEqual(east.angular_velocity.z, -0.1, places=6)
@@ -95,7 +129,7 @@ class OrientusOverPty(unittest.TestCase):
         self.assertTrue(self.device.wait_until_opened(10.0))
         self.assertIn(anpp.ID_PACKET_PERIODS, read_configuration(self.device), 'not reconfigured after replug')
         self.device.write(system_state() + raw_sensors())
-        self.assertTrue(self.imu.wait_for_count(before + 1))
+        self.assertTrue(self.imu.wait_for_count(before + 1), self.why_nothing_arrived())
 
 
 if __name__ == '__main__':
