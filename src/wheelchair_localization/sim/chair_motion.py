@@ -13,6 +13,7 @@ the estimate's.
 import math
 from collections import namedtuple
 
+from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.sim import terrain
 
 ChairLimits = namedtuple('ChairLimits', 'max_speed_mps linear_acceleration_mps2 angular_acceleration_radps2')
@@ -187,5 +188,5 @@ class ChairMotion(object):
             self._ground.advance(distance_m)
         x += chord_m * math.cos(chord_yaw)
         y += chord_m * math.sin(chord_yaw)
-        yaw = math.atan2(math.sin(yaw + heading_change_rad), math.cos(yaw + heading_change_rad))
+        yaw = wrap_angle_rad(yaw + heading_change_rad)
         self.pose = self._on_ground(x, y, yaw, z)

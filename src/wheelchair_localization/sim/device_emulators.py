@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.protocols import anpp, anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors, SystemState
 from wheelchair_localization.sim import terrain
@@ -15,16 +16,6 @@ from wheelchair_localization.sim.error_models import EventProcess, GaussMarkov, 
 GRAVITY_MPS2 = 9.80665
 
 
-def _wrap(angle_rad):
-    return math.atan2(math.sin(angle_rad), math.cos(angle_rad))
-
-
-def _level_to_body(roll_rad, pitch_rad):
-    """Rotates a vector from the heading-aligned level frame (FRD axes, no tilt) into the tilted body (FRD)."""
-    sr, cr = math.sin(roll_rad), math.cos(roll_rad)
-    sp, cp = math.sin(pitch_rad), math.cos(pitch_rad)
-    # (Ry(pitch) Rx(roll))^T for FRD Euler angles
-    return np.array([[cp, 0.0, -sp], [sr * sp, cr, sr * cp], [cr * sp, -sr, cr * cp]])
 
 
 class EncoderBoardEmulator(object):
@@ -161,7 +152,7 @@ class OrientusEmulator(object):
         if self.field_disturbance is not None:
             field_ned = self.disturbed_field_ned(pose.x_m, pose.y_m)
             earth = self.EARTH_FIELD_NED_MGAUSS
-            target = _wrap(math.atan2(field_ned[1], field_ned[0]) - math.atan2(earth[1], earth[0]))
+            target = wrap_angle_rad(math.atan2(field_ned[1], field_ned[0]) - math.atan2(earth[1], earth[0]))
         else:
             field_ned = None
             target = self.disturbance.heading_error_rad(pose.x_m, pose.y_m)
@@ -175,15 +166,15 @@ class OrientusEmulator(object):
             # The device's heading moves with the true heading plus its gyro's error (FRD z is down: the
             # heading's rate, clockwise from north, is the negative yaw rate).
             predicted = self.ahrs_heading_rad + (gyro_frd[2] - true_gyro_frd[2] - angular_velocity_radps) * dt_s
-            self.ahrs_heading_rad = _wrap(predicted + pull * _wrap(magnetic_heading - predicted))
-            self.heading_error_rad = _wrap(self.ahrs_heading_rad - true_heading)
-            heading = _wrap(self.ahrs_heading_rad + rng.normal(0.0, errors.heading_noise_std_rad))
+            self.ahrs_heading_rad = wrap_angle_rad(predicted + pull * wrap_angle_rad(magnetic_heading - predicted))
+            self.heading_error_rad = wrap_angle_rad(self.ahrs_heading_rad - true_heading)
+            heading = wrap_angle_rad(self.ahrs_heading_rad + rng.normal(0.0, errors.heading_noise_std_rad))
             field_heading = magnetic_heading  # the magnetometer sees the disturbed field now, not the AHRS' view
         else:
             if self.heading_error_rad is None:
                 self.heading_error_rad = target
             self.heading_error_rad += (target - self.heading_error_rad) * pull
-            heading = _wrap(true_heading + self.heading_error_rad + rng.normal(0.0, errors.heading_noise_std_rad))
+            heading = wrap_angle_rad(true_heading + self.heading_error_rad + rng.normal(0.0, errors.heading_noise_std_rad))
             field_heading = heading
         accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
         # Specific force in FRD: forward acceleration, centripetal (to the left, FRD -y), and -g along down.
@@ -212,7 +203,9 @@ class OrientusEmulator(object):
         # FRD: roll as in FLU, pitch of the opposite sign (about the right axis, nose up positive).
         roll_frd, pitch_frd = roll + 0.0, 0.0 - pitch
         if tilted:
-            mag_frd = _level_to_body(roll_frd, pitch_frd).dot(mag_frd)
+            # From the heading-aligned level frame into the tilted body: (Ry(pitch) Rx(roll))^T, the same
+            # matrix in FRD as in FLU with FRD's angles.
+            mag_frd = terrain.body_to_world(roll_frd, pitch_frd, 0.0).T.dot(mag_frd)
         self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd, roll_frd, pitch_frd)
 
     def disturbed_field_ned(self, x_m, y_m):

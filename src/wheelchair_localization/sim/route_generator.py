@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.sim.chair_motion import ChairMotion
 from wheelchair_localization.sim.routes import parse_route
 
@@ -92,16 +93,12 @@ def generate_route(family, seed):
     end = _end_pose(document)
     home = math.atan2(-end.y_m, -end.x_m)
     distance = math.hypot(end.x_m, end.y_m)
-    segments += [{'turn_deg': math.degrees(_wrap(home - end.yaw_rad))}]
+    segments += [{'turn_deg': math.degrees(wrap_angle_rad(home - end.yaw_rad))}]
     if distance > 1e-6:
         segments.append({'forward_m': distance})
-    segments += [{'turn_deg': math.degrees(_wrap(-home))}, {'pause_s': 2.0}]
+    segments += [{'turn_deg': math.degrees(wrap_angle_rad(-home))}, {'pause_s': 2.0}]
     return parse_route(document)
 
 
 def _rolled_m(segments):
     return sum(abs(segment.get('forward_m', 0.0)) + abs(segment.get('arc_m', 0.0)) for segment in segments)
-
-
-def _wrap(angle_rad):
-    return math.atan2(math.sin(angle_rad), math.cos(angle_rad))

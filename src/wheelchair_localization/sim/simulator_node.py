@@ -291,8 +291,8 @@ class SimulatorNode(object):
         return False
 
     def _topics_subscribed(self):
-        """Whether every topic of ~wait_for_topics has a subscriber and every publisher of it is connected
-        to every subscriber registered for it. Registration alone is not enough: a subscriber registered
+        """Whether /clock and every topic of ~wait_for_topics have a subscriber and every publisher of each
+        is connected to every subscriber registered for it. Registration alone is not enough: a subscriber registered
         with the master connects to the publishers afterwards, and what is published before that is lost
         (on a loaded machine the filter once missed the wheels' first 15 simulated seconds that way)."""
         # /clock too: a driver not yet connected to it reads time 0 and holds its data back.
