@@ -108,3 +108,22 @@ def test_a_device_that_returns_is_opened_at_once_whatever_the_backoff(tmp_path):
     assert link.connected
     link.close()
     device.close()
+
+
+def test_a_port_another_link_holds_is_not_shared(tmp_path):
+    """A second reader on one pty would take bytes from the first (a driver left running on a name that
+    now leads to another device did, in parallel rostests): the port is held exclusively instead, and the
+    second link opens it only once the first lets go."""
+    with PtyDevice(str(tmp_path / 'ttyTEST')) as device:
+        owner = SerialLink(device.link_path, 115200, read_timeout_s=0.05)
+        intruder = SerialLink(device.link_path, 115200, read_timeout_s=0.05, backoff_initial_s=0.05,
+                              backoff_max_s=0.05)
+        assert read_until_connected(owner)
+        intruder.read()
+        assert not intruder.connected and intruder.open_failures == 1
+        assert 'lock' in intruder.last_error
+        device.write(b'mine')
+        assert b'mine' in read_until(owner, b'mine')
+        owner.close()
+        assert read_until_connected(intruder), 'the freed port was not opened'
+        intruder.close()

@@ -6,6 +6,8 @@ import time
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 
+from wheelchair_localization.bag_replay import wait_for_connections
+
 
 def wait_for(condition, timeout_s=10.0, step_s=0.02):
     deadline = time.monotonic() + timeout_s
@@ -27,8 +29,13 @@ class TopicCollector(object):
             self.messages.append(message)
 
     def wait_for_publisher(self, timeout_s=10.0):
-        """Messages published before the connection is made are lost: wait for it."""
-        return wait_for(lambda: self._subscriber.get_num_connections() > 0, timeout_s)
+        """Messages published before the connection is made are lost: wait for it. This side counts the
+        connection when the publisher's header arrives; the publisher adds it to its own list a moment later
+        and what it publishes meanwhile is lost (a loaded machine stretched that moment past a test's first
+        write: 3 of 22 runs lost their first imu/data or imu/mag message). So the publishing node is asked
+        too (its getBusInfo) until it lists this subscriber."""
+        return (wait_for(lambda: self._subscriber.get_num_connections() > 0, timeout_s)
+                and wait_for_connections([self._subscriber.resolved_name], timeout_s=timeout_s))
 
     def count(self):
         with self._lock:

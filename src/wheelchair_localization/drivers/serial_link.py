@@ -6,7 +6,8 @@ it closes the port, counts the loss, and reopens it, so a driver's loop just
 keeps calling read(). While the device node is absent the link only looks for
 it (a stat per read timeout) and opens it as soon as it is back; a node that is
 there but cannot be opened (permissions not yet set by udev, busy) is retried
-with exponential backoff. `on_connect` runs after every open, for drivers that
+with exponential backoff, and so is one another process holds (the port is
+opened exclusively). `on_connect` runs after every open, for drivers that
 must (re)configure the device. ROS-free (logging via callables).
 """
 import os
@@ -61,7 +62,9 @@ class SerialLink(object):
             time.sleep(min(self.read_timeout_s, self._next_attempt_s - now))
             return False
         try:
-            self._serial = serial.Serial(self.port, self.baud, timeout=self.read_timeout_s)
+            # Exclusive (an flock): a second driver, or a process left over on a name that now leads to
+            # another device, cannot read this device's bytes from under the driver that owns it.
+            self._serial = serial.Serial(self.port, self.baud, timeout=self.read_timeout_s, exclusive=True)
         except (serial.SerialException, OSError, ValueError) as error:
             self.open_failures += 1
             self.last_error = str(error)

@@ -225,8 +225,12 @@ class SimulatorNode(object):
         self.parameters = p = parameters
         self.simulator = ChairSimulator(p.route, p.seed, p.wheel_errors, p.imu_errors, p.gps_errors, p.geometry,
                                         p.step_s, p.with_gps, p.settle_s)
+        self.created_dirs = []
         for port in (p.encoder_port, p.imu_port, p.gps_port):
-            os.makedirs(os.path.dirname(port) or '.', exist_ok=True)
+            directory = os.path.dirname(port) or '.'
+            if not os.path.isdir(directory):
+                os.makedirs(directory)
+                self.created_dirs.append(directory)
         self.encoders = PacedPort(PtyDevice(p.encoder_port), p.encoder_baud)
         self.imu = PacedPort(PtyDevice(p.imu_port), p.imu_baud)
         self.gps = PacedPort(PtyDevice(p.gps_port), p.gps_baud) if self.simulator.with_gps else None
@@ -237,6 +241,18 @@ class SimulatorNode(object):
         self.faults = FaultTimeline(p.faults)
         self.ports = {'encoders': self.encoders, 'imu': self.imu, 'gps': self.gps}
         self.jumped_back_s = 0.0  # how far every stamp lies behind the route's time (clock jumps)
+
+    def close(self):
+        """Unplugs every device: a name left behind would lead a driver still running to whichever
+        device the kernel gives the freed pty number next (another test's, in parallel rostests)."""
+        for port in (self.encoders, self.imu, self.gps):
+            if port is not None:
+                port.unplug()
+        for directory in self.created_dirs:
+            try:
+                os.rmdir(directory)
+            except OSError:
+                pass  # not empty: someone else's files
 
     def stamp(self):
         return rospy.Time.from_sec(self.parameters.start_time_s + self.simulator.t_s - self.jumped_back_s)
@@ -383,4 +399,8 @@ def main():
     except ParameterError as error:
         rospy.logfatal('%s: %s', rospy.get_name(), error)
         sys.exit(2)
-    SimulatorNode(parameters).run()
+    node = SimulatorNode(parameters)
+    try:
+        node.run()
+    finally:
+        node.close()
