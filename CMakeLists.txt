@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
   message_generation
   nav_msgs
+  rosbag
   roscpp
   rosgraph_msgs
   rospy
@@ -31,6 +32,7 @@ find_package(Eigen3 REQUIRED)
 # Debian's libgeographiclib-dev ships its find module outside CMake's default path.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 catkin_python_setup()
 
@@ -40,12 +42,13 @@ generate_messages(DEPENDENCIES geometry_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_navsat
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs rospy
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs rosbag roscpp rosgraph_msgs rospy
                  sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_msgs tf2_ros topic_tools
   DEPENDS EIGEN3 GeographicLib
 )
 
-include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${GeographicLib_INCLUDE_DIRS})
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${GeographicLib_INCLUDE_DIRS}
+                    ${YAML_CPP_INCLUDE_DIR})
 
 # ROS-free filter core: Eigen only, no ROS headers.
 add_library(${PROJECT_NAME}_filter
@@ -74,21 +77,28 @@ add_library(${PROJECT_NAME}_ros
   src/ros/chair_model_parameters.cpp
   src/ros/cycle_sleep_policy.cpp
   src/ros/ekf_diagnostics.cpp
+  src/ros/ekf_engine.cpp
   src/ros/ekf_node.cpp
   src/ros/ekf_parameters.cpp
   src/ros/filter_output.cpp
   src/ros/measurement_conversion.cpp
   src/ros/network_thread_clock.cpp
   src/ros/network_thread_cycles.cpp
+  src/ros/offline_runner.cpp
   src/ros/parameter_reading.cpp
+  src/ros/parameter_source.cpp
   src/ros/sensor_subscriber.cpp
   src/ros/transform_lookup.cpp
+  src/ros/yaml_parameters.cpp
 )
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_chair ${PROJECT_NAME}_filter ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_chair ${PROJECT_NAME}_filter ${catkin_LIBRARIES}
+                      ${YAML_CPP_LIBRARIES})
 
 add_executable(ekf_node src/nodes/ekf_node.cpp)
 target_link_libraries(ekf_node ${PROJECT_NAME}_ros)
+add_executable(ekf_offline src/nodes/ekf_offline.cpp)
+target_link_libraries(ekf_offline ${PROJECT_NAME}_ros)
 
 # ROS-free geodesy: GeographicLib only.
 add_library(${PROJECT_NAME}_navsat src/navsat/geodetic_conversions.cpp src/navsat/navsat_transform.cpp)
@@ -99,7 +109,7 @@ add_executable(navsat_transform_node src/nodes/navsat_transform_node.cpp src/ros
 add_dependencies(navsat_transform_node ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 target_link_libraries(navsat_transform_node ${PROJECT_NAME}_navsat ${PROJECT_NAME}_ros)
 
-install(TARGETS ekf_node navsat_transform_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
+install(TARGETS ekf_node ekf_offline navsat_transform_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -131,6 +141,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
   catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
+  catkin_add_gtest(test_parameter_source test/gtest/test_parameter_source.cpp)
+  target_link_libraries(test_parameter_source ${PROJECT_NAME}_ros gtest_main)
+  target_compile_definitions(test_parameter_source PRIVATE WHEELCHAIR_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_cycle_sleep_policy test/gtest/test_cycle_sleep_policy.cpp)
   target_link_libraries(test_cycle_sleep_policy ${PROJECT_NAME}_ros gtest_main)
   catkin_add_gtest(test_network_thread_clock test/gtest/test_network_thread_clock.cpp)
@@ -152,6 +165,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/ekf_node_simulated_clock.test)
   add_rostest(test/rostest/ekf_node_unlatched_tf_static.test)
   add_rostest(test/rostest/ekf_node_late_measurement.test)
+  add_rostest(test/rostest/ekf_offline_matches_node.test)
   add_rostest(test/rostest/encoder_odometry_pty.test)
   add_rostest(test/rostest/orientus_driver_pty.test)
   add_rostest(test/rostest/nmea_gps_driver_pty.test)

@@ -11,6 +11,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <depend>rosbag</depend>
   <depend>roscpp</depend>
   <depend>rosgraph_msgs</depend>
   <depend>rospy</depend>
@@ -28,11 +29,11 @@
   <depend>topic_tools</depend>
   <depend>eigen</depend>
   <depend>geographiclib</depend>
+  <depend>yaml-cpp</depend>
 
   <build_depend>message_generation</build_depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
-  <exec_depend>rosbag</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-serial</exec_depend>

@@ -75,47 +75,47 @@ int sensorId(const std::vector<SensorParameters>& sensors, const std::string& pa
 }
 }  // namespace
 
-chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const std::vector<SensorParameters>& sensors,
+chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source, const std::vector<SensorParameters>& sensors,
                                                bool smooth_lagged_data)
 {
   chair::ChairModelOptions o;
-  o.diff_drive_constraint = readBool(nh, "diff_drive_constraint", false);
-  o.lateral_velocity_variance = readDouble(nh, "diff_drive_lateral_velocity_variance", 1e-4, 1e-12, 100.0);
-  o.prefer_gyro_yaw_rate = readBool(nh, "prefer_gyro_yaw_rate", false);
-  o.zero_velocity_updates = readBool(nh, "zero_velocity_updates", false);
-  o.zero_velocity_window_s = readDouble(nh, "zero_velocity_window", 0.5, 0.0, 60.0);
-  o.zero_velocity_speed_mps = readDouble(nh, "zero_velocity_speed_threshold", 0.005, 0.0, 1.0);
-  o.zero_velocity_yaw_rate_radps = readDouble(nh, "zero_velocity_yaw_rate_threshold", 0.003, 0.0, 1.0);
-  o.zero_velocity_variance = readDouble(nh, "zero_velocity_variance", 1e-6, 1e-12, 1.0);
-  o.gyro_bias_estimation = readBool(nh, "gyro_bias_estimation", false);
-  o.gyro_bias_initial_std_radps = readDouble(nh, "gyro_bias_initial_std", 0.01, 1e-9, 10.0);
-  o.gyro_bias_random_walk = readDouble(nh, "gyro_bias_random_walk", 2e-6, 0.0, 1.0);
-  o.magnetic_disturbance_rejection = readBool(nh, "magnetic_disturbance_rejection", false);
-  o.magnetic_disturbance_window_s = readDouble(nh, "magnetic_disturbance_window", 2.0, 0.05, 600.0);
-  o.magnetic_disturbance_threshold = readDouble(nh, "magnetic_disturbance_threshold", 10.83, 0.1, kInf);
-  o.gyro_noise_density = readDouble(nh, "gyro_noise_density", 1.2e-7, 0.0, 1.0);
-  o.compass_yaw_noise_rad = readDouble(nh, "compass_yaw_noise", 0.02, 1e-6, 1.0);
-  o.disturbed_yaw_std_rad = readDouble(nh, "disturbed_yaw_std", 1.0, 0.0, 10.0);
-  o.magnetic_disturbance_recovery_s = readDouble(nh, "magnetic_disturbance_recovery", 10.0, 0.0, 3600.0);
-  o.compass_correlation_time_s = readDouble(nh, "compass_correlation_time", 0.0, 0.0, 600.0);
-  o.compass_std_floor_rad = readDouble(nh, "compass_std_floor", 0.0, 0.0, 3.2);
-  o.gps_bias_estimation = readBool(nh, "gps_bias_estimation", false);
-  o.gps_bias_time_constant_s = readDouble(nh, "gps_bias_time_constant", 300.0, 1.0, 1e6);
-  o.gps_bias_std_m = readDouble(nh, "gps_bias_std", 2.0, 0.0, 1000.0);
-  o.gps_white_noise_std_m = readDouble(nh, "gps_white_noise_std", 0.5, 1e-3, 1000.0);
-  o.gps_innovation_gate_sigma = readDouble(nh, "gps_innovation_gate", 4.0, 0.5, kInf);
-  o.gps_latency_limit_s = readDouble(nh, "gps_latency_limit", 0.5, 0.0, 10.0);
-  o.odometry_latency_limit_s = readDouble(nh, "odometry_latency_limit", 0.1, 0.0, 1.0);
-  o.imu_latency_limit_s = readDouble(nh, "imu_latency_limit", o.imu_latency_limit_s, 0.0, 1.0);
-  o.odometry_scale_estimation = readBool(nh, "odometry_scale_estimation", false);
-  o.odometry_scale.initial_std = readDouble(nh, "odometry_scale_initial_std", 0.02, 1e-6, 0.5);
-  o.odometry_scale.random_walk_per_sqrt_s = readDouble(nh, "odometry_scale_random_walk", 1e-5, 0.0, 0.1);
-  o.odometry_scale.window_s = readDouble(nh, "odometry_scale_window", 60.0, 1.0, 3600.0);
-  o.odometry_scale.min_displacement_m = readDouble(nh, "odometry_scale_min_displacement", 20.0, 0.1, 1e4);
+  o.diff_drive_constraint = readBool(source, "diff_drive_constraint", false);
+  o.lateral_velocity_variance = readDouble(source, "diff_drive_lateral_velocity_variance", 1e-4, 1e-12, 100.0);
+  o.prefer_gyro_yaw_rate = readBool(source, "prefer_gyro_yaw_rate", false);
+  o.zero_velocity_updates = readBool(source, "zero_velocity_updates", false);
+  o.zero_velocity_window_s = readDouble(source, "zero_velocity_window", 0.5, 0.0, 60.0);
+  o.zero_velocity_speed_mps = readDouble(source, "zero_velocity_speed_threshold", 0.005, 0.0, 1.0);
+  o.zero_velocity_yaw_rate_radps = readDouble(source, "zero_velocity_yaw_rate_threshold", 0.003, 0.0, 1.0);
+  o.zero_velocity_variance = readDouble(source, "zero_velocity_variance", 1e-6, 1e-12, 1.0);
+  o.gyro_bias_estimation = readBool(source, "gyro_bias_estimation", false);
+  o.gyro_bias_initial_std_radps = readDouble(source, "gyro_bias_initial_std", 0.01, 1e-9, 10.0);
+  o.gyro_bias_random_walk = readDouble(source, "gyro_bias_random_walk", 2e-6, 0.0, 1.0);
+  o.magnetic_disturbance_rejection = readBool(source, "magnetic_disturbance_rejection", false);
+  o.magnetic_disturbance_window_s = readDouble(source, "magnetic_disturbance_window", 2.0, 0.05, 600.0);
+  o.magnetic_disturbance_threshold = readDouble(source, "magnetic_disturbance_threshold", 10.83, 0.1, kInf);
+  o.gyro_noise_density = readDouble(source, "gyro_noise_density", 1.2e-7, 0.0, 1.0);
+  o.compass_yaw_noise_rad = readDouble(source, "compass_yaw_noise", 0.02, 1e-6, 1.0);
+  o.disturbed_yaw_std_rad = readDouble(source, "disturbed_yaw_std", 1.0, 0.0, 10.0);
+  o.magnetic_disturbance_recovery_s = readDouble(source, "magnetic_disturbance_recovery", 10.0, 0.0, 3600.0);
+  o.compass_correlation_time_s = readDouble(source, "compass_correlation_time", 0.0, 0.0, 600.0);
+  o.compass_std_floor_rad = readDouble(source, "compass_std_floor", 0.0, 0.0, 3.2);
+  o.gps_bias_estimation = readBool(source, "gps_bias_estimation", false);
+  o.gps_bias_time_constant_s = readDouble(source, "gps_bias_time_constant", 300.0, 1.0, 1e6);
+  o.gps_bias_std_m = readDouble(source, "gps_bias_std", 2.0, 0.0, 1000.0);
+  o.gps_white_noise_std_m = readDouble(source, "gps_white_noise_std", 0.5, 1e-3, 1000.0);
+  o.gps_innovation_gate_sigma = readDouble(source, "gps_innovation_gate", 4.0, 0.5, kInf);
+  o.gps_latency_limit_s = readDouble(source, "gps_latency_limit", 0.5, 0.0, 10.0);
+  o.odometry_latency_limit_s = readDouble(source, "odometry_latency_limit", 0.1, 0.0, 1.0);
+  o.imu_latency_limit_s = readDouble(source, "imu_latency_limit", o.imu_latency_limit_s, 0.0, 1.0);
+  o.odometry_scale_estimation = readBool(source, "odometry_scale_estimation", false);
+  o.odometry_scale.initial_std = readDouble(source, "odometry_scale_initial_std", 0.02, 1e-6, 0.5);
+  o.odometry_scale.random_walk_per_sqrt_s = readDouble(source, "odometry_scale_random_walk", 1e-5, 0.0, 0.1);
+  o.odometry_scale.window_s = readDouble(source, "odometry_scale_window", 60.0, 1.0, 3600.0);
+  o.odometry_scale.min_displacement_m = readDouble(source, "odometry_scale_min_displacement", 20.0, 0.1, 1e4);
   // The defaults are the options struct's (chair_model.h says why they are what they are).
-  o.imu_timeout_s = readDouble(nh, "chair_imu_timeout", o.imu_timeout_s, 1e-3, 60.0);
-  o.odometry_timeout_s = readDouble(nh, "chair_odometry_timeout", o.odometry_timeout_s, 1e-3, 60.0);
-  o.gps_timeout_s = readDouble(nh, "chair_gps_timeout", o.gps_timeout_s, 0.1, 3600.0);
+  o.imu_timeout_s = readDouble(source, "chair_imu_timeout", o.imu_timeout_s, 1e-3, 60.0);
+  o.odometry_timeout_s = readDouble(source, "chair_odometry_timeout", o.odometry_timeout_s, 1e-3, 60.0);
+  o.gps_timeout_s = readDouble(source, "chair_gps_timeout", o.gps_timeout_s, 0.1, 3600.0);
   if (o.odometry_scale_estimation && !o.gps_bias_estimation)
   {
     throw ParameterError("odometry_scale_estimation", "needs gps_bias_estimation (it shares the GPS bias model)");
@@ -124,15 +124,15 @@ chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const 
                               o.gyro_bias_estimation || o.odometry_scale_estimation;
   const bool needs_imu = o.gyro_bias_estimation || o.magnetic_disturbance_rejection || o.prefer_gyro_yaw_rate;
   o.odometry_sensor_id =
-      sensorId(sensors, "chair_odometry_sensor", readString(nh, "chair_odometry_sensor", "odom0"), needs_odometry);
-  o.imu_sensor_id = sensorId(sensors, "chair_imu_sensor", readString(nh, "chair_imu_sensor", "imu0"), needs_imu);
-  const std::string gps = readString(nh, "chair_gps_sensor", "");
+      sensorId(sensors, "chair_odometry_sensor", readString(source, "chair_odometry_sensor", "odom0"), needs_odometry);
+  o.imu_sensor_id = sensorId(sensors, "chair_imu_sensor", readString(source, "chair_imu_sensor", "imu0"), needs_imu);
+  const std::string gps = readString(source, "chair_gps_sensor", "");
   if (o.gps_bias_estimation && gps.empty())
   {
     throw ParameterError("chair_gps_sensor", "must name the GPS input (e.g. odom1) when gps_bias_estimation is on");
   }
   o.gps_sensor_id = gps.empty() ? -1 : sensorId(sensors, "chair_gps_sensor", gps, true);
-  const std::string gps_velocity = readString(nh, "chair_gps_velocity_sensor", "");
+  const std::string gps_velocity = readString(source, "chair_gps_velocity_sensor", "");
   if (!gps_velocity.empty() && !o.odometry_scale_estimation)
   {
     throw ParameterError("chair_gps_velocity_sensor", "is only used by odometry_scale_estimation, which is off");

@@ -60,9 +60,9 @@ const std::set<std::string> kUnsupportedSensorSuffixes = { "_pose_use_child_fram
 
 // Reads a 15x15 matrix given as 225 numbers (robot_localization's layout) or
 // as 15 numbers (its diagonal); validates symmetry and non-negative variances.
-bool readStateMatrix(const ros::NodeHandle& nh, const std::string& name, filter::StateMatrix& matrix)
+bool readStateMatrix(const ParameterSource& source, const std::string& name, filter::StateMatrix& matrix)
 {
-  const std::vector<double> values = readDoubleList(nh, name);
+  const std::vector<double> values = readDoubleList(source, name);
   constexpr int n = filter::kStateSize;
   if (values.empty())
   {
@@ -96,17 +96,17 @@ bool readStateMatrix(const ros::NodeHandle& nh, const std::string& name, filter:
   return true;
 }
 
-void readSensor(const ros::NodeHandle& nh, SensorType type, int index, SensorParameters& sensor)
+void readSensor(const ParameterSource& source, SensorType type, int index, SensorParameters& sensor)
 {
   sensor.type = type;
   sensor.name = std::string(sensorPrefix(type)) + std::to_string(index);
   const std::string& n = sensor.name;
-  sensor.topic = readString(nh, n, "");
+  sensor.topic = readString(source, n, "");
   if (sensor.topic.empty())
   {
     throw ParameterError(n, "must name a topic");
   }
-  const std::vector<bool> config = readBoolList(nh, n + "_config");
+  const std::vector<bool> config = readBoolList(source, n + "_config");
   if (config.size() != static_cast<std::size_t>(filter::kStateSize))
   {
     throw ParameterError(n + "_config", "has " + std::to_string(config.size()) +
@@ -117,16 +117,16 @@ void readSensor(const ros::NodeHandle& nh, SensorType type, int index, SensorPar
   {
     sensor.update_vector[i] = config[i];
   }
-  sensor.differential = readBool(nh, n + "_differential", false);
-  sensor.relative = readBool(nh, n + "_relative", false);
-  sensor.queue_size = readInt(nh, n + "_queue_size", 1, 1, 100000);
-  sensor.nodelay = readBool(nh, n + "_nodelay", false);
+  sensor.differential = readBool(source, n + "_differential", false);
+  sensor.relative = readBool(source, n + "_relative", false);
+  sensor.queue_size = readInt(source, n + "_queue_size", 1, 1, 100000);
+  sensor.nodelay = readBool(source, n + "_nodelay", false);
   const double max = std::numeric_limits<double>::max();
-  sensor.pose_rejection_threshold = readDouble(nh, n + "_pose_rejection_threshold", max, 0.0, max);
-  sensor.twist_rejection_threshold = readDouble(nh, n + "_twist_rejection_threshold", max, 0.0, max);
+  sensor.pose_rejection_threshold = readDouble(source, n + "_pose_rejection_threshold", max, 0.0, max);
+  sensor.twist_rejection_threshold = readDouble(source, n + "_twist_rejection_threshold", max, 0.0, max);
   sensor.linear_acceleration_rejection_threshold =
-      readDouble(nh, n + "_linear_acceleration_rejection_threshold", max, 0.0, max);
-  sensor.remove_gravitational_acceleration = readBool(nh, n + "_remove_gravitational_acceleration", false);
+      readDouble(source, n + "_linear_acceleration_rejection_threshold", max, 0.0, max);
+  sensor.remove_gravitational_acceleration = readBool(source, n + "_remove_gravitational_acceleration", false);
   if (sensor.differential && sensor.relative)
   {
     throw ParameterError(n + "_differential", "and " + n + "_relative cannot both be true");
@@ -134,24 +134,16 @@ void readSensor(const ros::NodeHandle& nh, SensorType type, int index, SensorPar
 }
 
 // Reports parameters under our namespace that nothing reads.
-void findIgnored(const ros::NodeHandle& nh, const EkfNodeParameters& params, std::vector<std::string>& ignored)
+void findIgnored(const ParameterSource& source, const EkfNodeParameters& params, std::vector<std::string>& ignored)
 {
   std::set<std::string> sensors_loaded;
   for (const SensorParameters& s : params.sensors)
   {
     sensors_loaded.insert(s.name);
   }
-  std::vector<std::string> all_names;
-  ros::param::getParamNames(all_names);
-  const std::string prefix = nh.getNamespace() == "/" ? "/" : nh.getNamespace() + "/";
   const std::regex sensor_pattern("^(odom|imu|pose|twist)([0-9]+)(.*)$");
-  for (const std::string& full : all_names)
+  for (const std::string& name : source.names())
   {
-    if (full.compare(0, prefix.size(), prefix) != 0)
-    {
-      continue;
-    }
-    const std::string name = full.substr(prefix.size());
     if (name.find('/') != std::string::npos || kGlobalNames.count(name) > 0 || kChairModelParameterNames.count(name) > 0)
     {
       continue;
@@ -232,28 +224,28 @@ filter::SchedulerOptions EkfNodeParameters::schedulerOptions() const
   return options;
 }
 
-EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<std::string>& ignored)
+EkfNodeParameters loadEkfNodeParameters(const ParameterSource& source, std::vector<std::string>& ignored)
 {
   EkfNodeParameters p;
-  p.frequency_hz = readDouble(nh, "frequency", 30.0, 1e-3, 10000.0);
-  p.sensor_timeout_s = readDouble(nh, "sensor_timeout", 1.0 / p.frequency_hz, 0.0, kInf);
-  p.two_d_mode = readBool(nh, "two_d_mode", false);
-  p.transform_time_offset_s = readDouble(nh, "transform_time_offset", 0.0, -kInf, kInf);
-  p.transform_timeout_s = readDouble(nh, "transform_timeout", 0.0, 0.0, kInf);
-  p.print_diagnostics = readBool(nh, "print_diagnostics", true);
-  p.publish_tf = readBool(nh, "publish_tf", true);
-  p.publish_acceleration = readBool(nh, "publish_acceleration", false);
-  p.predict_to_current_time = readBool(nh, "predict_to_current_time", false);
-  p.disabled_at_startup = readBool(nh, "disabled_at_startup", false);
-  p.reset_on_time_jump = readBool(nh, "reset_on_time_jump", false);
-  p.smooth_lagged_data = readBool(nh, "smooth_lagged_data", false);
-  p.history_length_s = readDouble(nh, "history_length", 0.0, 0.0, 3600.0);
-  p.gravitational_acceleration_mps2 = readDouble(nh, "gravitational_acceleration", 9.80665, 0.0, 100.0);
+  p.frequency_hz = readDouble(source, "frequency", 30.0, 1e-3, 10000.0);
+  p.sensor_timeout_s = readDouble(source, "sensor_timeout", 1.0 / p.frequency_hz, 0.0, kInf);
+  p.two_d_mode = readBool(source, "two_d_mode", false);
+  p.transform_time_offset_s = readDouble(source, "transform_time_offset", 0.0, -kInf, kInf);
+  p.transform_timeout_s = readDouble(source, "transform_timeout", 0.0, 0.0, kInf);
+  p.print_diagnostics = readBool(source, "print_diagnostics", true);
+  p.publish_tf = readBool(source, "publish_tf", true);
+  p.publish_acceleration = readBool(source, "publish_acceleration", false);
+  p.predict_to_current_time = readBool(source, "predict_to_current_time", false);
+  p.disabled_at_startup = readBool(source, "disabled_at_startup", false);
+  p.reset_on_time_jump = readBool(source, "reset_on_time_jump", false);
+  p.smooth_lagged_data = readBool(source, "smooth_lagged_data", false);
+  p.history_length_s = readDouble(source, "history_length", 0.0, 0.0, 3600.0);
+  p.gravitational_acceleration_mps2 = readDouble(source, "gravitational_acceleration", 9.80665, 0.0, 100.0);
 
-  p.map_frame = readString(nh, "map_frame", "map");
-  p.odom_frame = readString(nh, "odom_frame", "odom");
-  p.base_link_frame = readString(nh, "base_link_frame", "base_link");
-  p.world_frame = readString(nh, "world_frame", p.odom_frame);
+  p.map_frame = readString(source, "map_frame", "map");
+  p.odom_frame = readString(source, "odom_frame", "odom");
+  p.base_link_frame = readString(source, "base_link_frame", "base_link");
+  p.world_frame = readString(source, "world_frame", p.odom_frame);
   const std::pair<const char*, const std::string*> frames[] = {
     { "map_frame", &p.map_frame }, { "odom_frame", &p.odom_frame },
     { "base_link_frame", &p.base_link_frame }, { "world_frame", &p.world_frame } };
@@ -276,15 +268,15 @@ EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<s
 
   p.process_noise.covariance_per_s =
       filter::StateVector(Eigen::Map<const filter::StateVector>(kDefaultProcessNoiseDiagonal)).asDiagonal();
-  readStateMatrix(nh, "process_noise_covariance", p.process_noise.covariance_per_s);
-  p.process_noise.use_dynamic = readBool(nh, "use_dynamic_process_noise", false);
+  readStateMatrix(source, "process_noise_covariance", p.process_noise.covariance_per_s);
+  p.process_noise.use_dynamic = readBool(source, "use_dynamic_process_noise", false);
   p.process_noise.dynamic_covariance_per_s = p.process_noise.covariance_per_s;
-  readStateMatrix(nh, "dynamic_process_noise_covariance", p.process_noise.dynamic_covariance_per_s);
+  readStateMatrix(source, "dynamic_process_noise_covariance", p.process_noise.dynamic_covariance_per_s);
   p.initial_estimate_covariance = filter::StateMatrix::Identity() * kDefaultInitialVariance;
-  readStateMatrix(nh, "initial_estimate_covariance", p.initial_estimate_covariance);
+  readStateMatrix(source, "initial_estimate_covariance", p.initial_estimate_covariance);
 
   p.initial_state.setZero();
-  const std::vector<double> initial_state = readDoubleList(nh, "initial_state");
+  const std::vector<double> initial_state = readDoubleList(source, "initial_state");
   if (!initial_state.empty())
   {
     if (initial_state.size() != static_cast<std::size_t>(filter::kStateSize))
@@ -297,15 +289,15 @@ EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& nh, std::vector<s
 
   for (SensorType type : { SensorType::kOdometry, SensorType::kImu, SensorType::kPose, SensorType::kTwist })
   {
-    for (int index = 0; nh.hasParam(std::string(sensorPrefix(type)) + std::to_string(index)); ++index)
+    for (int index = 0; source.has(std::string(sensorPrefix(type)) + std::to_string(index)); ++index)
     {
       SensorParameters sensor;
-      readSensor(nh, type, index, sensor);
+      readSensor(source, type, index, sensor);
       p.sensors.push_back(sensor);
     }
   }
-  p.chair_model = loadChairModelOptions(nh, p.sensors, p.smooth_lagged_data);
-  findIgnored(nh, p, ignored);
+  p.chair_model = loadChairModelOptions(source, p.sensors, p.smooth_lagged_data);
+  findIgnored(source, p, ignored);
   return p;
 }
 

@@ -11,25 +11,25 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
-NavSatParameters loadNavSatParameters(const ros::NodeHandle& nh)
+NavSatParameters loadNavSatParameters(const ParameterSource& source)
 {
   const double inf = std::numeric_limits<double>::infinity();
   NavSatParameters p;
-  p.frequency_hz = readDouble(nh, "frequency", 10.0, 1e-3, 1000.0);
-  p.delay_s = readDouble(nh, "delay", 0.0, 0.0, 3600.0);
-  p.magnetic_declination_rad = readDouble(nh, "magnetic_declination_radians", 0.0, -M_PI, M_PI);
-  p.yaw_offset_rad = readDouble(nh, "yaw_offset", 0.0, -2.0 * M_PI, 2.0 * M_PI);
-  p.zero_altitude = readBool(nh, "zero_altitude", false);
-  p.broadcast_utm_transform = readBool(nh, "broadcast_utm_transform", false);
-  p.broadcast_utm_transform_as_parent_frame = readBool(nh, "broadcast_utm_transform_as_parent_frame", false);
-  p.publish_filtered_gps = readBool(nh, "publish_filtered_gps", false);
-  p.use_odometry_yaw = readBool(nh, "use_odometry_yaw", false);
-  p.wait_for_datum = readBool(nh, "wait_for_datum", false);
-  p.transform_timeout_s = readDouble(nh, "transform_timeout", 0.0, 0.0, inf);
-  p.utm_frame = readString(nh, "utm_frame", "utm");
-  if (nh.hasParam("datum"))
+  p.frequency_hz = readDouble(source, "frequency", 10.0, 1e-3, 1000.0);
+  p.delay_s = readDouble(source, "delay", 0.0, 0.0, 3600.0);
+  p.magnetic_declination_rad = readDouble(source, "magnetic_declination_radians", 0.0, -M_PI, M_PI);
+  p.yaw_offset_rad = readDouble(source, "yaw_offset", 0.0, -2.0 * M_PI, 2.0 * M_PI);
+  p.zero_altitude = readBool(source, "zero_altitude", false);
+  p.broadcast_utm_transform = readBool(source, "broadcast_utm_transform", false);
+  p.broadcast_utm_transform_as_parent_frame = readBool(source, "broadcast_utm_transform_as_parent_frame", false);
+  p.publish_filtered_gps = readBool(source, "publish_filtered_gps", false);
+  p.use_odometry_yaw = readBool(source, "use_odometry_yaw", false);
+  p.wait_for_datum = readBool(source, "wait_for_datum", false);
+  p.transform_timeout_s = readDouble(source, "transform_timeout", 0.0, 0.0, inf);
+  p.utm_frame = readString(source, "utm_frame", "utm");
+  if (source.has("datum"))
   {
-    const std::vector<double> datum = readDoubleList(nh, "datum");
+    const std::vector<double> datum = readDoubleList(source, "datum");
     if (datum.size() != 3 || std::abs(datum[0]) > 90.0 || std::abs(datum[1]) > 180.0 || !std::isfinite(datum[2]))
     {
       throw ParameterError("datum", "must be [latitude_deg in [-90, 90], longitude_deg in [-180, 180], yaw_rad]");

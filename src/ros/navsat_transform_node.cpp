@@ -364,7 +364,7 @@ int runNavSatTransformNode(int argc, char** argv)
   NavSatParameters parameters;
   try
   {
-    parameters = loadNavSatParameters(private_nh);
+    parameters = loadNavSatParameters(RosParameterSource(private_nh));
   }
   catch (const ParameterError& error)
   {

@@ -18,7 +18,7 @@ constexpr double kMaximumSleepS = 0.05;
 }  // namespace
 
 NetworkThreadCycles::NetworkThreadCycles(const ros::NodeHandle& nh, double frequency_hz, Cycle cycle)
-  : period_(1.0 / frequency_hz), cycle_(std::move(cycle)), sleep_policy_(1.0 / frequency_hz, kMaximumSleepS)
+  : schedule_(ros::Duration(1.0 / frequency_hz)), cycle_(std::move(cycle)), sleep_policy_(1.0 / frequency_hz, kMaximumSleepS)
 {
   if (ros::Time::isSimTime())
   {
@@ -47,20 +47,15 @@ void NetworkThreadCycles::runBetweenReads()
   queue_.callAvailable();
   // Where roscpp moves ros::Time on its own thread, our tick may be the newer: take the later of the two.
   const ros::Time now = clock_ ? std::max(ros::Time::now(), clock_->latest()) : ros::Time::now();
-  const bool time_jumped_back = !last_cycle_time_.isZero() && now < last_cycle_time_;
-  if (!now.isZero() && (next_cycle_.isZero() || now >= next_cycle_ || time_jumped_back))
+  if (schedule_.due(now))
   {
-    cycle_(now, last_cycle_time_);
-    last_cycle_time_ = now;
-    // Keep the phase, but never try to catch up on missed cycles.
-    const bool behind = next_cycle_.isZero() || time_jumped_back || now - next_cycle_ > period_;
-    const ros::Time due = next_cycle_.isZero() || time_jumped_back ? now : next_cycle_;
-    next_cycle_ = behind ? now + period_ : next_cycle_ + period_;
+    cycle_(now, schedule_.lastCycle());
+    const ros::Time due = schedule_.ran(now);
     if (clock_)
     {
       const double wall_now_s = ros::WallTime::now().toSec();
       sleep_policy_.recordSimulatedCycle(due.toSec(), now.toSec(), wall_now_s, tick_seen_);
-      sleep_until_.fromSec(sleep_policy_.wakeBeforeTick(next_cycle_.toSec(), wall_now_s));
+      sleep_until_.fromSec(sleep_policy_.wakeBeforeTick(schedule_.nextCycle().toSec(), wall_now_s));
       tick_seen_ = TickSeen::kWithoutSleep;
     }
     else
@@ -86,7 +81,7 @@ void NetworkThreadCycles::runBetweenReads()
     }
     return;
   }
-  ros::WallDuration(sleep_policy_.sleepUntilCycle(now.toSec(), next_cycle_.toSec())).sleep();
+  ros::WallDuration(sleep_policy_.sleepUntilCycle(now.toSec(), schedule_.nextCycle().toSec())).sleep();
   // Without this the read that follows would wait for traffic (up to 0.1 s) instead of
   // taking what arrived during the sleep and handing the due cycle back to us at once.
   ros::PollManager::instance()->getPollSet().signal();

@@ -20,9 +20,9 @@ std::string rangeText(double min_value, double max_value)
   return text.str();
 }
 
-bool fetch(const ros::NodeHandle& nh, const std::string& name, XmlRpc::XmlRpcValue& value)
+bool fetch(const ParameterSource& source, const std::string& name, XmlRpc::XmlRpcValue& value)
 {
-  return nh.hasParam(name) && nh.getParam(name, value);
+  return source.fetch(name, value);
 }
 
 double toDouble(const std::string& name, XmlRpc::XmlRpcValue& value)
@@ -53,10 +53,10 @@ double toDouble(const std::string& name, XmlRpc::XmlRpcValue& value)
 
 }  // namespace
 
-bool readBool(const ros::NodeHandle& nh, const std::string& name, bool default_value)
+bool readBool(const ParameterSource& source, const std::string& name, bool default_value)
 {
   XmlRpc::XmlRpcValue value;
-  if (!fetch(nh, name, value))
+  if (!fetch(source, name, value))
   {
     return default_value;
   }
@@ -67,10 +67,10 @@ bool readBool(const ros::NodeHandle& nh, const std::string& name, bool default_v
   return static_cast<bool>(value);
 }
 
-int readInt(const ros::NodeHandle& nh, const std::string& name, int default_value, int min_value, int max_value)
+int readInt(const ParameterSource& source, const std::string& name, int default_value, int min_value, int max_value)
 {
   XmlRpc::XmlRpcValue value;
-  if (!fetch(nh, name, value))
+  if (!fetch(source, name, value))
   {
     return default_value;
   }
@@ -86,11 +86,11 @@ int readInt(const ros::NodeHandle& nh, const std::string& name, int default_valu
   return result;
 }
 
-double readDouble(const ros::NodeHandle& nh, const std::string& name, double default_value, double min_value,
+double readDouble(const ParameterSource& source, const std::string& name, double default_value, double min_value,
                   double max_value)
 {
   XmlRpc::XmlRpcValue value;
-  if (!fetch(nh, name, value))
+  if (!fetch(source, name, value))
   {
     return default_value;
   }
@@ -104,10 +104,10 @@ double readDouble(const ros::NodeHandle& nh, const std::string& name, double def
   return result;
 }
 
-std::string readString(const ros::NodeHandle& nh, const std::string& name, const std::string& default_value)
+std::string readString(const ParameterSource& source, const std::string& name, const std::string& default_value)
 {
   XmlRpc::XmlRpcValue value;
-  if (!fetch(nh, name, value))
+  if (!fetch(source, name, value))
   {
     return default_value;
   }
@@ -118,11 +118,11 @@ std::string readString(const ros::NodeHandle& nh, const std::string& name, const
   return static_cast<std::string>(value);
 }
 
-std::vector<double> readDoubleList(const ros::NodeHandle& nh, const std::string& name)
+std::vector<double> readDoubleList(const ParameterSource& source, const std::string& name)
 {
   XmlRpc::XmlRpcValue value;
   std::vector<double> result;
-  if (!fetch(nh, name, value))
+  if (!fetch(source, name, value))
   {
     return result;
   }
@@ -142,11 +142,11 @@ std::vector<double> readDoubleList(const ros::NodeHandle& nh, const std::string&
   return result;
 }
 
-std::vector<bool> readBoolList(const ros::NodeHandle& nh, const std::string& name)
+std::vector<bool> readBoolList(const ParameterSource& source, const std::string& name)
 {
   XmlRpc::XmlRpcValue value;
   std::vector<bool> result;
-  if (!fetch(nh, name, value))
+  if (!fetch(source, name, value))
   {
     return result;
   }

@@ -67,9 +67,9 @@ filter::UpdateVector maskRange(const filter::UpdateVector& update_vector, int fi
 
 }  // namespace
 
-SensorSubscriber::SensorSubscriber(ros::NodeHandle& nh, const SensorParameters& sensor, int sensor_id,
-                                   const FrameNames& frames, double gravity_mps2, double transform_timeout_s,
-                                   TransformLookup& transforms, const filter::Ekf& ekf, Sink sink)
+SensorSubscriber::SensorSubscriber(const SensorParameters& sensor, int sensor_id, const FrameNames& frames,
+                                   double gravity_mps2, double transform_timeout_s, TransformLookup& transforms,
+                                   const filter::Ekf& ekf, Sink sink)
   : sensor_(sensor)
   , sensor_id_(sensor_id)
   , frames_(frames)
@@ -78,6 +78,10 @@ SensorSubscriber::SensorSubscriber(ros::NodeHandle& nh, const SensorParameters& 
   , transforms_(transforms)
   , ekf_(ekf)
   , sink_(std::move(sink))
+{
+}
+
+ros::Subscriber SensorSubscriber::subscribe(ros::NodeHandle& nh)
 {
   ros::TransportHints hints;
   if (sensor_.nodelay)
@@ -88,18 +92,15 @@ SensorSubscriber::SensorSubscriber(ros::NodeHandle& nh, const SensorParameters& 
   switch (sensor_.type)
   {
     case SensorType::kOdometry:
-      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onOdometry, this, hints);
-      break;
+      return nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onOdometry, this, hints);
     case SensorType::kImu:
-      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onImu, this, hints);
-      break;
+      return nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onImu, this, hints);
     case SensorType::kPose:
-      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onPose, this, hints);
-      break;
+      return nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onPose, this, hints);
     case SensorType::kTwist:
-      subscriber_ = nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onTwist, this, hints);
       break;
   }
+  return nh.subscribe(sensor_.topic, queue, &SensorSubscriber::onTwist, this, hints);
 }
 
 double SensorSubscriber::secondsSinceLastMessage(const ros::Time& now) const

@@ -18,7 +18,7 @@ std::string stripLeadingSlash(const std::string& frame_id)
   return !frame_id.empty() && frame_id[0] == '/' ? frame_id.substr(1) : frame_id;
 }
 
-void TransformLookup::listen()
+void TransformLookup::listen(ros::CallbackQueue* queue)
 {
   if (listening_)
   {
@@ -27,7 +27,7 @@ void TransformLookup::listen()
   listening_ = true;
   own_name_ = ros::this_node::getName();
   ros::NodeHandle nh;
-  nh.setCallbackQueue(queue_);  // null: the global queue
+  nh.setCallbackQueue(queue);  // null: the global queue
   // tf2_ros's listener's queue sizes; /tf_static's publishers latch, so each new one delivers at once. The
   // callbacks take the message event (a plain message pointer would come without its connection header).
   using Event = const ros::MessageEvent<topic_tools::ShapeShifter const>&;
@@ -46,13 +46,6 @@ void TransformLookup::addOwn(const geometry_msgs::TransformStamped& transform)
 
 void TransformLookup::onTransforms(const ros::MessageEvent<topic_tools::ShapeShifter const>& event, bool is_static)
 {
-  const ros::Time now = ros::Time::now();
-  if (now < last_update_)
-  {
-    ROS_WARN_STREAM("Detected jump back in time of " << (last_update_ - now).toSec() << "s. Clearing TF buffer.");
-    buffer_.clear();
-  }
-  last_update_ = now;
   // A message from this process comes through roscpp's intraprocess link, which has no connection header
   // (TCPROS always has one, with a callerid); the node is alone in its process, so that message is its own.
   const boost::shared_ptr<ros::M_string>& header = event.getConnectionHeaderPtr();
@@ -61,6 +54,7 @@ void TransformLookup::onTransforms(const ros::MessageEvent<topic_tools::ShapeShi
   if (!is_static && own)
   {
     ++own_skipped_;  // already in the buffer (addOwn)
+    noteTime();
     return;
   }
   tf2_msgs::TFMessage::ConstPtr message;
@@ -74,7 +68,24 @@ void TransformLookup::onTransforms(const ros::MessageEvent<topic_tools::ShapeShi
                                       << " from " << publisher << " is not a tf2_msgs/TFMessage: " << error.what());
     return;
   }
-  for (const geometry_msgs::TransformStamped& transform : message->transforms)
+  insert(*message, is_static, publisher);
+}
+
+void TransformLookup::noteTime()
+{
+  const ros::Time now = ros::Time::now();
+  if (now < last_update_)
+  {
+    ROS_WARN_STREAM("Detected jump back in time of " << (last_update_ - now).toSec() << "s. Clearing TF buffer.");
+    buffer_.clear();
+  }
+  last_update_ = now;
+}
+
+void TransformLookup::insert(const tf2_msgs::TFMessage& message, bool is_static, const std::string& publisher)
+{
+  noteTime();
+  for (const geometry_msgs::TransformStamped& transform : message.transforms)
   {
     try
     {
@@ -95,7 +106,6 @@ bool TransformLookup::lookup(const std::string& target, const std::string& sourc
     target_from_source.setIdentity();
     return true;
   }
-  listen();
   try
   {
     target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, time));

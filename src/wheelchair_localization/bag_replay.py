@@ -219,6 +219,54 @@ def replay_bag(bag_path, config_path, rate=2.0, progress=None, clock_rate_hz=Non
         master.close()
 
 
+EKF_OFFLINE_COMMAND = ('rosrun', 'wheelchair_localization', 'ekf_offline')
+
+
+def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), clock_hz=None,
+                       command=EKF_OFFLINE_COMMAND):
+    """`bag_path` through ekf_offline (ekf_node's engine, no master: as fast as the CPU goes) with the
+    parameters of `config_paths` (later ones win) and `parameters` ('name=value' overrides). The filtered
+    outputs go to `output_path` (a temporary bag when None, removed afterwards). cpu_s is the runner's."""
+    import resource
+    if isinstance(config_paths, str):
+        config_paths = [config_paths]
+    topics = []
+    for path in config_paths:
+        with open(path) as config_file:
+            topics.extend(t for t in input_topics(yaml.safe_load(config_file) or {}) if t not in topics)
+    keep = output_path is not None
+    if not keep:
+        handle, output_path = tempfile.mkstemp(suffix='.bag', prefix='ekf_offline_')
+        os.close(handle)
+    arguments = list(command)
+    for path in config_paths:
+        arguments += ['--config', path]
+    for assignment in parameters:
+        arguments += ['--param', assignment]
+    if clock_hz is not None:
+        arguments += ['--clock-hz', str(clock_hz)]
+    arguments += ['--output', output_path, bag_path]
+    try:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        wall_before = time.time()
+        finished = subprocess.run(arguments, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                  universal_newlines=True)
+        wall_s = time.time() - wall_before
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if finished.returncode != 0:
+            raise RuntimeError('ekf_offline failed: %s' % (finished.stderr.strip() or finished.stdout.strip()))
+        import rosbag
+        count, last = 0, None
+        with rosbag.Bag(output_path) as bag:
+            for _, message, _ in bag.read_messages(['/odometry/filtered']):
+                count, last = count + 1, message
+        cpu_s = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+        return ReplayResult(bag_path, count_bag_messages(bag_path, topics), count, cpu_s, wall_s, last)
+    finally:
+        if not keep and os.path.exists(output_path):
+            os.unlink(output_path)
+
+
 def format_result(result):
     per_kmsg = 1000.0 * result.cpu_s / max(1, result.input_messages)
     rate = result.input_messages / result.cpu_s if result.cpu_s > 0 else float('inf')
@@ -245,7 +293,20 @@ def main(argv=None):
     parser.add_argument('--node', default=' '.join(EKF_NODE_COMMAND),
                         help='command that runs the node in ekf_node\'s place (default: %(default)s)')
     parser.add_argument('--json', action='store_true', help='print the figures as one JSON object')
+    parser.add_argument('--offline', action='store_true',
+                        help='run ekf_node\'s filter in this process tree without a master, as fast as the CPU '
+                             'goes (ekf_offline; same outputs as the node for the same message order)')
+    parser.add_argument('--output', help='with --offline: keep the filtered outputs in this bag')
+    parser.add_argument('--param', action='append', default=[], metavar='NAME=VALUE',
+                        help='with --offline: override one parameter of the configuration')
     args = parser.parse_args(argv)
+    if args.offline:
+        result = replay_bag_offline(args.bag, args.config, args.output, args.param, args.clock_hz)
+        print(json.dumps({'input_messages': result.input_messages, 'output_messages': result.output_messages,
+                          'cpu_s': result.cpu_s, 'wall_s': result.wall_s}) if args.json else format_result(result))
+        return result
+    if args.output or args.param:
+        parser.error('--output and --param go with --offline')
     show_progress = sys.stdout.isatty() and not args.json
 
     def progress(count):

@@ -34,3 +34,48 @@ def test_clock_steps_are_half_a_filter_period_of_simulated_time():
     assert bag_replay.clock_hz(0.5, 50.0) == 100.0  # never below rosbag's own default
     assert bag_replay.clock_hz(2.0, 50.0) == 200.0
     assert bag_replay.clock_hz(8.0, 30.0) == 480.0
+
+
+def write_wheel_bag(path, seconds=5.0):
+    """A chair driving straight at 0.5 m/s, its wheel odometry at 50 Hz (no /clock: ticks are made)."""
+    import rosbag
+    import rospy
+    from nav_msgs.msg import Odometry
+    with rosbag.Bag(path, 'w') as bag:
+        for k in range(int(seconds * 50) + 1):
+            message = Odometry()
+            message.header.stamp = rospy.Time.from_sec(10.0 + 0.02 * k)
+            message.header.frame_id, message.child_frame_id = 'odom', 'base_link'
+            message.twist.twist.linear.x = 0.5
+            message.twist.covariance = [1e-4 if i % 7 == 0 else 0.0 for i in range(36)]
+            bag.write('/wheel/odom', message, message.header.stamp)
+
+
+def test_offline_replay_fuses_a_bag_without_a_master(tmp_path):
+    import rosbag
+    config = tmp_path / 'ekf.yaml'
+    config.write_text('frequency: 30\nodom0: wheel/odom\n'
+                      'odom0_config: [false, false, false, false, false, false,\n'
+                      '               true, true, false, false, false, true, false, false, false]\n')
+    bag_path, output = str(tmp_path / 'in.bag'), str(tmp_path / 'out.bag')
+    write_wheel_bag(bag_path)
+    result = bag_replay.replay_bag_offline(bag_path, str(config), output)
+    assert result.input_messages == 251
+    assert result.output_messages > 100
+    assert abs(result.final_odometry.pose.pose.position.x - 2.5) < 0.05  # 5 s at 0.5 m/s
+    with rosbag.Bag(output) as bag:
+        assert bag.get_message_count(topic_filters=['/odometry/filtered']) == result.output_messages
+        assert bag.get_message_count(topic_filters=['/tf']) > 0
+
+
+def test_offline_replay_reports_a_bad_parameter(tmp_path):
+    config = tmp_path / 'ekf.yaml'
+    config.write_text('frequency: -3\n')
+    bag_path = str(tmp_path / 'in.bag')
+    write_wheel_bag(bag_path, 0.5)
+    try:
+        bag_replay.replay_bag_offline(bag_path, str(config))
+    except RuntimeError as error:
+        assert "'frequency'" in str(error)
+    else:
+        raise AssertionError('a negative frequency was accepted')

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <ros/node_handle.h>
+#include "wheelchair_localization/ros/parameter_source.h"
 
 #include "wheelchair_localization/chair/chair_model.h"
 
@@ -21,7 +21,7 @@ struct SensorParameters;
 // The parameter names, so that the unused-parameter report knows them.
 extern const std::set<std::string> kChairModelParameterNames;
 
-chair::ChairModelOptions loadChairModelOptions(const ros::NodeHandle& nh, const std::vector<SensorParameters>& sensors,
+chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source, const std::vector<SensorParameters>& sensors,
                                                bool smooth_lagged_data);
 
 }  // namespace ros_interface

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <ros/node_handle.h>
+#include "wheelchair_localization/ros/parameter_source.h"
 
 #include "wheelchair_localization/chair/chair_model.h"
 #include "wheelchair_localization/filter/ekf.h"
@@ -81,7 +81,7 @@ struct EkfNodeParameters
 // Loads and validates; throws ParameterError naming the first bad parameter.
 // Parameters that exist but that this node does not use are returned in
 // `ignored` with the reason, for the node to report once at start-up.
-EkfNodeParameters loadEkfNodeParameters(const ros::NodeHandle& private_nh, std::vector<std::string>& ignored);
+EkfNodeParameters loadEkfNodeParameters(const ParameterSource& source, std::vector<std::string>& ignored);
 
 }  // namespace ros_interface
 }  // namespace wheelchair_localization

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include <ros/node_handle.h>
+#include "wheelchair_localization/ros/parameter_source.h"
 
 namespace wheelchair_localization
 {
@@ -33,7 +33,7 @@ struct NavSatParameters
 };
 
 // Throws ParameterError naming the parameter and the accepted range.
-NavSatParameters loadNavSatParameters(const ros::NodeHandle& private_nh);
+NavSatParameters loadNavSatParameters(const ParameterSource& source);
 
 }  // namespace ros_interface
 }  // namespace wheelchair_localization

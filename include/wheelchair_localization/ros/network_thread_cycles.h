@@ -25,6 +25,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include "wheelchair_localization/ros/cycle_schedule.h"
 #include "wheelchair_localization/ros/cycle_sleep_policy.h"
 #include "wheelchair_localization/ros/network_thread_clock.h"
 
@@ -53,12 +54,10 @@ private:
   void runBetweenReads();
 
   ros::CallbackQueue queue_;
-  ros::Duration period_;
+  CycleSchedule schedule_;
   Cycle cycle_;
   CycleSleepPolicy sleep_policy_;
   std::unique_ptr<NetworkThreadClock> clock_;  // under simulated time only
-  ros::Time last_cycle_time_;
-  ros::Time next_cycle_;
   ros::WallTime sleep_until_;  // under simulated time: the sleep after a cycle
   TickSeen tick_seen_ = TickSeen::kWithoutSleep;  // how the next due tick is being looked for
 };

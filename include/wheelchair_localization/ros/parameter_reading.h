@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <ros/node_handle.h>
+#include "wheelchair_localization/ros/parameter_source.h"
 
 namespace wheelchair_localization
 {
@@ -28,15 +28,15 @@ private:
 };
 
 // Reads a parameter the node is happy to default; a value of the wrong type is an error, not a default.
-bool readBool(const ros::NodeHandle& nh, const std::string& name, bool default_value);
-int readInt(const ros::NodeHandle& nh, const std::string& name, int default_value, int min_value, int max_value);
+bool readBool(const ParameterSource& source, const std::string& name, bool default_value);
+int readInt(const ParameterSource& source, const std::string& name, int default_value, int min_value, int max_value);
 // Inclusive range; use +-infinity for an open end. Integers in YAML are accepted as doubles.
-double readDouble(const ros::NodeHandle& nh, const std::string& name, double default_value, double min_value,
+double readDouble(const ParameterSource& source, const std::string& name, double default_value, double min_value,
                   double max_value);
-std::string readString(const ros::NodeHandle& nh, const std::string& name, const std::string& default_value);
+std::string readString(const ParameterSource& source, const std::string& name, const std::string& default_value);
 // A list of numbers (ints or doubles); an empty result means the parameter is absent.
-std::vector<double> readDoubleList(const ros::NodeHandle& nh, const std::string& name);
-std::vector<bool> readBoolList(const ros::NodeHandle& nh, const std::string& name);
+std::vector<double> readDoubleList(const ParameterSource& source, const std::string& name);
+std::vector<bool> readBoolList(const ParameterSource& source, const std::string& name);
 
 }  // namespace ros_interface
 }  // namespace wheelchair_localization

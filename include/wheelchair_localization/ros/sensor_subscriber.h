@@ -43,9 +43,12 @@ public:
   using Sink = std::function<void(const filter::Measurement&)>;
 
   // transform_timeout_s: how long (ROS time) a message may wait for its transform.
-  SensorSubscriber(ros::NodeHandle& nh, const SensorParameters& sensor, int sensor_id, const FrameNames& frames,
-                   double gravity_mps2, double transform_timeout_s, TransformLookup& transforms,
-                   const filter::Ekf& ekf, Sink sink);
+  SensorSubscriber(const SensorParameters& sensor, int sensor_id, const FrameNames& frames, double gravity_mps2,
+                   double transform_timeout_s, TransformLookup& transforms, const filter::Ekf& ekf, Sink sink);
+
+  // Subscribes the on*() entry point of this sensor's type to its topic (the offline runner calls them
+  // directly instead).
+  ros::Subscriber subscribe(ros::NodeHandle& nh);
 
   const SensorParameters& parameters() const { return sensor_; }
   std::uint64_t messages() const { return messages_; }
@@ -64,7 +67,7 @@ public:
     waiting_.clear();
   }
 
-  // Also the entry points for replaying messages without a subscription.
+  // The messages' entry points.
   void onOdometry(const nav_msgs::Odometry::ConstPtr& message);
   void onImu(const sensor_msgs::Imu::ConstPtr& message);
   void onPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& message);
@@ -107,7 +110,6 @@ private:
   TransformLookup& transforms_;
   const filter::Ekf& ekf_;
   Sink sink_;
-  ros::Subscriber subscriber_;
   PoseSensorState pose_state_;
   std::uint64_t messages_ = 0;
   std::uint64_t dropped_no_transform_ = 0;

@@ -10,6 +10,7 @@
 #include <ros/time.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/message_event.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/buffer.h>
 #include <topic_tools/shape_shifter.h>
 
@@ -37,9 +38,11 @@ namespace ros_interface
 class TransformLookup
 {
 public:
-  explicit TransformLookup(ros::CallbackQueue* queue = nullptr) : queue_(queue) {}
-
-  void listen();
+  // Subscribes to /tf and /tf_static, its callbacks on `queue` (null: the global queue). Call it at
+  // start-up; without it the buffer holds only what insert() and addOwn() put there.
+  void listen(ros::CallbackQueue* queue = nullptr);
+  // Transforms from elsewhere (a bag read without a master: the offline runner), as if received.
+  void insert(const tf2_msgs::TFMessage& message, bool is_static, const std::string& publisher);
   void clear() { buffer_.clear(); }
   // A transform this node broadcasts, into the buffer directly (its copy on /tf is skipped).
   void addOwn(const geometry_msgs::TransformStamped& transform);
@@ -53,9 +56,9 @@ public:
 
 private:
   void onTransforms(const ros::MessageEvent<topic_tools::ShapeShifter const>& event, bool is_static);
+  void noteTime();  // a jump back in ROS time clears the buffer, as tf2_ros does
 
   tf2_ros::Buffer buffer_;
-  ros::CallbackQueue* queue_;
   ros::Subscriber tf_subscriber_;
   ros::Subscriber tf_static_subscriber_;
   std::string own_name_;
