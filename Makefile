@@ -9,7 +9,7 @@ ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 WS := $(ROOT)/catkin_ws
 CATKIN_ARGS := -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test test-repeat test-loaded demo bench bench-accuracy soak lint clean
+.PHONY: deps build test test-repeat test-loaded demo bench bench-accuracy bench-consistency soak lint clean
 
 # How many runs test-repeat and test-loaded make (make test-repeat RUNS=20).
 RUNS ?= 10
@@ -41,6 +41,10 @@ bench: build
 
 bench-accuracy: build
 	@$(ROOT)/bench/accuracy
+
+# Monte-Carlo NEES and ATE of the odom filters over randomized worlds, offline (ARGS="--runs 10" for fewer).
+bench-consistency: build
+	@$(ROOT)/bench/consistency $(ARGS)
 
 # A benchmark, not a test: two simulated hours of the long outdoor route (bench/soak --help).
 soak: build

@@ -1,6 +1,5 @@
 """Node encoder_odometry: the Galileo encoder board's counts to nav_msgs/Odometry
 on `wheel/odom` (and odom -> base_link when ~publish_tf)."""
-import math
 from collections import namedtuple
 
 import rospy
@@ -12,14 +11,7 @@ from nav_msgs.msg import Odometry
 
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.parameters import ParameterError
-from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
-from wheelchair_localization.protocols.encoder_counts import EncoderCountTracker
-from wheelchair_localization.protocols.galileo import BootFrame, GalileoDecoder
-
-# Odometry says nothing about height, roll and pitch: "unknown", not "zero".
-UNOBSERVED_VARIANCE = 1e6
-# The chair cannot move sideways or vertically, nor roll or pitch on its wheels' rotation.
-CONSTRAINED_VARIANCE = 1e-6
+from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 
 EncoderOdometryParameters = namedtuple('EncoderOdometryParameters', [
     'port', 'baud', 'frame_id', 'child_frame_id', 'publish_tf', 'counts_per_revolution',
@@ -76,14 +68,7 @@ def load_parameters(reader):
 class EncoderOdometryDriver(object):
     def __init__(self, parameters):
         self.parameters = parameters
-        geometry = DiffDriveGeometry(parameters.counts_per_revolution, parameters.encoder_wheel_diameter_m,
-                                     parameters.wheel_base_m, parameters.left_diameter_factor,
-                                     parameters.right_diameter_factor, parameters.wheel_base_factor)
-        self.odometry = DiffDriveOdometry(geometry, parameters.left_variance_per_m, parameters.right_variance_per_m)
-        max_counts_per_s = parameters.max_wheel_speed_mps / min(geometry.left_metres_per_count,
-                                                                geometry.right_metres_per_count)
-        self.tracker = EncoderCountTracker(max_counts_per_s, parameters.max_frame_gap_s)
-        self.decoder = GalileoDecoder()
+        self.converter = EncoderOdometryConverter(parameters, on_boot=self._check_boot)
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
         self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=50)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster() if parameters.publish_tf else None
@@ -92,19 +77,11 @@ class EncoderOdometryDriver(object):
         self.clock = node_support.ClockGate('encoder_odometry')
 
     def _on_connect(self, link):
-        # Bytes of a frame cut by the disconnection must not join the next frame.
-        self.decoder.discard_partial()
+        self.converter.discard_partial()
 
     def on_bytes(self, data):
-        stamp = self.clock.stamp()
-        for frame in self.decoder.feed(data):
-            if isinstance(frame, BootFrame):
-                self._check_boot(frame)
-            delta = self.tracker.update(frame)
-            if delta is not None:
-                self.odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
-                if stamp is not None:
-                    self.publish(stamp)
+        for message in self.converter.feed(data, self.clock.stamp()):
+            self.publish(message)
 
     def _check_boot(self, boot):
         rospy.loginfo('encoder board booted: protocol %d, %d counts/rev, %d us period', boot.protocol_version,
@@ -113,57 +90,30 @@ class EncoderOdometryDriver(object):
             rospy.logwarn('encoder board counts %d per revolution but ~counts_per_revolution is %d',
                           boot.counts_per_revolution, self.parameters.counts_per_revolution)
 
-    def publish(self, stamp):
-        odometry = self.odometry
-        message = Odometry()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
-        message.child_frame_id = self.parameters.child_frame_id
-        message.pose.pose.position.x = odometry.x_m
-        message.pose.pose.position.y = odometry.y_m
-        message.pose.pose.orientation.z = math.sin(0.5 * odometry.heading_rad)
-        message.pose.pose.orientation.w = math.cos(0.5 * odometry.heading_rad)
-        pose_covariance = [0.0] * 36
-        planar = (0, 1, 5)  # x, y, yaw in the 6x6 (x y z roll pitch yaw)
-        for row, i in enumerate(planar):
-            for column, j in enumerate(planar):
-                pose_covariance[6 * i + j] = float(odometry.covariance[row, column])
-        for i in (2, 3, 4):
-            pose_covariance[7 * i] = UNOBSERVED_VARIANCE
-        message.pose.covariance = pose_covariance
-        message.twist.twist.linear.x = odometry.linear_velocity_mps
-        message.twist.twist.angular.z = odometry.angular_velocity_radps
-        twist_covariance = [0.0] * 36
-        velocity = (0, 5)  # vx, vyaw
-        for row, i in enumerate(velocity):
-            for column, j in enumerate(velocity):
-                twist_covariance[6 * i + j] = float(odometry.velocity_covariance[row, column])
-        for i in (1, 2, 3, 4):
-            twist_covariance[7 * i] = CONSTRAINED_VARIANCE
-        message.twist.covariance = twist_covariance
+    def publish(self, message):
         self.publisher.publish(message)
         self.published += 1
         if self.tf_broadcaster is not None:
             transform = TransformStamped()
             transform.header = message.header
             transform.child_frame_id = message.child_frame_id
-            transform.transform.translation.x = odometry.x_m
-            transform.transform.translation.y = odometry.y_m
+            transform.transform.translation.x = message.pose.pose.position.x
+            transform.transform.translation.y = message.pose.pose.position.y
             transform.transform.rotation = message.pose.pose.orientation
             self.tf_broadcaster.sendTransform(transform)
 
     def _diagnose(self, stat):
         stat.summary(DiagnosticStatus.OK, 'counting')
         if node_support.report_link(stat, self.link, self.clock):
-            if self.tracker.implausible or self.decoder.crc_errors:
+            if self.converter.tracker.implausible or self.converter.decoder.crc_errors:
                 stat.summary(DiagnosticStatus.WARN, 'rejected frames or deltas (see counts)')
-        tracker, decoder = self.tracker, self.decoder
+        tracker, decoder = self.converter.tracker, self.converter.decoder
         node_support.add_counts(stat, (('frames decoded', decoder.frames_decoded), ('crc errors', decoder.crc_errors),
                             ('bytes skipped', decoder.bytes_skipped), ('missed frames', tracker.missed_frames),
                             ('duplicate frames', tracker.duplicates), ('board resets', tracker.resets),
                             ('implausible deltas', tracker.implausible), ('long gaps', tracker.long_gaps),
                             ('odometry published', self.published),
-                            ('distance travelled (m)', '%.3f' % self.odometry.distance_m)))
+                            ('distance travelled (m)', '%.3f' % self.converter.odometry.distance_m)))
         return stat
 
     def spin(self):

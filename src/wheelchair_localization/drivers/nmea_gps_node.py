@@ -7,11 +7,12 @@ from collections import namedtuple
 import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import TwistWithCovarianceStamped
-from sensor_msgs.msg import NavSatFix, NavSatStatus, TimeReference
+from sensor_msgs.msg import NavSatFix, TimeReference
 
 from wheelchair_localization.drivers import node_support
-from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX, FixAssembler, Fix, GpsTime, UereTable, Velocity
-from wheelchair_localization.protocols.nmea import NmeaStreamParser, sirf_switch_to_nmea_command
+from wheelchair_localization.drivers.nmea_gps_converter import NmeaGpsConverter
+from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX
+from wheelchair_localization.protocols.nmea import sirf_switch_to_nmea_command
 
 GpsParameters = namedtuple('GpsParameters', [
     'port', 'baud', 'frame_id', 'time_ref_source', 'uere_gps_m', 'uere_sbas_m', 'uere_rtk_float_m',
@@ -43,11 +44,7 @@ def load_parameters(reader):
 class NmeaGpsDriver(object):
     def __init__(self, parameters):
         self.parameters = parameters
-        self.parser = NmeaStreamParser()
-        self.assembler = FixAssembler(
-            UereTable(parameters.uere_gps_m, parameters.uere_sbas_m, parameters.uere_rtk_float_m,
-                      parameters.uere_rtk_fixed_m),
-            parameters.velocity_std_dev_mps, parameters.min_speed_for_course_mps)
+        self.converter = NmeaGpsConverter(parameters)
         self.fix_publisher = rospy.Publisher('fix', NavSatFix, queue_size=10)
         self.velocity_publisher = rospy.Publisher('vel', TwistWithCovarianceStamped, queue_size=10)
         self.time_publisher = rospy.Publisher('time_reference', TimeReference, queue_size=10)
@@ -61,23 +58,21 @@ class NmeaGpsDriver(object):
         self.updater = node_support.diagnostics_updater('nmea_gps@%s' % parameters.port, 'gps', self._diagnose)
 
     def _on_connect(self, link):
-        self.parser.discard_partial()
-        self.assembler.forget_receiver()
+        self.converter.forget_receiver()
 
     def on_bytes(self, data):
-        stamp = self.clock.stamp()
-        for sentence in self.parser.feed(data):
-            for record in self.assembler.feed(sentence):
-                if stamp is None:
-                    continue
-                if isinstance(record, Fix):
-                    self._publish_fix(record, stamp)
-                elif isinstance(record, Velocity):
-                    self._publish_velocity(record, stamp)
-                elif isinstance(record, GpsTime):
-                    self._publish_time(record, stamp)
-        if self.parser.sirf_binary > self._sirf_seen:
-            self._sirf_seen = self.parser.sirf_binary
+        messages = self.converter.feed(data, self.clock.stamp())
+        for message in messages.fixes:
+            self.fix_publisher.publish(message)
+            self.last_status = message.status.status
+            self.published_fixes += 1
+        for message in messages.velocities:
+            self.velocity_publisher.publish(message)
+        for message in messages.times:
+            self.time_publisher.publish(message)
+        parser = self.converter.parser
+        if parser.sirf_binary > self._sirf_seen:
+            self._sirf_seen = parser.sirf_binary
             self._on_sirf_binary()
 
     def _on_sirf_binary(self):
@@ -91,42 +86,8 @@ class NmeaGpsDriver(object):
             if self.link.write(sirf_switch_to_nmea_command(self.parameters.baud)):
                 self.sirf_switch_commands += 1
 
-    def _publish_fix(self, fix, stamp):
-        message = NavSatFix()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
-        message.status.status = fix.status
-        message.status.service = NavSatStatus.SERVICE_GPS
-        message.latitude, message.longitude, message.altitude = fix.latitude_deg, fix.longitude_deg, fix.altitude_m
-        message.position_covariance = list(fix.covariance)
-        message.position_covariance_type = fix.covariance_type
-        self.fix_publisher.publish(message)
-        self.last_status = fix.status
-        self.published_fixes += 1
-
-    def _publish_velocity(self, velocity, stamp):
-        message = TwistWithCovarianceStamped()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
-        message.twist.twist.linear.x = velocity.east_mps
-        message.twist.twist.linear.y = velocity.north_mps
-        covariance = [0.0] * 36
-        covariance[0] = covariance[7] = velocity.variance_m2ps2
-        for i in (2, 3, 4, 5):
-            covariance[7 * i] = 1e6  # not measured by a GPS
-        message.twist.covariance = covariance
-        self.velocity_publisher.publish(message)
-
-    def _publish_time(self, gps_time, stamp):
-        message = TimeReference()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
-        message.time_ref = rospy.Time.from_sec(gps_time.unix_time_s)
-        message.source = self.parameters.time_ref_source
-        self.time_publisher.publish(message)
-
     def _diagnose(self, stat):
-        parser, assembler = self.parser, self.assembler
+        parser, assembler = self.converter.parser, self.converter.assembler
         if parser.binary_mode_detected and parser.sentences == 0:
             stat.summary(DiagnosticStatus.ERROR, 'receiver sends SiRF binary, not NMEA')
         elif self.last_status is None or self.last_status == STATUS_NO_FIX:

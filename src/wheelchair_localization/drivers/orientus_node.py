@@ -1,7 +1,6 @@
 """Node orientus_driver: Advanced Navigation Orientus (ANPP over serial) to
 sensor_msgs/Imu on `imu/data` and sensor_msgs/MagneticField on `imu/mag`,
 in ENU/FLU (REP-103, REP-145)."""
-import math
 from collections import namedtuple
 
 import rospy
@@ -9,10 +8,10 @@ import yaml
 from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import Imu, MagneticField
 
-from wheelchair_localization.calibration import magcal, magcal_tool
+from wheelchair_localization.calibration import magcal_tool
 from wheelchair_localization.drivers import node_support
+from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.parameters import ParameterError
-from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
 from wheelchair_localization.protocols import anpp
 
 OrientusParameters = namedtuple('OrientusParameters', [
@@ -90,78 +89,38 @@ def configuration_packets(rate_hz, packet_timer_period_us):
 class OrientusDriver(object):
     def __init__(self, parameters):
         self.parameters = parameters
-        self.decoder = anpp.AnppDecoder()
-        self.interpreter = anpp.PacketInterpreter()
-        self.assembler = OrientusSampleAssembler(
-            math.radians(parameters.roll_pitch_std_dev_deg), math.radians(parameters.heading_std_dev_deg),
-            parameters.angular_velocity_std_dev_radps, parameters.linear_acceleration_std_dev_mps2,
-            parameters.magnetic_field_std_dev_tesla, parameters.use_device_std_dev)
+        self.converter = OrientusConverter(parameters, on_refused=self._on_refused)
         # A second of samples at the device's 1 kHz: one serial read can carry a burst of them, and rospy
         # drops the oldest beyond the queue while its sending thread is held up (a loaded machine lost 6 of
         # 282 with 100).
         self.imu_publisher = rospy.Publisher('imu/data', Imu, queue_size=1000)
         self.mag_publisher = rospy.Publisher('imu/mag', MagneticField, queue_size=1000)
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
-        self.device_information = None
         self.published = 0
         self.clock = node_support.ClockGate('orientus_driver')
         self.updater = node_support.diagnostics_updater('orientus@%s' % parameters.port, 'orientus', self._diagnose)
 
     def _on_connect(self, link):
-        self.decoder.discard_partial()
+        self.converter.discard_partial()
         if self.parameters.configure_device:
             for packet in configuration_packets(self.parameters.rate_hz, self.parameters.packet_timer_period_us):
                 link.write(packet)
 
+    @staticmethod
+    def _on_refused(packet_id, result):
+        rospy.logwarn('orientus refused packet %d (result %d)', packet_id, result)
+
     def on_bytes(self, data):
-        stamp = self.clock.stamp()
-        for packet in self.decoder.feed(data):
-            record = self.interpreter.interpret(packet)
-            if record is None:
-                continue
-            if isinstance(record, anpp.DeviceInformation):
-                self.device_information = record
-                continue
-            if isinstance(record, anpp.Acknowledge) and record.result != 0:
-                rospy.logwarn('orientus refused packet %d (result %d)', record.packet_id, record.result)
-                continue
-            sample, magnetic = self.assembler.feed(record)
-            if stamp is None:
-                continue
-            if sample is not None:
-                self._publish_imu(sample, stamp)
-            if magnetic is not None:
-                self._publish_magnetic(magnetic, stamp)
-
-    def _publish_imu(self, sample, stamp):
-        message = Imu()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
-        w, x, y, z = sample.orientation_enu_flu
-        message.orientation.w, message.orientation.x, message.orientation.y, message.orientation.z = w, x, y, z
-        message.orientation_covariance = _diagonal(sample.orientation_variance_rad2)
-        (message.angular_velocity.x, message.angular_velocity.y,
-         message.angular_velocity.z) = sample.angular_velocity_flu_radps
-        message.angular_velocity_covariance = _diagonal((sample.angular_velocity_variance,) * 3)
-        (message.linear_acceleration.x, message.linear_acceleration.y,
-         message.linear_acceleration.z) = sample.linear_acceleration_flu_mps2
-        message.linear_acceleration_covariance = _diagonal((sample.linear_acceleration_variance,) * 3)
-        self.imu_publisher.publish(message)
-        self.published += 1
-
-    def _publish_magnetic(self, magnetic, stamp):
-        message = MagneticField()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
-        field = magnetic.field_flu_tesla
-        if self.parameters.magnetic_calibration is not None:
-            field = tuple(float(v) for v in magcal.apply(self.parameters.magnetic_calibration, field))
-        message.magnetic_field.x, message.magnetic_field.y, message.magnetic_field.z = field
-        message.magnetic_field_covariance = _diagonal((magnetic.variance_tesla2,) * 3)
-        self.mag_publisher.publish(message)
+        imu_messages, magnetic_messages = self.converter.feed(data, self.clock.stamp())
+        for message in imu_messages:
+            self.imu_publisher.publish(message)
+        self.published += len(imu_messages)
+        for message in magnetic_messages:
+            self.mag_publisher.publish(message)
 
     def _diagnose(self, stat):
-        assembler, decoder, interpreter = self.assembler, self.decoder, self.interpreter
+        converter = self.converter
+        assembler, decoder, interpreter = converter.assembler, converter.decoder, converter.interpreter
         flags = anpp.active_status_flags(assembler.system_status)
         serious = [f for f in flags if 'failure' in f or 'over range' in f]
         if serious:
@@ -175,9 +134,9 @@ class OrientusDriver(object):
         stat.add('filter status', '0x%04x' % assembler.filter_status)
         stat.add('orientation initialised', bool(assembler.filter_status & anpp.FILTER_STATUS_ORIENTATION_INITIALISED))
         stat.add('heading initialised', bool(assembler.filter_status & anpp.FILTER_STATUS_HEADING_INITIALISED))
-        if self.device_information is not None:
-            stat.add('device id', self.device_information.device_id)
-            stat.add('serial number', self.device_information.serial_number.hex())
+        if converter.device_information is not None:
+            stat.add('device id', converter.device_information.device_id)
+            stat.add('serial number', converter.device_information.serial_number.hex())
         node_support.add_counts(stat, (('packets', decoder.packets), ('crc errors', decoder.crc_errors),
                             ('header lrc errors', decoder.lrc_errors), ('bytes skipped', decoder.bytes_skipped),
                             ('unknown packet ids', interpreter.unknown_ids), ('bad packet lengths', interpreter.bad_lengths),
@@ -191,13 +150,6 @@ class OrientusDriver(object):
 
     def spin(self):
         node_support.read_loop(self.link, self.on_bytes, self.updater.update)
-
-
-def _diagonal(variances):
-    matrix = [0.0] * 9
-    for i, variance in enumerate(variances):
-        matrix[4 * i] = variance
-    return matrix
 
 
 def main():

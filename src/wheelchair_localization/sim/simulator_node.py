@@ -62,8 +62,8 @@ def antenna_offset_from_urdf(urdf_xml, link):
     return None
 
 
-def _error_model(name, defaults):
-    overrides = rospy.get_param('~' + name, {})
+def _error_model(name, defaults, get_param):
+    overrides = get_param('~' + name, {})
     if not isinstance(overrides, dict):
         raise ParameterError('parameter ~%s must be a mapping of %s' % (name, ', '.join(defaults._fields)))
     try:
@@ -125,7 +125,8 @@ def load_faults(value, with_gps):
     return faults
 
 
-def load_parameters(reader):
+def load_parameters(reader, get_param=rospy.get_param):
+    """`get_param(name, default)`: rospy's, or a plain lookup for a run without a master (offline_run)."""
     route_name = reader.text('route', 'corridor_loop')
     seed = reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True)
     try:
@@ -136,7 +137,7 @@ def load_parameters(reader):
     except (RouteError, ValueError) as error:
         raise ParameterError('parameter ~route: %s' % error)
     antenna = DEFAULT_GEOMETRY.gps_antenna_offset_m
-    description = rospy.get_param('robot_description', '')
+    description = get_param('robot_description', '')
     if description:
         antenna = antenna_offset_from_urdf(description, reader.text('gps_frame_id', 'gps_link')) or antenna
     geometry = ChairGeometry(
@@ -145,7 +146,7 @@ def load_parameters(reader):
                       maximum=2.0),
         reader.number('counts_per_revolution', DEFAULT_GEOMETRY.counts_per_revolution, minimum=1,
                       maximum=1 << 20, integer=True), antenna)
-    wait_for_topics = rospy.get_param('~wait_for_topics', [])
+    wait_for_topics = get_param('~wait_for_topics', [])
     if not isinstance(wait_for_topics, list) or not all(isinstance(t, str) for t in wait_for_topics):
         raise ParameterError('parameter ~wait_for_topics must be a list of topic names')
     with_gps = reader.choice('with_gps', 'auto', ('auto', True, False))
@@ -173,14 +174,14 @@ def load_parameters(reader):
         encoder_baud=reader.baud('encoder_baud', 115200), imu_baud=reader.baud('imu_baud', 115200),
         gps_baud=reader.baud('gps_baud', 4800), with_gps=None if with_gps == 'auto' else with_gps,
         geometry=geometry,
-        wheel_errors=_error_model('wheel_errors', error_defaults[0]),
-        imu_errors=_error_model('imu_errors', error_defaults[1]),
-        gps_errors=_error_model('gps_errors', error_defaults[2]),
+        wheel_errors=_error_model('wheel_errors', get_param=get_param, defaults=error_defaults[0]),
+        imu_errors=_error_model('imu_errors', get_param=get_param, defaults=error_defaults[1]),
+        gps_errors=_error_model('gps_errors', get_param=get_param, defaults=error_defaults[2]),
         world_frame=reader.frame_id('world_frame', 'world'),
         estimate_frame=reader.frame_id('estimate_frame', 'odom'),
         wait_for_topics=wait_for_topics,
         wait_timeout_s=reader.number('wait_timeout_s', 60.0, minimum=0.0, maximum=3600.0),
-        faults=load_faults(rospy.get_param('~faults', []), runs_with_gps))
+        faults=load_faults(get_param('~faults', []), runs_with_gps))
 
 
 class PacedPort(object):
@@ -218,6 +219,44 @@ class PacedPort(object):
             del self.queue[:count]
             self.allowance -= count
             self.bytes_sent += count
+
+
+def quaternion_from_rpy(roll_rad, pitch_rad, yaw_rad):
+    """(w, x, y, z) of Rz(yaw) Ry(pitch) Rx(roll)."""
+    cr, sr = math.cos(0.5 * roll_rad), math.sin(0.5 * roll_rad)
+    cp, sp = math.cos(0.5 * pitch_rad), math.sin(0.5 * pitch_rad)
+    cy, sy = math.cos(0.5 * yaw_rad), math.sin(0.5 * yaw_rad)
+    return (cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
+
+
+def world_frame_transform(parameters, stamp):
+    """world -> the estimate's frame (odom or map). That frame starts where the chair does; its yaw is the
+    compass', as the world's is."""
+    transform = TransformStamped()
+    transform.header.stamp = stamp
+    transform.header.frame_id = parameters.world_frame
+    transform.child_frame_id = parameters.estimate_frame
+    transform.transform.translation.x = parameters.route.start.x_m
+    transform.transform.translation.y = parameters.route.start.y_m
+    transform.transform.rotation.w = 1.0
+    return transform
+
+
+def truth_message(truth, stamp, world_frame):
+    """The simulator's true pose and velocity as ground_truth/odom."""
+    message = Odometry()
+    message.header.stamp = stamp
+    message.header.frame_id = world_frame
+    message.child_frame_id = 'base_link'
+    pose = truth.pose
+    message.pose.pose.position.x, message.pose.pose.position.y = pose.x_m, pose.y_m
+    message.pose.pose.position.z = pose.z_m
+    q = message.pose.pose.orientation
+    q.w, q.x, q.y, q.z = quaternion_from_rpy(pose.roll_rad, pose.pitch_rad, pose.yaw_rad)
+    message.twist.twist.linear.x = truth.linear_velocity_mps
+    message.twist.twist.angular.z = truth.angular_velocity_radps
+    return message
 
 
 class SimulatorNode(object):
@@ -319,38 +358,10 @@ class SimulatorNode(object):
             return False
 
     def publish_world_frame(self):
-        transform = TransformStamped()
-        transform.header.stamp = self.stamp()
-        transform.header.frame_id = self.parameters.world_frame
-        transform.child_frame_id = self.parameters.estimate_frame
-        # The estimate's frame starts where the chair does; its yaw is the compass', as the world's is.
-        transform.transform.translation.x = self.parameters.route.start.x_m
-        transform.transform.translation.y = self.parameters.route.start.y_m
-        transform.transform.rotation.w = 1.0
-        self.static_broadcaster.sendTransform(transform)
+        self.static_broadcaster.sendTransform(world_frame_transform(self.parameters, self.stamp()))
 
     def publish_truth(self):
-        truth = self.simulator.truth
-        message = Odometry()
-        message.header.stamp = self.stamp()
-        message.header.frame_id = self.parameters.world_frame
-        message.child_frame_id = 'base_link'
-        pose = truth.pose
-        message.pose.pose.position.x, message.pose.pose.position.y = pose.x_m, pose.y_m
-        message.pose.pose.position.z = pose.z_m
-        if pose.roll_rad == 0.0 and pose.pitch_rad == 0.0:
-            message.pose.pose.orientation.z = math.sin(0.5 * pose.yaw_rad)
-            message.pose.pose.orientation.w = math.cos(0.5 * pose.yaw_rad)
-        else:  # on a slope: Rz(yaw) Ry(pitch) Rx(roll)
-            q = message.pose.pose.orientation
-            cr, sr = math.cos(0.5 * pose.roll_rad), math.sin(0.5 * pose.roll_rad)
-            cp, sp = math.cos(0.5 * pose.pitch_rad), math.sin(0.5 * pose.pitch_rad)
-            cy, sy = math.cos(0.5 * pose.yaw_rad), math.sin(0.5 * pose.yaw_rad)
-            q.w, q.x = cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy
-            q.y, q.z = cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy
-        message.twist.twist.linear.x = truth.linear_velocity_mps
-        message.twist.twist.angular.z = truth.angular_velocity_radps
-        self.truth_publisher.publish(message)
+        self.truth_publisher.publish(truth_message(self.simulator.truth, self.stamp(), self.parameters.world_frame))
 
     def run(self):
         p, simulator = self.parameters, self.simulator

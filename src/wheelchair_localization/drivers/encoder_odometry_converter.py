@@ -1,0 +1,82 @@
+"""The encoder board's bytes to nav_msgs/Odometry, without ROS I/O: what
+encoder_odometry publishes, and what an in-process simulated run records
+(sim/offline_run.py). Frames decoded, deltas checked, differential-drive
+odometry integrated, each delta's message built."""
+import math
+
+from nav_msgs.msg import Odometry
+
+from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
+from wheelchair_localization.protocols.encoder_counts import EncoderCountTracker
+from wheelchair_localization.protocols.galileo import BootFrame, GalileoDecoder
+
+# Odometry says nothing about height, roll and pitch: "unknown", not "zero".
+UNOBSERVED_VARIANCE = 1e6
+# The chair cannot move sideways or vertically, nor roll or pitch on its wheels' rotation.
+CONSTRAINED_VARIANCE = 1e-6
+
+
+class EncoderOdometryConverter(object):
+    """`parameters`: an EncoderOdometryParameters (encoder_odometry_node.load_parameters)."""
+
+    def __init__(self, parameters, on_boot=None):
+        self.parameters = parameters
+        geometry = DiffDriveGeometry(parameters.counts_per_revolution, parameters.encoder_wheel_diameter_m,
+                                     parameters.wheel_base_m, parameters.left_diameter_factor,
+                                     parameters.right_diameter_factor, parameters.wheel_base_factor)
+        self.odometry = DiffDriveOdometry(geometry, parameters.left_variance_per_m, parameters.right_variance_per_m)
+        max_counts_per_s = parameters.max_wheel_speed_mps / min(geometry.left_metres_per_count,
+                                                                geometry.right_metres_per_count)
+        self.tracker = EncoderCountTracker(max_counts_per_s, parameters.max_frame_gap_s)
+        self.decoder = GalileoDecoder()
+        self.on_boot = on_boot or (lambda boot: None)
+        self.converted = 0
+
+    def discard_partial(self):
+        """Bytes of a frame cut by a disconnection must not join the next frame."""
+        self.decoder.discard_partial()
+
+    def feed(self, data, stamp):
+        """The odometry messages the bytes complete, stamped `stamp`; with stamp None (no clock yet) the
+        odometry still integrates but no message is made."""
+        messages = []
+        for frame in self.decoder.feed(data):
+            if isinstance(frame, BootFrame):
+                self.on_boot(frame)
+            delta = self.tracker.update(frame)
+            if delta is not None:
+                self.odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
+                if stamp is not None:
+                    messages.append(self.message(stamp))
+        return messages
+
+    def message(self, stamp):
+        odometry = self.odometry
+        message = Odometry()
+        message.header.stamp = stamp
+        message.header.frame_id = self.parameters.frame_id
+        message.child_frame_id = self.parameters.child_frame_id
+        message.pose.pose.position.x = odometry.x_m
+        message.pose.pose.position.y = odometry.y_m
+        message.pose.pose.orientation.z = math.sin(0.5 * odometry.heading_rad)
+        message.pose.pose.orientation.w = math.cos(0.5 * odometry.heading_rad)
+        pose_covariance = [0.0] * 36
+        planar = (0, 1, 5)  # x, y, yaw in the 6x6 (x y z roll pitch yaw)
+        for row, i in enumerate(planar):
+            for column, j in enumerate(planar):
+                pose_covariance[6 * i + j] = float(odometry.covariance[row, column])
+        for i in (2, 3, 4):
+            pose_covariance[7 * i] = UNOBSERVED_VARIANCE
+        message.pose.covariance = pose_covariance
+        message.twist.twist.linear.x = odometry.linear_velocity_mps
+        message.twist.twist.angular.z = odometry.angular_velocity_radps
+        twist_covariance = [0.0] * 36
+        velocity = (0, 5)  # vx, vyaw
+        for row, i in enumerate(velocity):
+            for column, j in enumerate(velocity):
+                twist_covariance[6 * i + j] = float(odometry.velocity_covariance[row, column])
+        for i in (1, 2, 3, 4):
+            twist_covariance[7 * i] = CONSTRAINED_VARIANCE
+        message.twist.covariance = twist_covariance
+        self.converted += 1
+        return message

@@ -1,0 +1,65 @@
+"""`make bench-consistency`: Monte-Carlo consistency and accuracy of the odom filters over randomized
+worlds, every run written in-process (sim/offline_run.py) and filtered by ekf_offline: the
+robot_localization-configured baseline and the wheelchair model on the same runs, held-out seeds unless
+--development. Prints per route family the median and 90th-percentile ATE, and the position (2 dof) and
+heading (1 dof) NEES averaged over the runs at each common time against the two-sided 95% chi-square
+bounds of that average; exits non-zero when the wheelchair model's NEES misses them."""
+import argparse
+import sys
+import time
+
+import numpy as np
+
+from wheelchair_localization.evaluation import offline_experiments, provenance
+from wheelchair_localization.evaluation.monte_carlo_consistency import consistent
+from wheelchair_localization.sim.randomized_world import development_seeds, held_out_seeds
+
+
+def format_judgement(result):
+    return 'mean %6.2f, %3.0f%% of %3d times in [%.2f, %.2f]' % (
+        result.mean, 100.0 * result.share_within, result.times, result.low, result.high)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--runs', type=int, default=50, help='runs per route family (default 50)')
+    parser.add_argument('--family', action='append', choices=list(offline_experiments.FAMILIES),
+                        help='route families (default: all)')
+    parser.add_argument('--development', action='store_true', help='development seeds instead of held-out ones')
+    args = parser.parse_args(argv)
+    if args.runs < 2:
+        parser.error('--runs must be at least 2 (a Monte-Carlo average needs runs)')
+    seeds = development_seeds(args.runs) if args.development else held_out_seeds(args.runs)
+    print(provenance.line('make bench-consistency ARGS="%s"' % ' '.join(argv if argv is not None else sys.argv[1:])))
+    print('%d %s seeds per family (%d..%d)' % (args.runs, 'development' if args.development else 'held-out',
+                                              seeds[0], seeds[-1]))
+    missed = []
+    for family in args.family or list(offline_experiments.FAMILIES):
+        started = time.time()
+        results = offline_experiments.run_family(family, seeds)
+        print('\n%s (%s): %d runs, %.0f-%.0f m, %.0f s' % (
+            family, offline_experiments.FAMILIES[family], len(results), min(r.distance_m for r in results),
+            max(r.distance_m for r in results), time.time() - started))
+        print('  dead reckoning: median ATE %.3f m' % np.median([r.dead_reckoning_ate_m for r in results]))
+        summaries = offline_experiments.summarize(results)
+        for summary in summaries:
+            print('  %-8s ATE median %.3f m, p90 %.3f m | position NEES %s | heading NEES %s' % (
+                summary.filter, summary.median_ate_m, summary.p90_ate_m, format_judgement(summary.position),
+                format_judgement(summary.heading)))
+            if summary.filter == 'chair':
+                for name, judgement in (('position', summary.position), ('heading', summary.heading)):
+                    if not consistent(judgement):
+                        missed.append('%s: chair %s NEES' % (family, name))
+        by_filter = {s.filter: s for s in summaries}
+        if 'baseline' in by_filter and 'chair' in by_filter:
+            ratios = [r.filters['chair'].ate_m / r.filters['baseline'].ate_m for r in results]
+            print('  chair / baseline ATE: median of the ratios %.2f, worst %.2f' % (np.median(ratios), max(ratios)))
+    if missed:
+        print('\nNOT MET: ' + '; '.join(missed))
+        return 1
+    print('\nall NEES targets met')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,132 @@
+"""Many simulated runs, each written by sim/offline_run.py and filtered by
+ekf_offline with each configuration: accuracy (ATE after rigid alignment) and
+consistency (position and heading NEES against the truth in the filter's own
+frame, no alignment) per run, and their Monte-Carlo judgement per route family
+(evaluation/monte_carlo_consistency.py). ROS-free apart from rosbag and the
+ekf_offline executable.
+"""
+import os
+import shutil
+import tempfile
+from collections import OrderedDict, namedtuple
+
+import numpy as np
+
+from wheelchair_localization.bag_replay import replay_bag_offline
+from wheelchair_localization.evaluation import metrics, trajectory
+from wheelchair_localization.evaluation.monte_carlo_consistency import judge
+from wheelchair_localization.sim.offline_run import PACKAGE_DIR, simulate_to_bag
+
+CONFIG_DIR = os.path.join(PACKAGE_DIR, 'config')
+TRUTH = '/ground_truth/odom'
+WHEELS = '/wheel/odom'
+FILTERED = '/odometry/filtered'
+
+# Each route family: the route (a file of config/routes or generated:<family>) and whether the run is indoors.
+FAMILIES = OrderedDict([
+    ('indoor corridor', 'generated:indoor'),
+    ('outdoor quad', 'outdoor_quad'),
+    ('outdoor curves', 'outdoor_curves'),
+    ('doorways', 'corridor_doorways'),
+])
+
+
+def filter_configurations(environment):
+    """label -> the YAML files of each filter, as the launch files load them (without GPS: odom filter)."""
+    chair = [os.path.join(CONFIG_DIR, 'ekf_odom_chair.yaml')]
+    if environment == 'indoor':
+        chair.append(os.path.join(CONFIG_DIR, 'ekf_odom_chair_indoor.yaml'))
+    return OrderedDict([('baseline', [os.path.join(CONFIG_DIR, 'ekf_odom.yaml')]), ('chair', chair)])
+
+
+# Per filter and run: ATE, loop closure, and the NEES at the family's common times (NaN past the run's end).
+FilterRun = namedtuple('FilterRun', 'ate_m closure_m position_nees heading_nees cpu_s')
+RunResult = namedtuple('RunResult', 'family seed distance_m simulated_s dead_reckoning_ate_m filters')
+
+
+def read_states(bag_path, topic=FILTERED):
+    """Rows of (t, x, y, yaw, var x, cov xy, var y, var yaw) of an Odometry topic."""
+    import rosbag
+    rows = []
+    with rosbag.Bag(bag_path) as bag:
+        for _, message, _ in bag.read_messages(topics=[topic]):
+            c = message.pose.covariance
+            pose = message.pose.pose
+            rows.append((message.header.stamp.to_sec(), pose.position.x, pose.position.y,
+                         trajectory.yaw_of(pose.orientation), c[0], c[1], c[7], c[35]))
+    return np.array(rows) if rows else np.zeros((0, 8))
+
+
+def nees_at(states, truth, start_xy_m, times_s):
+    """Position (2 dof) and heading (1 dof) NEES at absolute times; NaN outside the estimate's span. The
+    estimate's frame is the truth's, moved to the start (its yaw is the world's, see the simulator)."""
+    position = np.full(len(times_s), np.nan)
+    heading = np.full(len(times_s), np.nan)
+    if len(states) < 2:
+        return position, heading
+    inside = (times_s >= states[0, 0]) & (times_s <= states[-1, 0]) & (times_s <= truth.t_s[-1])
+    times = times_s[inside]
+    index = np.searchsorted(states[:, 0], times).clip(0, len(states) - 1)
+    rows = states[index]
+    # The estimate at the state's own stamp, the truth there too: the nearest later state is at most a cycle on.
+    true_x = np.interp(rows[:, 0], truth.t_s, truth.x_m) - start_xy_m[0]
+    true_y = np.interp(rows[:, 0], truth.t_s, truth.y_m) - start_xy_m[1]
+    true_yaw = np.interp(rows[:, 0], truth.t_s, np.unwrap(truth.yaw_rad))
+    ex, ey = rows[:, 1] - true_x, rows[:, 2] - true_y
+    determinant = rows[:, 4] * rows[:, 6] - rows[:, 5] ** 2
+    position[inside] = (rows[:, 6] * ex * ex - 2.0 * rows[:, 5] * ex * ey + rows[:, 4] * ey * ey) / determinant
+    heading_error = np.angle(np.exp(1j * (rows[:, 3] - true_yaw)))
+    heading[inside] = heading_error ** 2 / rows[:, 7]
+    return position, heading
+
+
+def run_one(family, route, seed, times_after_start_s, workdir, world='randomized'):
+    """One simulated run of `route` (seed, randomized world) through every filter of its environment."""
+    bag = os.path.join(workdir, '%s_%d.bag' % (family.replace(' ', '_'), seed))
+    run = simulate_to_bag(bag, route, seed, world, with_gps=False)
+    recorded = trajectory.read_bag(bag, [TRUTH, WHEELS])
+    truth = recorded[TRUTH]
+    times = truth.t_s[0] + np.asarray(times_after_start_s, dtype=float)
+    filters = OrderedDict()
+    for label, configs in filter_configurations(run.environment).items():
+        output = bag + '.' + label + '.bag'
+        result = replay_bag_offline(bag, configs, output)
+        estimate = trajectory.read_bag(output, [FILTERED])[FILTERED]
+        score = metrics.score(estimate, truth)
+        position, heading = nees_at(read_states(output), truth, run.start_xy_m, times)
+        filters[label] = FilterRun(score.ate_rms_m, score.loop_closure_m, position, heading, result.cpu_s)
+        os.remove(output)
+    dead_reckoning = metrics.score(recorded[WHEELS], truth).ate_rms_m
+    os.remove(bag)
+    return RunResult(family, seed, run.distance_m, run.simulated_s, dead_reckoning, filters)
+
+
+def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=600.0, progress=None):
+    """Every seed's run of a family; NEES every spacing_s from skip_s on (up to horizon_s)."""
+    route = FAMILIES[family]
+    times = np.arange(skip_s, horizon_s, spacing_s)
+    workdir = tempfile.mkdtemp(prefix='offline_experiments_')
+    results = []
+    try:
+        for seed in seeds:
+            results.append(run_one(family, route, seed, times, workdir))
+            if progress:
+                progress(results[-1])
+    finally:
+        shutil.rmtree(workdir, ignore_errors=True)
+    return results
+
+
+FamilySummary = namedtuple('FamilySummary', 'family filter runs median_ate_m p90_ate_m position heading')
+
+
+def summarize(results):
+    """Per filter: median and 90th percentile ATE, and the Monte-Carlo judgement of its NEES."""
+    summaries = []
+    for label in results[0].filters:
+        ates = np.array([r.filters[label].ate_m for r in results])
+        position = np.array([r.filters[label].position_nees for r in results])
+        heading = np.array([r.filters[label].heading_nees for r in results])
+        summaries.append(FamilySummary(results[0].family, label, len(results), float(np.median(ates)),
+                                       float(np.percentile(ates, 90)), judge(position, 2), judge(heading, 1)))
+    return summaries

@@ -1,0 +1,85 @@
+"""An in-process simulated run (sim/offline_run.py) filtered by ekf_offline: the drivers' rates, the
+frames, the truth, and the odom filter's NEES against it (evaluation/offline_experiments.py)."""
+import numpy as np
+import pytest
+
+from wheelchair_localization.evaluation import offline_experiments, trajectory
+from wheelchair_localization.sim.offline_run import fixed_joints, simulate_to_bag
+
+SQUARE = """name: test_square
+environment: indoor
+cruise_speed_mps: 1.0
+turn_rate_dps: 45
+segments:
+  - {pause_s: 2.0}
+  - {forward_m: 4.0}
+  - {turn_deg: 90}
+  - {forward_m: 4.0}
+  - {turn_deg: 90}
+  - {forward_m: 4.0}
+  - {turn_deg: 90}
+  - {forward_m: 4.0}
+  - {turn_deg: 90}
+"""
+
+
+@pytest.fixture(scope='module')
+def square_run(tmp_path_factory):
+    directory = tmp_path_factory.mktemp('offline_run')
+    route = directory / 'square.yaml'
+    route.write_text(SQUARE)
+    return simulate_to_bag(str(directory / 'run.bag'), str(route), seed=1000003, world='randomized',
+                           settle_s=2.0)
+
+
+def test_the_drivers_rates_and_the_frames_are_those_of_the_live_chair(square_run):
+    import rosbag
+    with rosbag.Bag(square_run.bag) as bag:
+        info = bag.get_type_and_topic_info().topics
+        static = [m for _, m, _ in bag.read_messages(['/tf_static'])]
+    assert square_run.distance_m == pytest.approx(16.0, abs=0.05)
+    # The encoder board reports at 50 Hz and the Orientus is configured to 100 Hz of imu/data.
+    assert info['/wheel/odom'].message_count == pytest.approx(50 * square_run.simulated_s, rel=0.03)
+    assert info['/imu/data'].message_count == pytest.approx(100 * square_run.simulated_s, rel=0.03)
+    assert info['/ground_truth/odom'].message_count == pytest.approx(50 * square_run.simulated_s, rel=0.03)
+    assert '/fix' not in info  # indoors
+    children = {t.child_frame_id for t in static[0].transforms}
+    assert {'imu_link', 'gps_link', 'odom'} <= children
+
+
+def test_the_urdf_fixed_joints_are_read():
+    joints = fixed_joints('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="fixed">'
+                          '<parent link="a"/><child link="b"/><origin xyz="1 2 3" rpy="0 0 0.5"/></joint></robot>')
+    assert joints == [('a', 'b', (1.0, 2.0, 3.0), (0.0, 0.0, 0.5))]
+
+
+def test_filtered_in_its_own_frame_the_estimate_meets_the_truth(square_run, tmp_path):
+    from wheelchair_localization.bag_replay import replay_bag_offline
+    output = str(tmp_path / 'filtered.bag')
+    result = replay_bag_offline(square_run.bag, offline_experiments.filter_configurations('indoor')['chair'], output)
+    assert result.output_messages > 20 * square_run.simulated_s  # 30 Hz cycles, each with new data
+    truth = trajectory.read_bag(square_run.bag, [offline_experiments.TRUTH])[offline_experiments.TRUTH]
+    states = offline_experiments.read_states(output)
+    times = truth.t_s[0] + np.arange(5.0, square_run.simulated_s - 1.0, 2.0)
+    position, heading = offline_experiments.nees_at(states, truth, square_run.start_xy_m, times)
+    assert np.all(np.isfinite(position)) and np.all(np.isfinite(heading))
+    # The estimate's frame is the truth's moved to the start (15.7 m away for this seed): no alignment. The
+    # heading is the compass', disturbed indoors by up to 15 deg (0.26 rad) in a randomized world, so the
+    # position may be off by up to the path (16 m) times that, 4.2 m; a frame mix-up is off by the start
+    # offset or a rotation of the whole path.
+    index = np.searchsorted(states[:, 0], times)
+    at = states[index, 0]
+    true_x = np.interp(at, truth.t_s, truth.x_m) - square_run.start_xy_m[0]
+    true_y = np.interp(at, truth.t_s, truth.y_m) - square_run.start_xy_m[1]
+    error_m = np.hypot(states[index, 1] - true_x, states[index, 2] - true_y)
+    yaw_error = np.angle(np.exp(1j * (states[index, 3] - np.interp(at, truth.t_s, np.unwrap(truth.yaw_rad)))))
+    assert error_m.max() < 4.2 and np.abs(yaw_error).max() < 0.35
+
+
+def test_nees_outside_the_estimate_is_not_a_number():
+    truth = trajectory.Trajectory(np.array([0.0, 10.0]), np.zeros(2), np.zeros(2), np.zeros(2))
+    states = np.array([[2.0, 0.1, 0.0, 0.0, 0.01, 0.0, 0.01, 0.01], [4.0, 0.1, 0.0, 0.0, 0.01, 0.0, 0.01, 0.01]])
+    position, heading = offline_experiments.nees_at(states, truth, (0.0, 0.0), np.array([1.0, 3.0, 5.0]))
+    assert np.isnan(position[0]) and np.isnan(position[2])
+    assert position[1] == pytest.approx(0.1 ** 2 / 0.01)
+    assert heading[1] == pytest.approx(0.0)
