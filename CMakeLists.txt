@@ -84,7 +84,6 @@ add_library(${PROJECT_NAME}_ros
   src/ros/measurement_conversion.cpp
   src/ros/network_thread_clock.cpp
   src/ros/network_thread_cycles.cpp
-  src/ros/offline_runner.cpp
   src/ros/parameter_reading.cpp
   src/ros/parameter_source.cpp
   src/ros/sensor_subscriber.cpp
@@ -97,19 +96,24 @@ target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_chair ${PROJECT_NAME}_
 
 add_executable(ekf_node src/nodes/ekf_node.cpp)
 target_link_libraries(ekf_node ${PROJECT_NAME}_ros)
-add_executable(ekf_offline src/nodes/ekf_offline.cpp)
-target_link_libraries(ekf_offline ${PROJECT_NAME}_ros)
 
 # ROS-free geodesy: GeographicLib only.
 add_library(${PROJECT_NAME}_navsat src/navsat/geodetic_conversions.cpp src/navsat/navsat_transform.cpp)
 target_link_libraries(${PROJECT_NAME}_navsat ${GeographicLib_LIBRARIES})
 
-add_executable(navsat_transform_node src/nodes/navsat_transform_node.cpp src/ros/navsat_parameters.cpp
-  src/ros/navsat_transform_node.cpp)
+add_library(${PROJECT_NAME}_navsat_ros src/ros/navsat_engine.cpp src/ros/navsat_parameters.cpp)
+add_dependencies(${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_navsat ${PROJECT_NAME}_ros)
+add_executable(navsat_transform_node src/nodes/navsat_transform_node.cpp src/ros/navsat_transform_node.cpp)
 add_dependencies(navsat_transform_node ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
-target_link_libraries(navsat_transform_node ${PROJECT_NAME}_navsat ${PROJECT_NAME}_ros)
+target_link_libraries(navsat_transform_node ${PROJECT_NAME}_navsat_ros)
+add_library(${PROJECT_NAME}_offline src/ros/offline_runner.cpp)
+target_link_libraries(${PROJECT_NAME}_offline ${PROJECT_NAME}_navsat_ros)
+add_executable(ekf_offline src/nodes/ekf_offline.cpp)
+target_link_libraries(ekf_offline ${PROJECT_NAME}_offline)
 
 install(TARGETS ekf_node ekf_offline navsat_transform_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
+  ${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

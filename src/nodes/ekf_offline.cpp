@@ -1,11 +1,20 @@
-// ekf_offline: ekf_node on a bag, without a master (see offline_runner.h).
+// ekf_offline: ekf_node (and navsat_transform_node) on a bag, without a master (see offline_runner.h).
 //
 //   ekf_offline --config ekf.yaml [--config more.yaml] [--param name=value ...]
 //               [--namespace /ns] [--clock-hz 100] --output filtered.bag input.bag
+//   ekf_offline --pipeline nodes.yaml [--clock-hz 100] --output filtered.bag input.bag
 //
-// Parameters are read as ekf_node reads them from its private namespace (the
+// Parameters are read as the nodes read them from their private namespace (the
 // YAML files as `rosparam load` would put them there; later files and --param
-// override earlier ones); an invalid one stops it with the same message.
+// override earlier ones); an invalid one stops it with the same message. A
+// pipeline file lists nodes as a launch file would:
+//
+//   nodes:
+//     - {name: ekf_map, type: ekf, namespace: /chair, config: [ekf_map_chair.yaml],
+//        params: {publish_tf: false}, remap: {odometry/filtered: odometry/filtered_map}}
+//     - {name: navsat_transform, type: navsat, config: [navsat_transform.yaml], remap: {gps/fix: /fix}}
+//
+// (config paths relative to the pipeline file's directory).
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -14,6 +23,7 @@
 #include <rosbag/exceptions.h>
 
 #include "wheelchair_localization/ros/ekf_parameters.h"
+#include "wheelchair_localization/ros/navsat_parameters.h"
 #include "wheelchair_localization/ros/offline_runner.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 #include "wheelchair_localization/ros/yaml_parameters.h"
@@ -27,7 +37,8 @@ int usage(const std::string& problem)
 {
   std::cerr << "ekf_offline: " << problem << "\n"
             << "usage: ekf_offline --config ekf.yaml [--config more.yaml] [--param name=value ...]\n"
-            << "                   [--namespace /ns] [--clock-hz HZ] --output filtered.bag input.bag\n";
+            << "                   [--namespace /ns] [--clock-hz HZ] --output filtered.bag input.bag\n"
+            << "       ekf_offline --pipeline nodes.yaml [--clock-hz HZ] --output filtered.bag input.bag\n";
   return 2;
 }
 
@@ -43,23 +54,137 @@ void merge(wl::TreeParameterSource& into, const wl::TreeParameterSource& from)
 
 void printSummary(const wl::OfflineRunner& runner, const wl::OfflineSummary& summary)
 {
-  std::cout << "ekf_offline: " << summary.messages_read << " messages read, " << summary.messages_to_sensors
-            << " to sensors, " << summary.cycles << " cycles, " << summary.odometry_written
-            << " odometry messages written";
+  std::cout << "ekf_offline: " << summary.messages_read << " messages read, " << summary.messages_delivered
+            << " delivered to nodes, " << summary.cycles << " cycles, " << summary.outputs_written
+            << " outputs written";
   if (summary.messages_of_wrong_type > 0)
   {
     std::cout << ", " << summary.messages_of_wrong_type << " of the wrong type (not fused)";
   }
   std::cout << "\n";
-  const auto& counters = runner.engine().scheduler().sensorCounters();
-  const auto& sensors = runner.engine().parameters().sensors;
-  for (std::size_t i = 0; i < sensors.size() && i < counters.size(); ++i)
+  for (const auto& filter : runner.filters())
   {
-    const auto& c = counters[i];
-    std::cout << "  " << sensors[i].name << " (" << sensors[i].topic << "): " << c.received << " measurements, "
-              << c.fused << " fused, " << c.corrected_late << " corrected late, " << c.rejected_by_gate
-              << " rejected by the gate, " << c.rejected_invalid << " invalid, " << c.rejected_out_of_order
-              << " out of order, " << c.dropped_by_model << " dropped by the wheelchair model\n";
+    const auto& counters = filter.second->scheduler().sensorCounters();
+    const auto& sensors = filter.second->parameters().sensors;
+    for (std::size_t i = 0; i < sensors.size() && i < counters.size(); ++i)
+    {
+      const auto& c = counters[i];
+      std::cout << "  " << filter.first.name << " " << sensors[i].name << " ("
+                << wl::OfflineRunner::resolve(filter.first, sensors[i].topic) << "): " << c.received
+                << " measurements, " << c.fused << " fused, " << c.corrected_late << " corrected late, "
+                << c.rejected_by_gate << " rejected by the gate, " << c.rejected_invalid << " invalid, "
+                << c.rejected_out_of_order << " out of order, " << c.dropped_by_model
+                << " dropped by the wheelchair model\n";
+    }
+  }
+}
+
+wl::TreeParameterSource loadSources(const std::vector<std::string>& configs, const std::vector<std::string>& overrides)
+{
+  wl::TreeParameterSource source;
+  for (const std::string& path : configs)
+  {
+    merge(source, wl::TreeParameterSource(wl::loadYamlParameterFile(path)));
+  }
+  for (const std::string& assignment : overrides)
+  {
+    const std::string::size_type equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0)
+    {
+      throw wl::YamlParameterError("--param takes name=value, got '" + assignment + "'");
+    }
+    source.set(assignment.substr(0, equals), wl::yamlScalar(assignment.substr(equals + 1), false));
+  }
+  return source;
+}
+
+void addFilter(wl::OfflineRunner& runner, const wl::OfflineNodeSetup& setup, const wl::TreeParameterSource& source)
+{
+  std::vector<std::string> ignored;
+  const wl::EkfNodeParameters parameters = wl::loadEkfNodeParameters(source, ignored);
+  for (const std::string& message : ignored)
+  {
+    std::cerr << "ekf_offline: " << setup.name << ": " << message << "\n";
+  }
+  runner.addFilter(setup, parameters);
+}
+
+std::string text(XmlRpc::XmlRpcValue& value, const std::string& what)
+{
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeString)
+  {
+    throw wl::YamlParameterError(what + " must be a string");
+  }
+  return static_cast<std::string>(value);
+}
+
+// The nodes of a pipeline file, added to the runner in its order.
+void loadPipeline(const std::string& path, wl::OfflineRunner& runner)
+{
+  XmlRpc::XmlRpcValue pipeline = wl::loadYamlParameterFile(path);
+  if (!pipeline.hasMember("nodes") || pipeline["nodes"].getType() != XmlRpc::XmlRpcValue::TypeArray)
+  {
+    throw wl::YamlParameterError(path + ": a pipeline needs a list 'nodes'");
+  }
+  const std::string directory = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
+  XmlRpc::XmlRpcValue& nodes = pipeline["nodes"];
+  for (int i = 0; i < nodes.size(); ++i)
+  {
+    XmlRpc::XmlRpcValue& node = nodes[i];
+    const std::string where = path + ": nodes[" + std::to_string(i) + "]";
+    if (node.getType() != XmlRpc::XmlRpcValue::TypeStruct || !node.hasMember("type"))
+    {
+      throw wl::YamlParameterError(where + " needs a type (ekf or navsat)");
+    }
+    wl::OfflineNodeSetup setup;
+    setup.name = node.hasMember("name") ? text(node["name"], where + ".name") : "node" + std::to_string(i);
+    if (node.hasMember("namespace"))
+    {
+      setup.node_namespace = text(node["namespace"], where + ".namespace");
+    }
+    if (node.hasMember("remap"))
+    {
+      if (node["remap"].getType() != XmlRpc::XmlRpcValue::TypeStruct)
+      {
+        throw wl::YamlParameterError(where + ".remap must map names to names");
+      }
+      for (auto& remap : node["remap"])
+      {
+        setup.remappings[remap.first] = text(remap.second, where + ".remap." + remap.first);
+      }
+    }
+    std::vector<std::string> configs;
+    if (node.hasMember("config"))
+    {
+      XmlRpc::XmlRpcValue& list = node["config"];
+      if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
+      {
+        throw wl::YamlParameterError(where + ".config must be a list of files");
+      }
+      for (int j = 0; j < list.size(); ++j)
+      {
+        const std::string file = text(list[j], where + ".config");
+        configs.push_back(!file.empty() && file[0] == '/' ? file : directory + "/" + file);
+      }
+    }
+    wl::TreeParameterSource source = loadSources(configs, {});
+    if (node.hasMember("params"))
+    {
+      merge(source, wl::TreeParameterSource(node["params"]));
+    }
+    const std::string type = text(node["type"], where + ".type");
+    if (type == "ekf")
+    {
+      addFilter(runner, setup, source);
+    }
+    else if (type == "navsat")
+    {
+      runner.addNavSat(setup, wl::loadNavSatParameters(source));
+    }
+    else
+    {
+      throw wl::YamlParameterError(where + ".type is '" + type + "', must be ekf or navsat");
+    }
   }
 }
 
@@ -69,9 +194,12 @@ int main(int argc, char** argv)
 {
   std::vector<std::string> configs;
   std::vector<std::string> overrides;
+  std::string pipeline;
   std::string output;
   std::string input;
   wl::OfflineOptions options;
+  wl::OfflineNodeSetup single;
+  single.name = "ekf_node";
   for (int i = 1; i < argc; ++i)
   {
     const std::string argument = argv[i];
@@ -84,13 +212,17 @@ int main(int argc, char** argv)
     {
       overrides.push_back(argv[++i]);
     }
+    else if (argument == "--pipeline" && has_value)
+    {
+      pipeline = argv[++i];
+    }
     else if (argument == "--output" && has_value)
     {
       output = argv[++i];
     }
     else if (argument == "--namespace" && has_value)
     {
-      options.node_namespace = argv[++i];
+      single.node_namespace = argv[++i];
     }
     else if (argument == "--clock-hz" && has_value)
     {
@@ -119,30 +251,21 @@ int main(int argc, char** argv)
   {
     return usage("an input bag and --output are required");
   }
+  if (pipeline.empty() == configs.empty())
+  {
+    return usage("either --config files or one --pipeline");
+  }
   ros::Time::init();
-  wl::TreeParameterSource parameters_source;
-  wl::EkfNodeParameters parameters;
+  wl::OfflineRunner runner(options);
   try
   {
-    for (const std::string& path : configs)
+    if (pipeline.empty())
     {
-      merge(parameters_source, wl::TreeParameterSource(wl::loadYamlParameterFile(path)));
+      addFilter(runner, single, loadSources(configs, overrides));
     }
-    for (const std::string& assignment : overrides)
+    else
     {
-      const std::string::size_type equals = assignment.find('=');
-      if (equals == std::string::npos || equals == 0)
-      {
-        return usage("--param takes name=value, got '" + assignment + "'");
-      }
-      parameters_source.set(assignment.substr(0, equals),
-                            wl::yamlScalar(assignment.substr(equals + 1), false));
-    }
-    std::vector<std::string> ignored;
-    parameters = wl::loadEkfNodeParameters(parameters_source, ignored);
-    for (const std::string& message : ignored)
-    {
-      std::cerr << "ekf_offline: " << message << "\n";
+      loadPipeline(pipeline, runner);
     }
   }
   catch (const wl::YamlParameterError& error)
@@ -157,9 +280,7 @@ int main(int argc, char** argv)
   }
   try
   {
-    wl::OfflineRunner runner(parameters, options);
-    const wl::OfflineSummary summary = runner.run(input, output);
-    printSummary(runner, summary);
+    printSummary(runner, runner.run(input, output));
   }
   catch (const rosbag::BagException& error)
   {

@@ -223,29 +223,34 @@ EKF_OFFLINE_COMMAND = ('rosrun', 'wheelchair_localization', 'ekf_offline')
 
 
 def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), clock_hz=None,
-                       command=EKF_OFFLINE_COMMAND):
+                       command=EKF_OFFLINE_COMMAND, pipeline_path=None, topics=None):
     """`bag_path` through ekf_offline (ekf_node's engine, no master: as fast as the CPU goes) with the
-    parameters of `config_paths` (later ones win) and `parameters` ('name=value' overrides). The filtered
-    outputs go to `output_path` (a temporary bag when None, removed afterwards). cpu_s is the runner's."""
+    parameters of `config_paths` (later ones win) and `parameters` ('name=value' overrides), or with the
+    nodes of `pipeline_path` (then config_paths is None). The filtered outputs go to `output_path` (a
+    temporary bag when None, removed afterwards). cpu_s is the runner's; output_messages and
+    final_odometry are of `topics`' first (default /odometry/filtered)."""
     import resource
     if isinstance(config_paths, str):
         config_paths = [config_paths]
-    topics = []
-    for path in config_paths:
+    inputs = []
+    for path in config_paths or ():
         with open(path) as config_file:
-            topics.extend(t for t in input_topics(yaml.safe_load(config_file) or {}) if t not in topics)
+            inputs.extend(t for t in input_topics(yaml.safe_load(config_file) or {}) if t not in inputs)
     keep = output_path is not None
     if not keep:
         handle, output_path = tempfile.mkstemp(suffix='.bag', prefix='ekf_offline_')
         os.close(handle)
     arguments = list(command)
-    for path in config_paths:
+    if pipeline_path is not None:
+        arguments += ['--pipeline', pipeline_path]
+    for path in config_paths or ():
         arguments += ['--config', path]
     for assignment in parameters:
         arguments += ['--param', assignment]
     if clock_hz is not None:
         arguments += ['--clock-hz', str(clock_hz)]
     arguments += ['--output', output_path, bag_path]
+    output_topic = (topics or ['/odometry/filtered'])[0]
     try:
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         wall_before = time.time()
@@ -258,10 +263,11 @@ def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), 
         import rosbag
         count, last = 0, None
         with rosbag.Bag(output_path) as bag:
-            for _, message, _ in bag.read_messages(['/odometry/filtered']):
+            for _, message, _ in bag.read_messages([output_topic]):
                 count, last = count + 1, message
         cpu_s = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
-        return ReplayResult(bag_path, count_bag_messages(bag_path, topics), count, cpu_s, wall_s, last)
+        input_messages = count_bag_messages(bag_path, inputs) if inputs else count_bag_messages(bag_path, None)
+        return ReplayResult(bag_path, input_messages, count, cpu_s, wall_s, last)
     finally:
         if not keep and os.path.exists(output_path):
             os.unlink(output_path)

@@ -83,3 +83,33 @@ def test_nees_outside_the_estimate_is_not_a_number():
     assert np.isnan(position[0]) and np.isnan(position[2])
     assert position[1] == pytest.approx(0.1 ** 2 / 0.01)
     assert heading[1] == pytest.approx(0.0)
+
+
+OUTDOOR_SQUARE = SQUARE.replace('environment: indoor', 'environment: outdoor').replace('4.0}', '12.0}')
+
+
+def test_the_outdoor_pipeline_runs_both_configurations_with_gps(tmp_path):
+    """The nodes of bench_filters.launch (odom filter, navsat, map filter per configuration) in one
+    ekf_offline pipeline: every estimate is there, and navsat turned the fixes into map-frame odometry."""
+    import rosbag
+    import yaml
+    from wheelchair_localization.bag_replay import replay_bag_offline
+    route = tmp_path / 'square.yaml'
+    route.write_text(OUTDOOR_SQUARE)
+    run = simulate_to_bag(str(tmp_path / 'run.bag'), str(route), seed=1000004, world='randomized', settle_s=2.0)
+    assert run.with_gps
+    document, estimates = offline_experiments.pipeline(run.environment, run.with_gps)
+    assert list(estimates) == ['baseline', 'chair', 'baseline + GPS', 'chair + GPS']
+    pipeline_path = tmp_path / 'pipeline.yaml'
+    pipeline_path.write_text(yaml.safe_dump(document))
+    output = str(tmp_path / 'filtered.bag')
+    replay_bag_offline(run.bag, None, output, pipeline_path=str(pipeline_path))
+    with rosbag.Bag(output) as bag:
+        counts = bag.get_type_and_topic_info().topics
+    with rosbag.Bag(run.bag) as bag:
+        fixes = bag.get_message_count(topic_filters=['/fix'])
+    for topic in estimates.values():
+        assert counts[topic].message_count > 20 * run.simulated_s, topic
+    for namespace in ('/baseline', '/chair'):
+        # One odometry/gps per fix from the first (the datum) on; a fix before the filter's first output waits.
+        assert fixes - 2 <= counts[namespace + '/odometry/gps'].message_count <= fixes

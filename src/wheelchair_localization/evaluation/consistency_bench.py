@@ -1,7 +1,7 @@
-"""`make bench-consistency`: Monte-Carlo consistency and accuracy of the odom filters over randomized
-worlds, every run written in-process (sim/offline_run.py) and filtered by ekf_offline: the
-robot_localization-configured baseline and the wheelchair model on the same runs, held-out seeds unless
---development. Prints per route family the median and 90th-percentile ATE, and the position (2 dof) and
+"""`make bench-consistency`: Monte-Carlo consistency and accuracy of the filters over randomized
+worlds (outdoors with GPS: the map filters too), every run written in-process (sim/offline_run.py) and
+filtered by ekf_offline: the robot_localization-configured baseline and the wheelchair model on the same
+runs, held-out seeds unless --development. Prints per route family the median and 90th-percentile ATE, and the position (2 dof) and
 heading (1 dof) NEES averaged over the runs at each common time against the two-sided 95% chi-square
 bounds of that average; exits non-zero when the wheelchair model's NEES misses them."""
 import argparse
@@ -43,17 +43,22 @@ def main(argv=None):
         print('  dead reckoning: median ATE %.3f m' % np.median([r.dead_reckoning_ate_m for r in results]))
         summaries = offline_experiments.summarize(results)
         for summary in summaries:
-            print('  %-8s ATE median %.3f m, p90 %.3f m | position NEES %s | heading NEES %s' % (
+            print('  %-14s ATE median %.3f m, p90 %.3f m | position NEES %s | heading NEES %s' % (
                 summary.filter, summary.median_ate_m, summary.p90_ate_m, format_judgement(summary.position),
                 format_judgement(summary.heading)))
-            if summary.filter == 'chair':
+            if summary.filter.startswith('chair'):
                 for name, judgement in (('position', summary.position), ('heading', summary.heading)):
                     if not consistent(judgement):
-                        missed.append('%s: chair %s NEES' % (family, name))
-        by_filter = {s.filter: s for s in summaries}
-        if 'baseline' in by_filter and 'chair' in by_filter:
-            ratios = [r.filters['chair'].ate_m / r.filters['baseline'].ate_m for r in results]
-            print('  chair / baseline ATE: median of the ratios %.2f, worst %.2f' % (np.median(ratios), max(ratios)))
+                        missed.append('%s: %s %s NEES' % (family, summary.filter, name))
+        for chair, baseline in (('chair', 'baseline'), ('chair + GPS', 'baseline + GPS')):
+            if chair in results[0].filters:
+                ratios = [r.filters[chair].ate_m / r.filters[baseline].ate_m for r in results]
+                print('  %s / %s ATE: median of the ratios %.2f, worst %.2f' % (
+                    chair, baseline, np.median(ratios), max(ratios)))
+        if 'chair + GPS' in results[0].filters:
+            gps = np.array([r.filters['chair + GPS'].ate_m / r.filters['chair'].ate_m for r in results])
+            print('  chair + GPS / chair without: median %.2f, at most 1.05 in %.0f%% of the runs' % (
+                np.median(gps), 100.0 * np.mean(gps <= 1.05)))
     if missed:
         print('\nNOT MET: ' + '; '.join(missed))
         return 1

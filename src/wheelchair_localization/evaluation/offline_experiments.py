@@ -15,12 +15,14 @@ import numpy as np
 from wheelchair_localization.bag_replay import replay_bag_offline
 from wheelchair_localization.evaluation import metrics, trajectory
 from wheelchair_localization.evaluation.monte_carlo_consistency import judge
-from wheelchair_localization.sim.offline_run import PACKAGE_DIR, simulate_to_bag
+from wheelchair_localization.sim.offline_run import ENCODER_CALIBRATION, PACKAGE_DIR, simulate_to_bag
 
 CONFIG_DIR = os.path.join(PACKAGE_DIR, 'config')
 TRUTH = '/ground_truth/odom'
 WHEELS = '/wheel/odom'
 FILTERED = '/odometry/filtered'
+# The encoder calibration the launch files load (config/umbmark_calibration.yaml), indoors and out.
+CALIBRATION = ENCODER_CALIBRATION
 
 # Each route family: the route (a file of config/routes or generated:<family>) and whether the run is indoors.
 FAMILIES = OrderedDict([
@@ -32,11 +34,39 @@ FAMILIES = OrderedDict([
 
 
 def filter_configurations(environment):
-    """label -> the YAML files of each filter, as the launch files load them (without GPS: odom filter)."""
+    """label -> the YAML files of each odom filter, as the launch files load them."""
     chair = [os.path.join(CONFIG_DIR, 'ekf_odom_chair.yaml')]
     if environment == 'indoor':
         chair.append(os.path.join(CONFIG_DIR, 'ekf_odom_chair_indoor.yaml'))
     return OrderedDict([('baseline', [os.path.join(CONFIG_DIR, 'ekf_odom.yaml')]), ('chair', chair)])
+
+
+MAP_CONFIGURATIONS = {'baseline': os.path.join(CONFIG_DIR, 'ekf_map.yaml'),
+                      'chair': os.path.join(CONFIG_DIR, 'ekf_map_chair.yaml')}
+DRIVER_TOPICS = {'wheel/odom': '/wheel/odom', 'imu/data': '/imu/data'}
+
+
+def pipeline(environment, with_gps):
+    """The nodes of launch/include/bench_filters.launch for both configurations (each in its namespace,
+    reading the drivers' global topics), as ekf_offline's pipeline document; and label -> output topic."""
+    nodes, estimates = [], OrderedDict()
+    for label, configs in filter_configurations(environment).items():
+        namespace = '/' + label
+        nodes.append({'name': 'ekf_odom', 'type': 'ekf', 'namespace': namespace, 'config': configs,
+                      'params': {'publish_tf': False}, 'remap': dict(DRIVER_TOPICS)})
+        estimates[label] = namespace + '/odometry/filtered'
+    if with_gps:
+        for label in list(estimates):
+            namespace = '/' + label
+            remap = dict(DRIVER_TOPICS, **{'odometry/filtered': 'odometry/filtered_map', 'gps/vel': '/vel'})
+            nodes.append({'name': 'ekf_map', 'type': 'ekf', 'namespace': namespace,
+                          'config': [MAP_CONFIGURATIONS[label]], 'params': {'publish_tf': False}, 'remap': remap})
+            nodes.append({'name': 'navsat_transform', 'type': 'navsat', 'namespace': namespace,
+                          'config': [os.path.join(CONFIG_DIR, 'navsat_transform.yaml')],
+                          'remap': {'gps/fix': '/fix', 'imu/data': '/imu/data',
+                                    'odometry/filtered': 'odometry/filtered_map'}})
+            estimates[label + ' + GPS'] = namespace + '/odometry/filtered_map'
+    return {'nodes': nodes}, estimates
 
 
 # Per filter and run: ATE, loop closure, and the NEES at the family's common times (NaN past the run's end).
@@ -81,23 +111,30 @@ def nees_at(states, truth, start_xy_m, times_s):
 
 
 def run_one(family, route, seed, times_after_start_s, workdir, world='randomized'):
-    """One simulated run of `route` (seed, randomized world) through every filter of its environment."""
-    bag = os.path.join(workdir, '%s_%d.bag' % (family.replace(' ', '_'), seed))
-    run = simulate_to_bag(bag, route, seed, world, with_gps=False)
+    """One simulated run of `route` (seed, randomized world; with GPS outdoors) through both configurations'
+    filters, all in one ekf_offline pipeline."""
+    import yaml
+    name = '%s_%d' % (family.replace(' ', '_'), seed)
+    bag = os.path.join(workdir, name + '.bag')
+    run = simulate_to_bag(bag, route, seed, world, calibration_file=CALIBRATION)
+    document, estimates = pipeline(run.environment, run.with_gps)
+    pipeline_path = os.path.join(workdir, name + '.pipeline.yaml')
+    with open(pipeline_path, 'w') as pipeline_file:
+        yaml.safe_dump(document, pipeline_file)
+    output = bag + '.filtered.bag'
+    result = replay_bag_offline(bag, None, output, pipeline_path=pipeline_path)
     recorded = trajectory.read_bag(bag, [TRUTH, WHEELS])
     truth = recorded[TRUTH]
     times = truth.t_s[0] + np.asarray(times_after_start_s, dtype=float)
+    estimated = trajectory.read_bag(output, list(estimates.values()))
     filters = OrderedDict()
-    for label, configs in filter_configurations(run.environment).items():
-        output = bag + '.' + label + '.bag'
-        result = replay_bag_offline(bag, configs, output)
-        estimate = trajectory.read_bag(output, [FILTERED])[FILTERED]
-        score = metrics.score(estimate, truth)
-        position, heading = nees_at(read_states(output), truth, run.start_xy_m, times)
+    for label, topic in estimates.items():
+        score = metrics.score(estimated[topic], truth)
+        position, heading = nees_at(read_states(output, topic), truth, run.start_xy_m, times)
         filters[label] = FilterRun(score.ate_rms_m, score.loop_closure_m, position, heading, result.cpu_s)
-        os.remove(output)
     dead_reckoning = metrics.score(recorded[WHEELS], truth).ate_rms_m
-    os.remove(bag)
+    for path in (bag, output, pipeline_path):
+        os.remove(path)
     return RunResult(family, seed, run.distance_m, run.simulated_s, dead_reckoning, filters)
 
 

@@ -27,7 +27,7 @@ from wheelchair_localization.sim.chair_simulator import ChairSimulator
 
 PACKAGE_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..', '..'))
 URDF_PATH = os.path.join(PACKAGE_DIR, 'urdf', 'c300.urdf')
-INDOOR_CALIBRATION = os.path.join(PACKAGE_DIR, 'config', 'umbmark_calibration.yaml')
+ENCODER_CALIBRATION = os.path.join(PACKAGE_DIR, 'config', 'umbmark_calibration.yaml')
 
 # start_xy_m: where the estimate's frame (odom) lies in the world frame of the truth.
 OfflineRun = namedtuple('OfflineRun', ['bag', 'route', 'seed', 'simulated_s', 'distance_m', 'with_gps', 'messages',
