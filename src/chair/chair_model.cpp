@@ -92,7 +92,9 @@ ChairModel::ChairModel(const ChairModelOptions& options)
                    options.zero_velocity_yaw_rate_radps)
   , gyro_bias_(options.gyro_bias_initial_std_radps, options.gyro_bias_random_walk)
   , yaw_gate_(options.magnetic_disturbance_window_s, options.magnetic_disturbance_threshold,
-              options.gyro_noise_density, options.magnetic_disturbance_recovery_s)
+              options.gyro_noise_density,
+              options.compass_local_deviation_std_rad * options.compass_local_deviation_std_rad,
+              options.magnetic_disturbance_recovery_s)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
   , odometry_scale_(withGpsBias(options))
   , first_measurement_time_s_(kNever)
@@ -348,9 +350,13 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   {
     return true;
   }
+  // The rates the gate integrates are corrected by the learnt bias (its variance) or not at all (the prior's).
+  const double rate_bias_variance =
+      options_.gyro_bias_estimation ? gyro_bias_.variance(2)
+                                    : options_.gyro_bias_initial_std_radps * options_.gyro_bias_initial_std_radps;
   const bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
                                        options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad,
-                                       predicted.state()(filter::kYaw),
+                                       rate_bias_variance, predicted.state()(filter::kYaw),
                                        predicted.covariance()(filter::kYaw, filter::kYaw));
   if (accept)
   {

@@ -10,8 +10,12 @@ namespace chair
 {
 
 YawConsistencyGate::YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps,
-                                       double recovery_s)
-  : window_s_(window_s), threshold_(threshold), rate_noise_density_(rate_noise_density_rad2ps), recovery_s_(recovery_s)
+                                       double local_deviation_variance_rad2, double recovery_s)
+  : window_s_(window_s)
+  , threshold_(threshold)
+  , rate_noise_density_(rate_noise_density_rad2ps)
+  , local_deviation_variance_(local_deviation_variance_rad2)
+  , recovery_s_(recovery_s)
 {
 }
 
@@ -46,7 +50,7 @@ void YawConsistencyGate::restartClock()
 }
 
 bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_variance, double jitter_variance,
-                                double predicted_yaw_rad, double predicted_variance)
+                                double rate_bias_variance, double predicted_yaw_rad, double predicted_variance)
 {
   if (restart_recovery_)
   {
@@ -65,8 +69,10 @@ bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_varian
   {
     const double difference =
         filter::wrapAngle((yaw_rad - oldest.yaw_rad) - (integrated_rad_ - oldest.integrated_rad));
-    // Two yaw samples' noise and the integrated gyro noise over the span.
-    const double variance = 2.0 * jitter_variance + rate_noise_density_ * span_s;
+    // Two yaw samples' noise, each end's place-to-place deviation of an undisturbed field, and the
+    // integrated gyro's noise and remaining bias over the span.
+    const double variance = 2.0 * (jitter_variance + local_deviation_variance_) + rate_noise_density_ * span_s +
+                            rate_bias_variance * span_s * span_s;
     last_statistic_ = difference * difference / variance;
     consistent = last_statistic_ <= threshold_;
   }

@@ -1,8 +1,8 @@
 // ekf_offline: ekf_node (and navsat_transform_node) on a bag, without a master (see offline_runner.h).
 //
 //   ekf_offline --config ekf.yaml [--config more.yaml] [--param name=value ...]
-//               [--namespace /ns] [--clock-hz 100] --output filtered.bag input.bag
-//   ekf_offline --pipeline nodes.yaml [--clock-hz 100] --output filtered.bag input.bag
+//               [--namespace /ns] [--clock-hz 100] [--summary counts.json] --output filtered.bag input.bag
+//   ekf_offline --pipeline nodes.yaml [--clock-hz 100] [--summary counts.json] --output filtered.bag input.bag
 //
 // Parameters are read as the nodes read them from their private namespace (the
 // YAML files as `rosparam load` would put them there; later files and --param
@@ -16,6 +16,7 @@
 //
 // (config paths relative to the pipeline file's directory).
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -52,6 +53,41 @@ void merge(wl::TreeParameterSource& into, const wl::TreeParameterSource& from)
   }
 }
 
+// What each filter counted, as JSON (for scripts: the benchmarks count the compass flags from it).
+void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
+{
+  std::ofstream out(path);
+  out << "{\"filters\": [";
+  bool first_filter = true;
+  for (const auto& filter : runner.filters())
+  {
+    out << (first_filter ? "" : ", ") << "{\"name\": \"" << filter.first.name << "\", \"namespace\": \""
+        << filter.first.node_namespace << "\", \"sensors\": {";
+    first_filter = false;
+    const auto& counters = filter.second->scheduler().sensorCounters();
+    const auto& sensors = filter.second->parameters().sensors;
+    for (std::size_t i = 0; i < sensors.size() && i < counters.size(); ++i)
+    {
+      const auto& c = counters[i];
+      out << (i ? ", " : "") << "\"" << sensors[i].name << "\": {\"received\": " << c.received
+          << ", \"fused\": " << c.fused << ", \"corrected_late\": " << c.corrected_late
+          << ", \"rejected_by_gate\": " << c.rejected_by_gate << ", \"dropped_by_model\": " << c.dropped_by_model
+          << "}";
+    }
+    out << "}";
+    if (const wheelchair_localization::chair::ChairModel* chair = filter.second->chairModel())
+    {
+      const auto status = chair->status(ros::Time::now().toSec());
+      out << ", \"chair\": {\"compass_disturbances\": " << status.compass_disturbances
+          << ", \"yaw_samples_skipped\": " << status.yaw_samples_skipped
+          << ", \"zero_velocity_updates\": " << status.zero_velocity_updates
+          << ", \"gps_fixes_gated\": " << status.gps_fixes_gated << "}";
+    }
+    out << "}";
+  }
+  out << "]}\n";
+}
+
 void printSummary(const wl::OfflineRunner& runner, const wl::OfflineSummary& summary)
 {
   std::cout << "ekf_offline: " << summary.messages_read << " messages read, " << summary.messages_delivered
@@ -75,6 +111,14 @@ void printSummary(const wl::OfflineRunner& runner, const wl::OfflineSummary& sum
                 << c.rejected_by_gate << " rejected by the gate, " << c.rejected_invalid << " invalid, "
                 << c.rejected_out_of_order << " out of order, " << c.dropped_by_model
                 << " dropped by the wheelchair model\n";
+    }
+    if (const wheelchair_localization::chair::ChairModel* chair = filter.second->chairModel())
+    {
+      const auto status = chair->status(ros::Time::now().toSec());
+      std::cout << "  " << filter.first.name << " wheelchair model: " << status.compass_disturbances
+                << " compass disturbances flagged, " << status.yaw_samples_skipped << " compass samples skipped, "
+                << status.zero_velocity_updates << " zero-velocity updates, " << status.gps_fixes_gated
+                << " GPS fixes gated\n";
     }
   }
 }
@@ -197,6 +241,7 @@ int main(int argc, char** argv)
   std::string pipeline;
   std::string output;
   std::string input;
+  std::string summary_path;
   wl::OfflineOptions options;
   wl::OfflineNodeSetup single;
   single.name = "ekf_node";
@@ -215,6 +260,10 @@ int main(int argc, char** argv)
     else if (argument == "--pipeline" && has_value)
     {
       pipeline = argv[++i];
+    }
+    else if (argument == "--summary" && has_value)
+    {
+      summary_path = argv[++i];
     }
     else if (argument == "--output" && has_value)
     {
@@ -281,6 +330,10 @@ int main(int argc, char** argv)
   try
   {
     printSummary(runner, runner.run(input, output));
+    if (!summary_path.empty())
+    {
+      writeSummaryJson(runner, summary_path);
+    }
   }
   catch (const rosbag::BagException& error)
   {

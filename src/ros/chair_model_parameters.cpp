@@ -28,6 +28,7 @@ const std::set<std::string> kChairModelParameterNames = {
   "magnetic_disturbance_recovery",
   "gyro_noise_density",
   "compass_yaw_noise",
+  "compass_local_deviation_std",
   "compass_correlation_time",
   "compass_std_floor",
   "disturbed_yaw_std",
@@ -95,6 +96,7 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source, co
   o.magnetic_disturbance_threshold = readDouble(source, "magnetic_disturbance_threshold", 10.83, 0.1, kInf);
   o.gyro_noise_density = readDouble(source, "gyro_noise_density", 1.2e-7, 0.0, 1.0);
   o.compass_yaw_noise_rad = readDouble(source, "compass_yaw_noise", 0.02, 1e-6, 1.0);
+  o.compass_local_deviation_std_rad = readDouble(source, "compass_local_deviation_std", 0.0524, 0.0, 1.0);
   o.disturbed_yaw_std_rad = readDouble(source, "disturbed_yaw_std", 1.0, 0.0, 10.0);
   o.magnetic_disturbance_recovery_s = readDouble(source, "magnetic_disturbance_recovery", 10.0, 0.0, 3600.0);
   o.compass_correlation_time_s = readDouble(source, "compass_correlation_time", 0.0, 0.0, 600.0);

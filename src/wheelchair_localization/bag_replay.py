@@ -17,8 +17,10 @@ import time
 
 import yaml
 
+# summary: ekf_offline's counts per filter (its --summary JSON), None for a live replay.
 ReplayResult = collections.namedtuple('ReplayResult', [
-    'bag', 'input_messages', 'output_messages', 'cpu_s', 'wall_s', 'final_odometry'])
+    'bag', 'input_messages', 'output_messages', 'cpu_s', 'wall_s', 'final_odometry', 'summary'],
+    defaults=(None,))
 
 SENSOR_PARAMETER = re.compile(r'^(odom|imu|pose|twist)[0-9]+$')
 
@@ -249,7 +251,8 @@ def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), 
         arguments += ['--param', assignment]
     if clock_hz is not None:
         arguments += ['--clock-hz', str(clock_hz)]
-    arguments += ['--output', output_path, bag_path]
+    summary_path = output_path + '.summary.json'
+    arguments += ['--summary', summary_path, '--output', output_path, bag_path]
     output_topic = (topics or ['/odometry/filtered'])[0]
     try:
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -267,10 +270,13 @@ def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), 
                 count, last = count + 1, message
         cpu_s = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
         input_messages = count_bag_messages(bag_path, inputs) if inputs else count_bag_messages(bag_path, None)
-        return ReplayResult(bag_path, input_messages, count, cpu_s, wall_s, last)
+        with open(summary_path) as summary_file:
+            summary = json.load(summary_file)
+        return ReplayResult(bag_path, input_messages, count, cpu_s, wall_s, last, summary)
     finally:
-        if not keep and os.path.exists(output_path):
-            os.unlink(output_path)
+        for path in ([] if keep else [output_path]) + [summary_path]:
+            if os.path.exists(path):
+                os.unlink(path)
 
 
 def format_result(result):

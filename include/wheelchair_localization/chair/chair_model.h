@@ -58,6 +58,12 @@ struct ChairModelOptions
   double gyro_noise_density = 1.2e-7;             // rad^2/s (integrated yaw-rate noise per second)
   // The jitter of successive compass yaws (rad), not their absolute accuracy: what the window test needs.
   double compass_yaw_noise_rad = 0.02;
+  // How far (rad, one sigma) an undisturbed compass deviates from place to place: buried services, parked
+  // cars and street furniture turn the Earth's field by a few degrees outdoors (0-5 deg in the randomized
+  // worlds' outdoor range). Between the ends of a window the compass may change by that much twice over
+  // without being disturbed; only what goes beyond it is steel. 3 deg keeps a full +-5 deg swing at
+  // 2.4 sigma (below the 3.3 sigma of the 99.9% threshold).
+  double compass_local_deviation_std_rad = 0.0524;
   // While disturbed the compass yaw is fused with at least this standard deviation (rad), so the
   // gyro carries the heading and the compass only pulls on average; 0 skips it altogether.
   double disturbed_yaw_std_rad = 1.0;  // per sample: at 100 Hz the compass then steers over ~30 s

@@ -19,16 +19,20 @@ class YawConsistencyGate
 {
 public:
   // window_s: comparison span; threshold: chi-square (1 dof) bound on the normalised
-  // difference; rate_variance: the gyro's yaw-rate variance per sample (rad^2/s^2).
+  // difference; rate_noise_density: the integrated yaw rate's white-noise variance per second (rad^2/s);
+  // local_deviation_variance: how much (rad^2) an undisturbed compass varies from place to place;
   // recovery_s: how long the compass must agree again before it is trusted again.
-  YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps, double recovery_s);
+  YawConsistencyGate(double window_s, double threshold, double rate_noise_density_rad2ps,
+                     double local_deviation_variance_rad2, double recovery_s);
 
   // An angular-rate sample (bias corrected) to integrate, at time_s.
   void addRate(double time_s, double yaw_rate_radps);
   // An absolute yaw sample with its variance (absolute accuracy) and jitter variance (between
-  // successive samples), and the filter's predicted yaw and variance; returns whether the yaw may be fused.
-  bool accept(double time_s, double yaw_rad, double yaw_variance, double jitter_variance, double predicted_yaw_rad,
-              double predicted_variance);
+  // successive samples), the variance of the rate's remaining bias (rad^2/s^2: over a window of T
+  // seconds it is a heading error of T times that bias), and the filter's predicted yaw and variance;
+  // returns whether the yaw may be fused.
+  bool accept(double time_s, double yaw_rad, double yaw_variance, double jitter_variance, double rate_bias_variance,
+              double predicted_yaw_rad, double predicted_variance);
 
   bool disturbed() const { return disturbed_; }
   double lastWindowStatistic() const { return last_statistic_; }
@@ -45,7 +49,7 @@ private:
     double yaw_rad;
     double integrated_rad;
   };
-  double window_s_, threshold_, rate_noise_density_, recovery_s_;
+  double window_s_, threshold_, rate_noise_density_, local_deviation_variance_, recovery_s_;
   double integrated_rad_ = 0.0;
   double last_rate_time_s_ = -1.0;
   double last_rate_ = 0.0;

@@ -47,6 +47,7 @@ public:
   TransformLookup& transforms() { return transforms_; }
   const filter::FusionScheduler& scheduler() const { return scheduler_; }
   chair::ChairModel* chairModel() { return chair_model_.get(); }
+  const chair::ChairModel* chairModel() const { return chair_model_.get(); }
 
   // One filter cycle at ROS time `now` (previous_cycle: zero before the first; later than now after
   // the clock jumped back).

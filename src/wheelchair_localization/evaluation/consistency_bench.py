@@ -26,7 +26,16 @@ def main(argv=None):
     parser.add_argument('--family', action='append', choices=list(offline_experiments.FAMILIES),
                         help='route families (default: all)')
     parser.add_argument('--development', action='store_true', help='development seeds instead of held-out ones')
+    parser.add_argument('--chair-param', action='append', default=[], metavar='NAME=VALUE',
+                        help='set a parameter of the wheelchair configuration\'s filters (tuning: development seeds)')
     args = parser.parse_args(argv)
+    chair_params = {}
+    for assignment in args.chair_param:
+        name, equals, value = assignment.partition('=')
+        if not equals or not name:
+            parser.error('--chair-param takes NAME=VALUE, got %r' % assignment)
+        import yaml
+        chair_params[name] = yaml.safe_load(value)
     if args.runs < 2:
         parser.error('--runs must be at least 2 (a Monte-Carlo average needs runs)')
     seeds = development_seeds(args.runs) if args.development else held_out_seeds(args.runs)
@@ -36,7 +45,7 @@ def main(argv=None):
     missed = []
     for family in args.family or list(offline_experiments.FAMILIES):
         started = time.time()
-        results = offline_experiments.run_family(family, seeds)
+        results = offline_experiments.run_family(family, seeds, chair_params=chair_params)
         print('\n%s (%s): %d runs, %.0f-%.0f m, %.0f s' % (
             family, offline_experiments.FAMILIES[family], len(results), min(r.distance_m for r in results),
             max(r.distance_m for r in results), time.time() - started))
@@ -46,6 +55,10 @@ def main(argv=None):
             print('  %-14s ATE median %.3f m, p90 %.3f m | position NEES %s | heading NEES %s' % (
                 summary.filter, summary.median_ate_m, summary.p90_ate_m, format_judgement(summary.position),
                 format_judgement(summary.heading)))
+            flags = [r.filters[summary.filter].compass_flags for r in results]
+            if flags[0] is not None:
+                print('  %-14s compass disturbances flagged: %d in %d of %d runs' % (
+                    summary.filter, sum(flags), sum(1 for f in flags if f), len(flags)))
             if summary.filter.startswith('chair'):
                 for name, judgement in (('position', summary.position), ('heading', summary.heading)):
                     if not consistent(judgement):

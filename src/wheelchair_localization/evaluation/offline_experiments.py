@@ -46,21 +46,25 @@ MAP_CONFIGURATIONS = {'baseline': os.path.join(CONFIG_DIR, 'ekf_map.yaml'),
 DRIVER_TOPICS = {'wheel/odom': '/wheel/odom', 'imu/data': '/imu/data'}
 
 
-def pipeline(environment, with_gps):
+def pipeline(environment, with_gps, chair_params=None):
     """The nodes of launch/include/bench_filters.launch for both configurations (each in its namespace,
-    reading the drivers' global topics), as ekf_offline's pipeline document; and label -> output topic."""
+    reading the drivers' global topics), as ekf_offline's pipeline document; and label -> output topic.
+    chair_params: parameters set on the wheelchair configuration's filters after their files."""
     nodes, estimates = [], OrderedDict()
+
+    def params(label):
+        return dict({'publish_tf': False}, **((chair_params or {}) if label == 'chair' else {}))
     for label, configs in filter_configurations(environment).items():
         namespace = '/' + label
         nodes.append({'name': 'ekf_odom', 'type': 'ekf', 'namespace': namespace, 'config': configs,
-                      'params': {'publish_tf': False}, 'remap': dict(DRIVER_TOPICS)})
+                      'params': params(label), 'remap': dict(DRIVER_TOPICS)})
         estimates[label] = namespace + '/odometry/filtered'
     if with_gps:
         for label in list(estimates):
             namespace = '/' + label
             remap = dict(DRIVER_TOPICS, **{'odometry/filtered': 'odometry/filtered_map', 'gps/vel': '/vel'})
             nodes.append({'name': 'ekf_map', 'type': 'ekf', 'namespace': namespace,
-                          'config': [MAP_CONFIGURATIONS[label]], 'params': {'publish_tf': False}, 'remap': remap})
+                          'config': [MAP_CONFIGURATIONS[label]], 'params': params(label), 'remap': remap})
             nodes.append({'name': 'navsat_transform', 'type': 'navsat', 'namespace': namespace,
                           'config': [os.path.join(CONFIG_DIR, 'navsat_transform.yaml')],
                           'remap': {'gps/fix': '/fix', 'imu/data': '/imu/data',
@@ -70,7 +74,8 @@ def pipeline(environment, with_gps):
 
 
 # Per filter and run: ATE, loop closure, and the NEES at the family's common times (NaN past the run's end).
-FilterRun = namedtuple('FilterRun', 'ate_m closure_m position_nees heading_nees cpu_s')
+# compass_flags: the disturbances the wheelchair model flagged (None for a filter without it).
+FilterRun = namedtuple('FilterRun', 'ate_m closure_m position_nees heading_nees cpu_s compass_flags')
 RunResult = namedtuple('RunResult', 'family seed distance_m simulated_s dead_reckoning_ate_m filters')
 
 
@@ -110,14 +115,14 @@ def nees_at(states, truth, start_xy_m, times_s):
     return position, heading
 
 
-def run_one(family, route, seed, times_after_start_s, workdir, world='randomized'):
+def run_one(family, route, seed, times_after_start_s, workdir, world='randomized', chair_params=None):
     """One simulated run of `route` (seed, randomized world; with GPS outdoors) through both configurations'
     filters, all in one ekf_offline pipeline."""
     import yaml
     name = '%s_%d' % (family.replace(' ', '_'), seed)
     bag = os.path.join(workdir, name + '.bag')
     run = simulate_to_bag(bag, route, seed, world, calibration_file=CALIBRATION)
-    document, estimates = pipeline(run.environment, run.with_gps)
+    document, estimates = pipeline(run.environment, run.with_gps, chair_params)
     pipeline_path = os.path.join(workdir, name + '.pipeline.yaml')
     with open(pipeline_path, 'w') as pipeline_file:
         yaml.safe_dump(document, pipeline_file)
@@ -127,18 +132,22 @@ def run_one(family, route, seed, times_after_start_s, workdir, world='randomized
     truth = recorded[TRUTH]
     times = truth.t_s[0] + np.asarray(times_after_start_s, dtype=float)
     estimated = trajectory.read_bag(output, list(estimates.values()))
+    flags = {(f['namespace'], f['name']): f['chair']['compass_disturbances']
+             for f in result.summary['filters'] if 'chair' in f}
     filters = OrderedDict()
     for label, topic in estimates.items():
         score = metrics.score(estimated[topic], truth)
         position, heading = nees_at(read_states(output, topic), truth, run.start_xy_m, times)
-        filters[label] = FilterRun(score.ate_rms_m, score.loop_closure_m, position, heading, result.cpu_s)
+        node = (topic.rsplit('/odometry/', 1)[0], 'ekf_map' if topic.endswith('_map') else 'ekf_odom')
+        filters[label] = FilterRun(score.ate_rms_m, score.loop_closure_m, position, heading, result.cpu_s,
+                                   flags.get(node))
     dead_reckoning = metrics.score(recorded[WHEELS], truth).ate_rms_m
     for path in (bag, output, pipeline_path):
         os.remove(path)
     return RunResult(family, seed, run.distance_m, run.simulated_s, dead_reckoning, filters)
 
 
-def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=600.0, progress=None):
+def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=600.0, progress=None, chair_params=None):
     """Every seed's run of a family; NEES every spacing_s from skip_s on (up to horizon_s)."""
     route = FAMILIES[family]
     times = np.arange(skip_s, horizon_s, spacing_s)
@@ -146,7 +155,7 @@ def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=600.0, progr
     results = []
     try:
         for seed in seeds:
-            results.append(run_one(family, route, seed, times, workdir))
+            results.append(run_one(family, route, seed, times, workdir, chair_params=chair_params))
             if progress:
                 progress(results[-1])
     finally:
