@@ -9,7 +9,7 @@ ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 WS := $(ROOT)/catkin_ws
 CATKIN_ARGS := -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test test-repeat test-loaded demo bench bench-accuracy bench-consistency soak lint clean
+.PHONY: deps build test test-repeat test-loaded demo bench bench-accuracy bench-accuracy-live soak lint clean
 
 # How many runs test-repeat and test-loaded make (make test-repeat RUNS=20).
 RUNS ?= 10
@@ -39,12 +39,14 @@ demo: build
 bench: build
 	@$(ROOT)/bench/run
 
+# The wheelchair model against robot_localization's configuration over randomized held-out worlds, offline:
+# ATE, GPS against no GPS, compass flags, Monte-Carlo NEES, the targets (ARGS="--runs 10" for fewer).
 bench-accuracy: build
-	@$(ROOT)/bench/accuracy
+	@$(ROOT)/bench/accuracy $(ARGS)
 
-# Monte-Carlo NEES and ATE of the odom filters over randomized worlds, offline (ARGS="--runs 10" for fewer).
-bench-consistency: build
-	@$(ROOT)/bench/consistency $(ARGS)
+# The same comparison through the live stack (simulator, drivers and nodes on a roscore), a few seeds.
+bench-accuracy-live: build
+	@$(ROOT)/bench/accuracy_live
 
 # A benchmark, not a test: two simulated hours of the long outdoor route (bench/soak --help).
 soak: build

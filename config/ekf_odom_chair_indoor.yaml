@@ -1,4 +1,4 @@
-# Loaded after ekf_odom_chair.yaml indoors (indoor.launch, and bench/accuracy's corridor).
+# Loaded after ekf_odom_chair.yaml indoors (indoor.launch, and the benchmarks' corridors).
 # The Orientus reports its clean-field heading accuracy (about half a degree); a building's
 # steel bends the field by several degrees where the chair starts, standing still, so the
 # disturbance check (compass against gyro) cannot see it. Fused with at least 0.15 rad

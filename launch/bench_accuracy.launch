@@ -1,7 +1,7 @@
 <launch>
   <!-- One simulated run, fused twice on the same sensor data: robot_localization's
        configuration (ns baseline) and the wheelchair model (ns chair). For
-       bench/accuracy; no tf from the filters (they would fight over it). -->
+       bench/accuracy_live; no tf from the filters (they would fight over it). -->
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
   <!-- fixed (the error models' defaults) or randomized (sim/randomized_world.py: the seed draws the errors). -->

@@ -1,4 +1,4 @@
-"""`make bench-accuracy`: our ekf_node configured as robot_localization would
+"""`make bench-accuracy-live`: our ekf_node configured as robot_localization would
 be (the baseline) against the same node with the wheelchair model, on the same
 simulated sensor data (both fuse each run at once), over several seeds of the
 indoor corridor, the outdoor quad and a long outdoor route; dead reckoning
@@ -47,7 +47,7 @@ def mean(values):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog='bench-accuracy', description=__doc__.split('\n\n')[0])
+    parser = argparse.ArgumentParser(prog='bench-accuracy-live', description=__doc__.split('\n\n')[0])
     parser.add_argument('--seeds', type=int, default=5)
     parser.add_argument('--long-seeds', type=int, default=2, help='seeds of the 1.2 km route')
     parser.add_argument('--rate', type=float, default=3.0)

@@ -24,12 +24,15 @@ FILTERED = '/odometry/filtered'
 # The encoder calibration the launch files load (config/umbmark_calibration.yaml), indoors and out.
 CALIBRATION = ENCODER_CALIBRATION
 
-# Each route family: the route (a file of config/routes or generated:<family>) and whether the run is indoors.
+# Each route family: the route (a file of config/routes, or generated:<family>, drawn per seed with arcs,
+# doorways and 1:12 ramps: sim/route_generator.py).
 FAMILIES = OrderedDict([
     ('indoor corridor', 'generated:indoor'),
+    ('doorways', 'corridor_doorways'),
     ('outdoor quad', 'outdoor_quad'),
     ('outdoor curves', 'outdoor_curves'),
-    ('doorways', 'corridor_doorways'),
+    ('outdoor generated', 'generated:outdoor'),
+    ('long outdoor', 'generated:outdoor_long'),
 ])
 
 
@@ -147,7 +150,7 @@ def run_one(family, route, seed, times_after_start_s, workdir, world='randomized
     return RunResult(family, seed, run.distance_m, run.simulated_s, dead_reckoning, filters)
 
 
-def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=600.0, progress=None, chair_params=None):
+def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=3600.0, progress=None, chair_params=None):
     """Every seed's run of a family; NEES every spacing_s from skip_s on (up to horizon_s)."""
     route = FAMILIES[family]
     times = np.arange(skip_s, horizon_s, spacing_s)

@@ -1,18 +1,22 @@
-"""`make bench-consistency`: Monte-Carlo consistency and accuracy of the filters over randomized
-worlds (outdoors with GPS: the map filters too), every run written in-process (sim/offline_run.py) and
-filtered by ekf_offline: the robot_localization-configured baseline and the wheelchair model on the same
-runs, held-out seeds unless --development. Prints per route family the median and 90th-percentile ATE, and the position (2 dof) and
-heading (1 dof) NEES averaged over the runs at each common time against the two-sided 95% chi-square
-bounds of that average; exits non-zero when the wheelchair model's NEES misses them."""
+"""`make bench-accuracy`: the wheelchair model against the robot_localization-configured baseline over
+randomized worlds (outdoors with GPS: the map filters too), held-out seeds unless --development, every run
+written in-process (sim/offline_run.py) and filtered by ekf_offline, both configurations on the same runs.
+Prints per route family the median and 90th-percentile ATE and loop closure, the compass flags, GPS against
+no GPS, the position (2 dof) and heading (1 dof) NEES averaged over the runs at each common time against the
+two-sided 95% chi-square bounds of that average, and the targets (evaluation/accuracy_targets.py); exits
+non-zero when one is missed."""
 import argparse
 import sys
 import time
 
 import numpy as np
 
-from wheelchair_localization.evaluation import offline_experiments, provenance
+from wheelchair_localization.evaluation import accuracy_targets, offline_experiments, provenance
 from wheelchair_localization.evaluation.monte_carlo_consistency import consistent
 from wheelchair_localization.sim.randomized_world import development_seeds, held_out_seeds
+
+
+LONG_FAMILIES = ('long outdoor',)
 
 
 def format_judgement(result):
@@ -39,7 +43,7 @@ def main(argv=None):
     if args.runs < 2:
         parser.error('--runs must be at least 2 (a Monte-Carlo average needs runs)')
     seeds = development_seeds(args.runs) if args.development else held_out_seeds(args.runs)
-    print(provenance.line('make bench-consistency ARGS="%s"' % ' '.join(argv if argv is not None else sys.argv[1:])))
+    print(provenance.line('make bench-accuracy ARGS="%s"' % ' '.join(argv if argv is not None else sys.argv[1:])))
     print('%d %s seeds per family (%d..%d)' % (args.runs, 'development' if args.development else 'held-out',
                                               seeds[0], seeds[-1]))
     missed = []
@@ -52,9 +56,11 @@ def main(argv=None):
         print('  dead reckoning: median ATE %.3f m' % np.median([r.dead_reckoning_ate_m for r in results]))
         summaries = offline_experiments.summarize(results)
         for summary in summaries:
-            print('  %-14s ATE median %.3f m, p90 %.3f m | position NEES %s | heading NEES %s' % (
-                summary.filter, summary.median_ate_m, summary.p90_ate_m, format_judgement(summary.position),
-                format_judgement(summary.heading)))
+            closures = [r.filters[summary.filter].closure_m for r in results]
+            print('  %-14s ATE median %.3f m, p90 %.3f m, loop closure median %.3f m | position NEES %s | '
+                  'heading NEES %s' % (summary.filter, summary.median_ate_m, summary.p90_ate_m,
+                                        float(np.median(closures)), format_judgement(summary.position),
+                                        format_judgement(summary.heading)))
             flags = [r.filters[summary.filter].compass_flags for r in results]
             if flags[0] is not None:
                 print('  %-14s compass disturbances flagged: %d in %d of %d runs' % (
@@ -68,14 +74,21 @@ def main(argv=None):
                 ratios = [r.filters[chair].ate_m / r.filters[baseline].ate_m for r in results]
                 print('  %s / %s ATE: median of the ratios %.2f, worst %.2f' % (
                     chair, baseline, np.median(ratios), max(ratios)))
+        runs = [{label: run.filters[label].ate_m for label in run.filters} for run in results]
+        checks = accuracy_targets.chair_against_baseline(family, runs)
         if 'chair + GPS' in results[0].filters:
-            gps = np.array([r.filters['chair + GPS'].ate_m / r.filters['chair'].ate_m for r in results])
-            print('  chair + GPS / chair without: median %.2f, at most 1.05 in %.0f%% of the runs' % (
-                np.median(gps), 100.0 * np.mean(gps <= 1.05)))
+            print('  chair + GPS / chair without, per run: ' + ' '.join(
+                '%.2f' % (run['chair + GPS'] / run['chair']) for run in runs))
+            checks += accuracy_targets.chair_against_baseline(family, runs, 'chair + GPS', 'baseline + GPS')
+            checks += accuracy_targets.gps_against_no_gps(family, runs, family in LONG_FAMILIES)
+        for check in checks:
+            print(accuracy_targets.format_check(check))
+            if not check.met:
+                missed.append('%s: %s' % (family, check.text))
     if missed:
         print('\nNOT MET: ' + '; '.join(missed))
         return 1
-    print('\nall NEES targets met')
+    print('\nall targets met')
     return 0
 
 
