@@ -67,6 +67,34 @@ def static_transforms(urdf_xml, stamp):
     return message
 
 
+class _BagTime(rospy.Time):
+    """A record time that compares as one integer. rosbag keeps each connection's index sorted by inserting
+    every message with a binary search whose comparisons of genpy times (two to_nsec() calls each) were
+    about 40% of a run's CPU time."""
+    __slots__ = ['_ns']
+
+    def __init__(self, secs=0, nsecs=0):
+        super(_BagTime, self).__init__(secs, nsecs)
+        self._ns = self.secs * 1000000000 + self.nsecs
+
+    def __lt__(self, other):
+        return self._ns < other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__lt__(other)
+
+    def __le__(self, other):
+        return self._ns <= other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__le__(other)
+
+    def __gt__(self, other):
+        return self._ns > other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__gt__(other)
+
+    def __ge__(self, other):
+        return self._ns >= other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__ge__(other)
+
+    def __eq__(self, other):
+        return self._ns == other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__eq__(other)
+
+    __hash__ = rospy.Time.__hash__
+
+
 class _Line(object):
     """A PacedPort's device: collects what the simulated line delivers."""
     plugged = True
@@ -114,7 +142,8 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
              'gps': simulator_node.PacedPort(lines['gps'], p.gps_baud)}
 
     def stamp_of(t_s):
-        return rospy.Time.from_sec(p.start_time_s + t_s)
+        stamp = rospy.Time.from_sec(p.start_time_s + t_s)
+        return _BagTime(stamp.secs, stamp.nsecs)
 
     messages = 0
     with rosbag.Bag(bag_path, 'w') as bag:
