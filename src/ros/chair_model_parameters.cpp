@@ -76,8 +76,8 @@ int sensorId(const std::vector<SensorParameters>& sensors, const std::string& pa
 }
 }  // namespace
 
-chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source, const std::vector<SensorParameters>& sensors,
-                                               bool smooth_lagged_data)
+chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
+                                               const std::vector<SensorParameters>& sensors, bool smooth_lagged_data)
 {
   chair::ChairModelOptions o;
   o.diff_drive_constraint = readBool(source, "diff_drive_constraint", false);

@@ -131,7 +131,8 @@ NavSatEngine& OfflineRunner::addNavSat(const OfflineNodeSetup& setup, const NavS
   Node& node = *nodes_.back();
   node.navsat.reset(new NavSatEngine(parameters));
   NavSatEngine& engine = *node.navsat;
-  imu_handlers_[resolve(setup, "imu/data")].push_back([&engine](const sensor_msgs::Imu::ConstPtr& m) { engine.onImu(*m); });
+  imu_handlers_[resolve(setup, "imu/data")].push_back(
+      [&engine](const sensor_msgs::Imu::ConstPtr& m) { engine.onImu(*m); });
   fix_handlers_[resolve(setup, "gps/fix")].push_back(
       [&engine](const sensor_msgs::NavSatFix::ConstPtr& m) { engine.onFix(*m); });
   odometry_handlers_[resolve(setup, "odometry/filtered")].push_back(

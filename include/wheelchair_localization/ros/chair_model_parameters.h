@@ -21,8 +21,8 @@ struct SensorParameters;
 // The parameter names, so that the unused-parameter report knows them.
 extern const std::set<std::string> kChairModelParameterNames;
 
-chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source, const std::vector<SensorParameters>& sensors,
-                                               bool smooth_lagged_data);
+chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
+                                               const std::vector<SensorParameters>& sensors, bool smooth_lagged_data);
 
 }  // namespace ros_interface
 }  // namespace wheelchair_localization
