@@ -79,3 +79,29 @@ def test_offline_replay_reports_a_bad_parameter(tmp_path):
         assert "'frequency'" in str(error)
     else:
         raise AssertionError('a negative frequency was accepted')
+
+
+def test_ekf_offline_says_what_is_wrong_with_its_inputs(tmp_path):
+    """A missing bag, a pipeline that is not one, a node type it does not know: a message and an exit code,
+    never a crash."""
+    import subprocess
+    config = tmp_path / 'ekf.yaml'
+    config.write_text('frequency: 30\n')
+    bag_path = str(tmp_path / 'in.bag')
+    write_wheel_bag(bag_path, 0.5)
+    command = list(bag_replay.EKF_OFFLINE_COMMAND)
+
+    def run(*arguments):
+        return subprocess.run(command + list(arguments), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              universal_newlines=True)
+    missing = run('--config', str(config), '--output', str(tmp_path / 'out.bag'), str(tmp_path / 'nope.bag'))
+    assert missing.returncode == 1 and 'nope.bag' in missing.stderr
+    pipeline = tmp_path / 'pipeline.yaml'
+    pipeline.write_text('nodes: {a: 1}\n')
+    not_a_list = run('--pipeline', str(pipeline), '--output', str(tmp_path / 'out.bag'), bag_path)
+    assert not_a_list.returncode == 2 and "a list 'nodes'" in not_a_list.stderr
+    pipeline.write_text('nodes:\n  - {type: ukf}\n')
+    unknown = run('--pipeline', str(pipeline), '--output', str(tmp_path / 'out.bag'), bag_path)
+    assert unknown.returncode == 2 and "must be ekf or navsat" in unknown.stderr
+    both = run('--pipeline', str(pipeline), '--config', str(config), '--output', str(tmp_path / 'o.bag'), bag_path)
+    assert both.returncode == 2 and 'either --config files or one --pipeline' in both.stderr
