@@ -38,7 +38,7 @@ class FloorNode
 public:
   FloorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ros::CallbackQueue* queue, double frequency_hz,
             const std::string& tf)
-    : period_(1.0 / frequency_hz), transforms_(queue)
+    : period_(1.0 / frequency_hz)
   {
     if (tf != "none")
     {
@@ -46,7 +46,7 @@ public:
     }
     if (tf == "listen")
     {
-      transforms_.listen();
+      transforms_.listen(queue);
     }
     ros::NodeHandle sensor_nh(nh);
     sensor_nh.setCallbackQueue(queue);
