@@ -10,7 +10,6 @@ What it leaves out is the transport: a live driver stamps bytes when it reads
 them (at the next /clock tick of 10 ms and after its scheduling delay), this
 run stamps them when the simulated line delivers them.
 """
-import math
 import os
 import xml.etree.ElementTree as ElementTree
 from collections import namedtuple
