@@ -52,10 +52,12 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${Geog
 
 # ROS-free filter core: Eigen only, no ROS headers.
 add_library(${PROJECT_NAME}_filter
+  src/filter/bias_states.cpp
   src/filter/covariance_guard.cpp
   src/filter/ekf.cpp
   src/filter/fusion_scheduler.cpp
   src/filter/measurement.cpp
+  src/filter/measurement_jacobian.cpp
   src/filter/measurement_update.cpp
   src/filter/motion_model.cpp
   src/filter/process_noise.cpp
@@ -140,6 +142,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_motion_model.cpp
     test/gtest/test_measurement_update.cpp
     test/gtest/test_ekf.cpp
+    test/gtest/test_ekf_bias_states.cpp
     test/gtest/test_fusion_scheduler.cpp
   )
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)

@@ -8,30 +8,57 @@ namespace wheelchair_localization
 namespace filter
 {
 
-bool symmetrizeAndCheckDiagonal(StateMatrix& covariance)
+namespace
 {
-  const StateMatrix symmetric = 0.5 * (covariance + covariance.transpose());
+
+template <typename Matrix>
+bool symmetrize(Matrix& covariance)
+{
+  const Matrix symmetric = 0.5 * (covariance + covariance.transpose());
   covariance = symmetric;
   return (covariance.diagonal().array() > 0.0).all();
 }
 
-bool enforceSymmetricPositiveDefinite(StateMatrix& covariance, double min_eigenvalue)
+template <typename Matrix>
+bool enforcePositiveDefinite(Matrix& covariance, double min_eigenvalue)
 {
-  const StateMatrix symmetric = 0.5 * (covariance + covariance.transpose());
+  const Matrix symmetric = 0.5 * (covariance + covariance.transpose());
   covariance = symmetric;
   if ((covariance.diagonal().array() > 0.0).all())
   {
-    const Eigen::LLT<StateMatrix> llt(covariance);
+    const Eigen::LLT<Matrix> llt(covariance);
     if (llt.info() == Eigen::Success)
     {
       return false;
     }
   }
-  Eigen::SelfAdjointEigenSolver<StateMatrix> eigen(covariance);
-  const StateVector clamped = eigen.eigenvalues().cwiseMax(min_eigenvalue);
+  Eigen::SelfAdjointEigenSolver<Matrix> eigen(covariance);
+  const Eigen::Matrix<double, Matrix::RowsAtCompileTime, 1> clamped = eigen.eigenvalues().cwiseMax(min_eigenvalue);
   covariance = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
   covariance = 0.5 * (covariance + covariance.transpose());
   return true;
+}
+
+}  // namespace
+
+bool symmetrizeAndCheckDiagonal(StateMatrix& covariance)
+{
+  return symmetrize(covariance);
+}
+
+bool symmetrizeAndCheckDiagonal(AugmentedMatrix& covariance)
+{
+  return symmetrize(covariance);
+}
+
+bool enforceSymmetricPositiveDefinite(StateMatrix& covariance, double min_eigenvalue)
+{
+  return enforcePositiveDefinite(covariance, min_eigenvalue);
+}
+
+bool enforceSymmetricPositiveDefinite(AugmentedMatrix& covariance, double min_eigenvalue)
+{
+  return enforcePositiveDefinite(covariance, min_eigenvalue);
 }
 
 }  // namespace filter

@@ -5,6 +5,7 @@
 #include "wheelchair_localization/filter/angles.h"
 #include "wheelchair_localization/filter/covariance_guard.h"
 #include "wheelchair_localization/filter/motion_model.h"
+#include "wheelchair_localization/filter/process_noise.h"
 
 namespace wheelchair_localization
 {
@@ -22,7 +23,7 @@ constexpr int kFullCheckInterval = 16;
 
 }  // namespace
 
-Ekf::Ekf(const EkfOptions& options) : options_(options)
+Ekf::Ekf(const EkfOptions& options) : options_(options), has_bias_states_(options.bias_states.any())
 {
   reset();
 }
@@ -33,6 +34,11 @@ void Ekf::reset()
   covariance_ = options_.initial_covariance;
   initialized_ = false;
   applyPlanarConstraint(state_, covariance_);
+  bias_.setZero();
+  augmented_covariance_.setZero();
+  augmented_covariance_.topLeftCorner<kStateSize, kStateSize>() = covariance_;
+  augmented_covariance_.bottomRightCorner<kBiasStateSize, kBiasStateSize>() =
+      initialBiasCovariance(options_.bias_states);
 }
 
 void Ekf::extrapolate(double dt_s, StateVector& state, StateMatrix& covariance) const
@@ -49,6 +55,12 @@ void Ekf::predict(double dt_s)
   {
     return;
   }
+  if (has_bias_states_)
+  {
+    predictAugmented(dt_s);
+    ++counters_.predictions;
+    return;
+  }
   StateVector state;
   StateMatrix covariance;
   extrapolate(dt_s, state, covariance);
@@ -58,10 +70,106 @@ void Ekf::predict(double dt_s)
   ++counters_.predictions;
 }
 
-UpdateResult Ekf::correct(const Measurement& measurement_in)
+void Ekf::predictAugmented(double dt_s)
+{
+  // Biases do not move the chair: F is block-diagonal, the pose-and-twist block the motion model's.
+  const StateVector state = predictState(state_, dt_s);
+  const StateMatrix pose_covariance = propagateCovariance(transitionBlocks(state_, dt_s), covariance_) +
+                                      discreteProcessNoise(options_.process_noise, state_, dt_s);
+  const StateMatrix transition = transitionJacobian(state_, dt_s);
+  BiasVector bias_transition, bias_noise;
+  biasTransition(options_.bias_states, dt_s, bias_transition, bias_noise);
+  const Eigen::Matrix<double, kStateSize, kBiasStateSize> cross =
+      transition * augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>() *
+      bias_transition.asDiagonal();
+  BiasMatrix bias_covariance = bias_transition.asDiagonal() *
+                               augmented_covariance_.bottomRightCorner<kBiasStateSize, kBiasStateSize>() *
+                               bias_transition.asDiagonal();
+  bias_covariance.diagonal() += bias_noise;
+  augmented_covariance_.topLeftCorner<kStateSize, kStateSize>() = pose_covariance;
+  augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>() = cross;
+  augmented_covariance_.bottomLeftCorner<kBiasStateSize, kStateSize>() = cross.transpose();
+  augmented_covariance_.bottomRightCorner<kBiasStateSize, kBiasStateSize>() = bias_covariance;
+  state_ = state;
+  bias_ = bias_transition.cwiseProduct(bias_);
+  applyPlanarConstraint(state_, augmented_covariance_);
+  guardCovariance();
+}
+
+UpdateResult Ekf::correctAugmented(const Measurement& measurement, const MeasurementJacobian& jacobian)
+{
+  UpdateResult result;
+  const int m = measurement.size();
+  Eigen::Matrix<double, Eigen::Dynamic, kAugmentedStateSize, 0, kStateSize, kAugmentedStateSize> h(
+      m, kAugmentedStateSize);
+  h.leftCols<kStateSize>() = jacobian.state_jacobian;
+  h.rightCols<kBiasStateSize>() = jacobian.bias_jacobian;
+  MeasurementVector residual(m);
+  for (int r = 0; r < m; ++r)
+  {
+    const double difference = measurement.values(r) - jacobian.predicted(r);
+    residual(r) = isAngleIndex(measurement.state_indices[r]) ? wrapAngle(difference) : difference;
+  }
+  const Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize> cross =
+      augmented_covariance_ * h.transpose();
+  const MeasurementMatrix innovation_covariance = h * cross + measurement.covariance;
+  const Eigen::LLT<MeasurementMatrix> s_llt(innovation_covariance);
+  if (s_llt.info() != Eigen::Success)
+  {
+    result.outcome = UpdateOutcome::kRejectedNumerical;
+    result.squared_mahalanobis = std::numeric_limits<double>::quiet_NaN();
+    ++counters_.rejected_numerical;
+    return result;
+  }
+  result.squared_mahalanobis = squaredMahalanobisDistance(residual, s_llt);
+  if (!passesMahalanobisGate(result.squared_mahalanobis, measurement.mahalanobis_threshold))
+  {
+    result.outcome = UpdateOutcome::kRejectedByGate;
+    ++counters_.rejected_by_gate;
+    return result;
+  }
+  const Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize> gain =
+      s_llt.solve(cross.transpose()).transpose();
+  AugmentedVector state;
+  state << state_, bias_;
+  state.noalias() += gain * residual;
+  // Joseph form, exact for any gain: P - K C^T - C K^T + K S K^T with C = P H^T.
+  AugmentedMatrix covariance = augmented_covariance_;
+  covariance.noalias() -= gain * cross.transpose();
+  covariance.noalias() -= cross * gain.transpose();
+  covariance.noalias() += gain * innovation_covariance * gain.transpose();
+  if (!state.allFinite() || !covariance.allFinite())
+  {
+    result.outcome = UpdateOutcome::kRejectedNumerical;
+    ++counters_.rejected_numerical;
+    return result;
+  }
+  state_ = state.head<kStateSize>();
+  bias_ = state.tail<kBiasStateSize>();
+  for (int i = kRoll; i <= kYaw; ++i)
+  {
+    state_(i) = wrapAngle(state_(i));
+  }
+  augmented_covariance_ = covariance;
+  applyPlanarConstraint(state_, augmented_covariance_);
+  guardCovariance();
+  ++counters_.fused;
+  result.outcome = UpdateOutcome::kFused;
+  return result;
+}
+
+UpdateResult Ekf::correct(const Measurement& measurement_in, const MeasurementJacobian* jacobian_in)
 {
   UpdateResult result;
   result.check = checkMeasurement(measurement_in);
+  if (result.check == MeasurementCheck::kValid && jacobian_in != nullptr &&
+      (!has_bias_states_ || jacobian_in->size() != measurement_in.size() ||
+       jacobian_in->state_jacobian.rows() != measurement_in.size() ||
+       jacobian_in->bias_jacobian.rows() != measurement_in.size() || !jacobian_in->predicted.allFinite() ||
+       !jacobian_in->state_jacobian.allFinite() || !jacobian_in->bias_jacobian.allFinite()))
+  {
+    result.check = MeasurementCheck::kJacobianMismatch;
+  }
   if (result.check != MeasurementCheck::kValid)
   {
     result.outcome = UpdateOutcome::kRejectedInvalid;
@@ -71,7 +179,12 @@ UpdateResult Ekf::correct(const Measurement& measurement_in)
   }
   Measurement measurement = measurement_in;
   floorMeasurementVariance(measurement.covariance);
-  if (!restrictToPlane(measurement))
+  MeasurementJacobian jacobian;
+  if (has_bias_states_)
+  {
+    jacobian = jacobian_in != nullptr ? *jacobian_in : MeasurementJacobian::selection(state_, measurement);
+  }
+  if (!restrictToPlane(measurement, has_bias_states_ ? &jacobian : nullptr))
   {
     // Everything it measured is pinned: nothing to learn, nothing wrong.
     result.outcome = UpdateOutcome::kFused;
@@ -81,6 +194,13 @@ UpdateResult Ekf::correct(const Measurement& measurement_in)
   {
     initializeFrom(measurement);
     result.outcome = UpdateOutcome::kInitialized;
+    return result;
+  }
+  if (has_bias_states_)
+  {
+    const MeasurementCheck check = result.check;
+    result = correctAugmented(measurement, jacobian);
+    result.check = check;
     return result;
   }
 
@@ -134,11 +254,14 @@ void Ekf::setState(const StateVector& state, const StateMatrix& covariance)
     state_(i) = wrapAngle(state_(i));
   }
   applyPlanarConstraint(state_, covariance_);
+  augmented_covariance_.topLeftCorner<kStateSize, kStateSize>() = covariance_;
+  augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>().setZero();
+  augmented_covariance_.bottomLeftCorner<kBiasStateSize, kStateSize>().setZero();
   guardCovariance();
   initialized_ = true;
 }
 
-bool Ekf::restrictToPlane(Measurement& measurement) const
+bool Ekf::restrictToPlane(Measurement& measurement, MeasurementJacobian* jacobian) const
 {
   if (!options_.two_d_mode)
   {
@@ -171,6 +294,20 @@ bool Ekf::restrictToPlane(Measurement& measurement) const
     }
   }
   measurement = planar;
+  if (jacobian != nullptr)
+  {
+    MeasurementJacobian planar_jacobian;
+    planar_jacobian.predicted.resize(kept);
+    planar_jacobian.state_jacobian.resize(kept, kStateSize);
+    planar_jacobian.bias_jacobian.resize(kept, kBiasStateSize);
+    for (int r = 0; r < kept; ++r)
+    {
+      planar_jacobian.predicted(r) = jacobian->predicted(rows[r]);
+      planar_jacobian.state_jacobian.row(r) = jacobian->state_jacobian.row(rows[r]);
+      planar_jacobian.bias_jacobian.row(r) = jacobian->bias_jacobian.row(rows[r]);
+    }
+    *jacobian = planar_jacobian;
+  }
   return kept > 0;
 }
 
@@ -185,13 +322,17 @@ void Ekf::initializeFrom(const Measurement& measurement)
     {
       covariance_(i, measurement.state_indices[c]) = measurement.covariance(r, c);
     }
+    augmented_covariance_.block<1, kBiasStateSize>(i, kStateSize).setZero();
+    augmented_covariance_.block<kBiasStateSize, 1>(kStateSize, i).setZero();
   }
   applyPlanarConstraint(state_, covariance_);
+  augmented_covariance_.topLeftCorner<kStateSize, kStateSize>() = covariance_;
   guardCovariance();
   initialized_ = true;
 }
 
-void Ekf::applyPlanarConstraint(StateVector& state, StateMatrix& covariance) const
+template <typename Matrix>
+void Ekf::applyPlanarConstraint(StateVector& state, Matrix& covariance) const
 {
   if (!options_.two_d_mode)
   {
@@ -211,12 +352,26 @@ void Ekf::applyPlanarConstraint(StateVector& state, StateMatrix& covariance) con
 
 void Ekf::guardCovariance()
 {
-  if (symmetrizeAndCheckDiagonal(covariance_) && ++steps_since_full_check_ < kFullCheckInterval)
+  if (has_bias_states_)
+  {
+    guardMatrix(augmented_covariance_);
+    syncFromAugmented();
+  }
+  else
+  {
+    guardMatrix(covariance_);
+  }
+}
+
+template <typename Matrix>
+void Ekf::guardMatrix(Matrix& covariance)
+{
+  if (symmetrizeAndCheckDiagonal(covariance) && ++steps_since_full_check_ < kFullCheckInterval)
   {
     return;
   }
   steps_since_full_check_ = 0;
-  if (enforceSymmetricPositiveDefinite(covariance_, kMinCovarianceEigenvalue))
+  if (enforceSymmetricPositiveDefinite(covariance, kMinCovarianceEigenvalue))
   {
     ++counters_.covariance_repairs;
   }

@@ -30,6 +30,8 @@ const char* toString(MeasurementCheck check)
       return "covariance not symmetric";
     case MeasurementCheck::kNotPositiveSemiDefinite:
       return "covariance not positive semi-definite";
+    case MeasurementCheck::kJacobianMismatch:
+      return "jacobian does not match the measurement or the filter";
   }
   return "unknown";
 }

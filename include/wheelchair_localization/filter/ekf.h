@@ -1,11 +1,14 @@
-// Extended Kalman filter over robot_localization's 15-element state.
+// Extended Kalman filter over robot_localization's 15-element state, optionally augmented by sensor
+// bias states (bias_states.h) with their full cross-covariance.
 // ROS-free: times are plain seconds, measurements are already in state frames.
 #ifndef WHEELCHAIR_LOCALIZATION_FILTER_EKF_H
 #define WHEELCHAIR_LOCALIZATION_FILTER_EKF_H
 
 #include <cstdint>
 
+#include "wheelchair_localization/filter/bias_states.h"
 #include "wheelchair_localization/filter/measurement.h"
+#include "wheelchair_localization/filter/measurement_jacobian.h"
 #include "wheelchair_localization/filter/measurement_update.h"
 #include "wheelchair_localization/filter/process_noise.h"
 #include "wheelchair_localization/filter/state_layout.h"
@@ -22,6 +25,8 @@ struct EkfOptions
   StateMatrix initial_covariance = StateMatrix::Identity() * 1e-9;
   // Pins z, roll, pitch and their rates (and az) to zero for planar robots.
   bool two_d_mode = false;
+  // None enabled (the default): robot_localization's 15 elements alone, on the selection-only path.
+  BiasStateOptions bias_states;
 };
 
 enum class UpdateOutcome
@@ -63,30 +68,53 @@ public:
   void predict(double dt_s);
 
   // Fuses a measurement, or, before the first one, initialises the measured
-  // state elements (and their covariance block) from it.
-  UpdateResult correct(const Measurement& measurement);
+  // state elements (and their covariance block) from it. A jacobian (rows matching the measurement's)
+  // replaces the selection; only a filter with bias states takes one.
+  UpdateResult correct(const Measurement& measurement, const MeasurementJacobian* jacobian = nullptr);
 
-  // Replaces state and covariance (set_pose); marks the filter initialised.
+  // Replaces state and covariance (set_pose); marks the filter initialised. Bias states keep their
+  // estimate and variance (the sensors did not change), uncorrelated with the new pose.
   void setState(const StateVector& state, const StateMatrix& covariance);
 
   const StateVector& state() const { return state_; }
   const StateMatrix& covariance() const { return covariance_; }
   bool isInitialized() const { return initialized_; }
   const EkfCounters& counters() const { return counters_; }
+  bool hasBiasStates() const { return has_bias_states_; }
+  // Zero and the prior's covariance without bias states.
+  const BiasVector& biasState() const { return bias_; }
+  BiasMatrix biasCovariance() const
+  {
+    return augmented_covariance_.bottomRightCorner<kBiasStateSize, kBiasStateSize>();
+  }
+  // [pose-and-twist, bias] as one covariance (its top-left block is covariance()).
+  const AugmentedMatrix& augmentedCovariance() const { return augmented_covariance_; }
 
   // The state and covariance dt_s ahead, without changing the filter.
   void extrapolate(double dt_s, StateVector& state, StateMatrix& covariance) const;
 
 private:
-  // Drops out-of-plane rows in two_d_mode (returns false if nothing is left).
-  bool restrictToPlane(Measurement& measurement) const;
+  // Drops out-of-plane rows (and the jacobian's) in two_d_mode (returns false if nothing is left).
+  bool restrictToPlane(Measurement& measurement, MeasurementJacobian* jacobian) const;
   void initializeFrom(const Measurement& measurement);
-  void applyPlanarConstraint(StateVector& state, StateMatrix& covariance) const;
+  template <typename Matrix>
+  void applyPlanarConstraint(StateVector& state, Matrix& covariance) const;
   void guardCovariance();
+  template <typename Matrix>
+  void guardMatrix(Matrix& covariance);
+  void predictAugmented(double dt_s);
+  UpdateResult correctAugmented(const Measurement& measurement, const MeasurementJacobian& jacobian);
+  // covariance_ from the augmented covariance's pose-and-twist block.
+  void syncFromAugmented() { covariance_ = augmented_covariance_.topLeftCorner<kStateSize, kStateSize>(); }
 
   EkfOptions options_;
   StateVector state_;
   StateMatrix covariance_;
+  bool has_bias_states_;
+  BiasVector bias_;
+  // With bias states the whole covariance lives here (covariance_ a copy of its first block); without,
+  // it holds the prior and is never changed.
+  AugmentedMatrix augmented_covariance_;
   bool initialized_ = false;
   int steps_since_full_check_ = 0;
   EkfCounters counters_;

@@ -27,6 +27,7 @@ enum class MeasurementCheck
   kNonFiniteCovariance,
   kAsymmetricCovariance,
   kNotPositiveSemiDefinite,
+  kJacobianMismatch,  // a jacobian of other rows, or given to a filter without bias states
 };
 
 const char* toString(MeasurementCheck check);
