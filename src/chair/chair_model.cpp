@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "wheelchair_localization/chair/biased_sensor_models.h"
 #include "wheelchair_localization/filter/angles.h"
 
 namespace wheelchair_localization
@@ -75,6 +76,15 @@ constexpr double kNever = -std::numeric_limits<double>::infinity();
 // A still chair's gyro reads its bias and noise: a rate further than this many standard deviations
 // (of the noise and the bias' own uncertainty) from the bias is motion, not bias.
 constexpr double kStillRateGateSigma = 5.0;
+// A parked chair's compass is fused as if it had moved this far (m): its samples then barely count.
+constexpr double kMinCompassTravel_m = 1e-6;
+
+void enableRandomWalk(filter::BiasStateModel& model, double initial_std, double random_walk)
+{
+  model.enabled = true;
+  model.initial_std = initial_std;
+  model.random_walk = random_walk;
+}
 
 OdometryScaleOptions withGpsBias(const ChairModelOptions& options)
 {
@@ -85,6 +95,41 @@ OdometryScaleOptions withGpsBias(const ChairModelOptions& options)
   return scale;
 }
 }  // namespace
+
+filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options)
+{
+  filter::BiasStateOptions states;
+  if (!options.bias_states)
+  {
+    return states;
+  }
+  if (options.gyro_bias_estimation)
+  {
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      enableRandomWalk(states.models[filter::kGyroBiasRoll + axis], options.gyro_bias_initial_std_radps,
+                       options.gyro_bias_random_walk);
+    }
+  }
+  if (options.odometry_scale_estimation)
+  {
+    enableRandomWalk(states.models[filter::kOdometryScale], options.odometry_scale.initial_std,
+                     options.odometry_scale.random_walk_per_sqrt_s);
+    enableRandomWalk(states.models[filter::kOdometryYawRateScale], options.odometry_yaw_rate_scale_initial_std,
+                     options.odometry_scale.random_walk_per_sqrt_s);
+  }
+  if (options.gps_bias_estimation)
+  {
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      filter::BiasStateModel& model = states.models[filter::kGpsBiasX + axis];
+      model.enabled = true;
+      model.initial_std = options.gps_bias_std_m;
+      model.time_constant_s = options.gps_bias_time_constant_s;
+    }
+  }
+  return states;
+}
 
 ChairModel::ChairModel(const ChairModelOptions& options)
   : options_(options)
@@ -97,10 +142,12 @@ ChairModel::ChairModel(const ChairModelOptions& options)
               options.magnetic_disturbance_recovery_s)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
   , odometry_scale_(withGpsBias(options))
+  , steady_driving_(options.odometry_scale.steady)
   , first_measurement_time_s_(kNever)
 {
   last_stamp_s_.fill(kNever);
   last_arrival_s_.fill(kNever);
+  last_ground_speed_time_s_ = kNever;
 }
 
 void ChairModel::reset()
@@ -114,6 +161,8 @@ void ChairModel::restartClock()
   gps_bias_.restartClock();
   yaw_gate_.restartClock();
   odometry_scale_.restartClock();
+  steady_driving_.forget();
+  last_ground_speed_time_s_ = kNever;
   zero_velocity_.forget();
   gps_pending_ = false;
   last_compass_time_s_ = -1.0;
@@ -182,8 +231,13 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   {
     last_stamp_s_[sensor] = std::max(last_stamp_s_[sensor], time_s);
   }
+  zero_velocity_applied_ = false;
   if (measurement.sensor_id == options_.gps_velocity_sensor_id)
   {
+    if (options_.bias_states)
+    {
+      return adjustGroundSpeed(measurement);
+    }
     observeGroundSpeed(measurement);
     return false;  // an ENU velocity is not a body twist: only its magnitude is used
   }
@@ -193,7 +247,7 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   }
   if (measurement.sensor_id == options_.imu_sensor_id)
   {
-    adjustAngularVelocity(measurement);
+    adjustAngularVelocity(predicted, measurement);
     if (!adjustOrientation(predicted, measurement))
     {
       return false;
@@ -201,18 +255,111 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   }
   if (measurement.sensor_id == options_.gps_sensor_id && options_.gps_bias_estimation)
   {
-    return adjustGps(predicted, measurement);
+    return options_.bias_states ? adjustGpsBiasState(measurement) : adjustGps(predicted, measurement);
   }
   return measurement.size() > 0;
+}
+
+bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& measurement,
+                           filter::MeasurementJacobian& jacobian)
+{
+  if (!options_.bias_states)
+  {
+    return false;
+  }
+  filter_bias_ = predicted.biasState();
+  filter_bias_std_ = predicted.biasCovariance().diagonal().cwiseSqrt();
+  jacobian = filter::MeasurementJacobian::selection(predicted.state(), measurement);
+  if (measurement.sensor_id == options_.imu_sensor_id && options_.gyro_bias_estimation)
+  {
+    linearizeGyroRates(predicted, measurement, jacobian);
+  }
+  else if (measurement.sensor_id == options_.odometry_sensor_id && options_.odometry_scale_estimation &&
+           !zero_velocity_applied_)
+  {
+    linearizeWheelOdometry(predicted, measurement, true, jacobian);
+  }
+  else if (measurement.sensor_id == options_.gps_sensor_id && options_.gps_bias_estimation)
+  {
+    linearizeGpsFix(predicted, measurement, jacobian);
+  }
+  else if (measurement.sensor_id == options_.gps_velocity_sensor_id)
+  {
+    linearizeGroundSpeed(predicted, measurement, jacobian);
+  }
+  return true;
+}
+
+bool ChairModel::adjustGpsBiasState(Measurement& measurement)
+{
+  // The filter's bias states take the slowly wandering part of the fix's error: the fix is fused with
+  // the white rest of its reported variance, and a jump beyond the gate (multipath) is not fused.
+  for (int axis = 0; axis < 2; ++axis)
+  {
+    const int row = findRow(measurement, filter::kX + axis);
+    if (row >= 0)
+    {
+      setRow(measurement, filter::kX + axis, measurement.values(row),
+             gps_bias_.whiteVariance(measurement.covariance(row, row)));
+    }
+  }
+  measurement.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold, options_.gps_innovation_gate_sigma);
+  gps_pending_ = true;
+  return measurement.size() > 0;
+}
+
+bool ChairModel::adjustGroundSpeed(Measurement& measurement)
+{
+  const int east_row = findRow(measurement, filter::kVx), north_row = findRow(measurement, filter::kVy);
+  if (!options_.odometry_scale_estimation || east_row < 0 || north_row < 0)
+  {
+    return false;
+  }
+  // A receiver's speed is compared with the chair's only while it drives steadily straight: below a
+  // walking pace a SiRF receiver's static navigation holds or zeroes it, and accelerating or turning
+  // the receiver's latency and the antenna's lever arm would enter. Its direction is left out (static
+  // navigation holds the course too; the compass and the GPS positions carry the heading): the
+  // magnitude is what the wheels are judged by. Each epoch is reported twice (RMC and VTG).
+  if (measurement.time_s - last_ground_speed_time_s_ < options_.odometry_scale.min_speed_interval_s ||
+      steady_driving_.steadySpeed(measurement.time_s) < 0.0)
+  {
+    return false;
+  }
+  last_ground_speed_time_s_ = measurement.time_s;
+  const double measured_speed = std::hypot(measurement.values(east_row), measurement.values(north_row));
+  if (measured_speed < options_.odometry_scale.steady.min_speed_mps)
+  {
+    return false;  // static navigation's zero while the wheels say the chair drives
+  }
+  const double variance =
+      0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row));
+  // The magnitude of a velocity with noise across it is biased long by about variance / (2 speed).
+  const double speed = measured_speed - 0.5 * variance / std::max(measured_speed, 1e-3);
+  Measurement ground_speed = measurement;
+  ground_speed.values.resize(1);
+  ground_speed.covariance.resize(1, 1);
+  ground_speed.state_indices[0] = filter::kVx;
+  ground_speed.values(0) = speed;
+  ground_speed.covariance(0, 0) = variance;
+  ground_speed.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold,
+                                                std::sqrt(options_.odometry_scale.speed_gate_chi_square));
+  measurement = ground_speed;
+  ++ground_speeds_fused_;
+  return true;
 }
 
 void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measurement)
 {
   const int vx_row = findRow(measurement, filter::kVx);
   const int yaw_rate_row = findRow(measurement, filter::kVyaw);
-  if (options_.odometry_scale_estimation)
+  const bool scale_beside_filter = options_.odometry_scale_estimation && !options_.bias_states;
+  if (scale_beside_filter)
   {
     odometry_scale_.addOdometry(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
+  }
+  else if (options_.odometry_scale_estimation)
+  {
+    steady_driving_.add(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
   }
   const double yaw_rate = yaw_rate_row >= 0 ? measurement.values(yaw_rate_row) : 0.0;
   if (options_.zero_velocity_updates &&
@@ -223,9 +370,18 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
       setRow(measurement, index, 0.0, options_.zero_velocity_variance);
     }
     ++zero_velocity_updates_;
+    zero_velocity_applied_ = true;
+    if (options_.bias_states)
+    {
+      // Stillness is known only up to the wheels' last message: a chair starting to turn on the spot
+      // meanwhile would, pinned still, teach its turn rate as gyro bias, and through the bias' correlation
+      // with the heading turn the heading by the bias times the time it was unknown. A chair the filter
+      // sees moving (the gyro's rate far outside its noise and the bias' uncertainty) is not pinned.
+      measurement.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold, kStillRateGateSigma);
+    }
     return;
   }
-  if (options_.odometry_scale_estimation)
+  if (scale_beside_filter)
   {
     // Both wheels' travel scales alike, so the speed and the wheels' yaw rate do; the scale's own
     // uncertainty is added to each sample's (it is correlated over time, but small once learnt).
@@ -279,13 +435,22 @@ void ChairModel::observeGroundSpeed(const Measurement& measurement)
       0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row)));
 }
 
-void ChairModel::adjustAngularVelocity(Measurement& measurement)
+void ChairModel::adjustAngularVelocity(const filter::Ekf& predicted, Measurement& measurement)
 {
   for (int axis = 0; axis < 3; ++axis)
   {
     const int row = findRow(measurement, filter::kVroll + axis);
     if (row < 0)
     {
+      continue;
+    }
+    if (options_.gyro_bias_estimation && options_.bias_states)
+    {
+      // The filter's gyro-rate model subtracts the bias state; the compass window integrates rates too.
+      if (axis == 2 && options_.magnetic_disturbance_rejection)
+      {
+        yaw_gate_.addRate(measurement.time_s, measurement.values(row) - predicted.biasState()(filter::kGyroBiasYaw));
+      }
       continue;
     }
     if (options_.gyro_bias_estimation)
@@ -322,11 +487,12 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   // The gate judges the compass by its own accuracy, not by the floored and correlation-inflated variance below.
   const double compass_variance = measurement.covariance(row, row);
   const double floor_variance = options_.compass_std_floor_rad * options_.compass_std_floor_rad;
-  if (compass_variance < floor_variance)
+  const bool spatial = options_.compass_correlation_length_m > 0.0;
+  if (!spatial && compass_variance < floor_variance)
   {
     measurement.covariance(row, row) = floor_variance;  // a larger diagonal keeps R positive semi-definite
   }
-  if (options_.compass_correlation_time_s > 0.0)
+  if (options_.compass_correlation_time_s > 0.0 || spatial)
   {
     const bool first = last_compass_time_s_ < 0.0;
     const double interval_s = first ? 0.0 : measurement.time_s - last_compass_time_s_;
@@ -345,6 +511,16 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
     {
       measurement.covariance(row, row) *= options_.compass_correlation_time_s / interval_s;
     }
+    if (spatial)
+    {
+      const double local_variance =
+          std::max(floor_variance, options_.compass_local_deviation_std_rad * options_.compass_local_deviation_std_rad);
+      const double speed_mps = std::hypot(predicted.state()(filter::kVx), predicted.state()(filter::kVy));
+      const double moved_m = first ? options_.compass_correlation_length_m : speed_mps * interval_s;
+      const double samples_per_length =
+          options_.compass_correlation_length_m / std::max(moved_m, kMinCompassTravel_m);
+      measurement.covariance(row, row) += local_variance * std::max(1.0, samples_per_length);
+    }
   }
   if (!options_.magnetic_disturbance_rejection)
   {
@@ -352,8 +528,9 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   }
   // The rates the gate integrates are corrected by the learnt bias (its variance) or not at all (the prior's).
   const double rate_bias_variance =
-      options_.gyro_bias_estimation ? gyro_bias_.variance(2)
-                                    : options_.gyro_bias_initial_std_radps * options_.gyro_bias_initial_std_radps;
+      !options_.gyro_bias_estimation ? options_.gyro_bias_initial_std_radps * options_.gyro_bias_initial_std_radps
+      : options_.bias_states         ? predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw)
+                                     : gyro_bias_.variance(2);
   const bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
                                        options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad,
                                        rate_bias_variance, predicted.state()(filter::kYaw),
@@ -412,8 +589,12 @@ bool ChairModel::adjustGps(const filter::Ekf& predicted, Measurement& measuremen
 
 void ChairModel::afterUpdate(const Measurement& measurement, const filter::UpdateResult& result)
 {
-  if (gps_pending_ && measurement.sensor_id == options_.gps_sensor_id &&
-      result.outcome == filter::UpdateOutcome::kFused)
+  if (gps_pending_ && options_.bias_states)
+  {
+    gps_fixes_gated_by_filter_ += result.outcome == filter::UpdateOutcome::kRejectedByGate ? 1 : 0;
+  }
+  else if (gps_pending_ && measurement.sensor_id == options_.gps_sensor_id &&
+           result.outcome == filter::UpdateOutcome::kFused)
   {
     gps_bias_.learn(0);
     gps_bias_.learn(1);
@@ -498,21 +679,31 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.zero_velocity_updates = zero_velocity_updates_;
   for (int axis = 0; axis < 3; ++axis)
   {
-    status.gyro_bias_radps[axis] = gyro_bias_.bias(axis);
+    status.gyro_bias_radps[axis] = options_.bias_states ? filter_bias_(filter::kGyroBiasRoll + axis)
+                                                        : gyro_bias_.bias(axis);
+    status.gyro_bias_std_radps[axis] = options_.bias_states ? filter_bias_std_(filter::kGyroBiasRoll + axis)
+                                                            : std::sqrt(gyro_bias_.variance(axis));
   }
   status.compass_disturbed = yaw_gate_.disturbed();
   status.compass_disturbances = yaw_gate_.disturbances();
   status.yaw_samples_skipped = yaw_samples_skipped_;
   status.compass_repeats_skipped = compass_repeats_skipped_;
   status.gyro_gaps = yaw_gate_.rateGaps();
-  status.gps_bias_m[0] = gps_bias_.bias(0);
-  status.gps_bias_m[1] = gps_bias_.bias(1);
-  status.gps_fixes_gated = gps_bias_.rejected();
+  for (int axis = 0; axis < 2; ++axis)
+  {
+    status.gps_bias_m[axis] = options_.bias_states ? filter_bias_(filter::kGpsBiasX + axis) : gps_bias_.bias(axis);
+    status.gps_bias_std_m[axis] = options_.bias_states ? filter_bias_std_(filter::kGpsBiasX + axis)
+                                                       : std::sqrt(gps_bias_.variance(axis));
+  }
+  status.gps_fixes_gated = options_.bias_states ? gps_fixes_gated_by_filter_ : gps_bias_.rejected();
   status.gps_fixes_restated = gps_fixes_restated_;
   status.odometry_restated = odometry_restated_;
   status.imu_restated = imu_restated_;
-  status.odometry_scale = odometry_scale_.scale();
-  status.odometry_scale_std = std::sqrt(odometry_scale_.variance());
+  status.odometry_scale = options_.bias_states ? 1.0 + filter_bias_(filter::kOdometryScale) : odometry_scale_.scale();
+  status.odometry_scale_std = options_.bias_states ? filter_bias_std_(filter::kOdometryScale)
+                                                   : std::sqrt(odometry_scale_.variance());
+  status.odometry_yaw_rate_scale = 1.0 + filter_bias_(filter::kOdometryYawRateScale);
+  status.ground_speeds_fused = ground_speeds_fused_;
   status.odometry_scale_comparisons = odometry_scale_.comparisons();
   status.odometry_scale_rejected = odometry_scale_.rejected();
   return status;

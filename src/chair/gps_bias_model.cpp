@@ -37,7 +37,7 @@ void GpsBiasModel::predict(double time_s)
 bool GpsBiasModel::prepare(int axis, double fix_m, double reported_variance, double predicted_m,
                            double predicted_variance, double& fused_value, double& fused_variance)
 {
-  const double white = std::max(reported_variance - std_m_ * std_m_, kMinWhiteFraction * reported_variance);
+  const double white = whiteVariance(reported_variance);
   const double innovation = fix_m - bias_[axis] - predicted_m;
   const double total = white + variance_[axis] + predicted_variance;
   if (innovation * innovation > gate_sigma_ * gate_sigma_ * total)
@@ -51,6 +51,11 @@ bool GpsBiasModel::prepare(int axis, double fix_m, double reported_variance, dou
   pending_innovation_[axis] = innovation;
   pending_total_variance_[axis] = total;
   return true;
+}
+
+double GpsBiasModel::whiteVariance(double reported_variance) const
+{
+  return std::max(reported_variance - std_m_ * std_m_, kMinWhiteFraction * reported_variance);
 }
 
 void GpsBiasModel::learn(int axis)

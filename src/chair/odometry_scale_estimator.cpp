@@ -13,18 +13,18 @@ namespace chair
 namespace
 {
 // Odometry samples further apart than this are not integrated across (a dropout, a paused bag).
-constexpr double kMaxOdometryGapS = 1.0;
+constexpr double kMaxOdometryGapS = SteadyDrivingDetector::kMaxGapS;
 }  // namespace
 
 OdometryScaleEstimator::OdometryScaleEstimator(const OdometryScaleOptions& options)
-  : options_(options), variance_(options.initial_std * options.initial_std)
+  : options_(options), variance_(options.initial_std * options.initial_std), recent_(options.steady)
 {
 }
 
 void OdometryScaleEstimator::restartClock()
 {
   time_s_ = -1.0;
-  recent_.clear();
+  recent_.forget();
   last_ground_speed_time_s_ = -1e300;
   anchored_ = false;
 }
@@ -42,8 +42,7 @@ void OdometryScaleEstimator::addOdometry(double time_s, double forward_speed_mps
 {
   if (!recent_.empty())
   {
-    const OdometrySample& last = recent_.back();
-    const double dt_s = time_s - last.time_s;
+    const double dt_s = time_s - recent_.lastTime();
     if (dt_s <= 0.0)
     {
       return;
@@ -51,8 +50,8 @@ void OdometryScaleEstimator::addOdometry(double time_s, double forward_speed_mps
     if (dt_s <= kMaxOdometryGapS)
     {
       // Trapezoidal in speed, the mean heading of the step (unwrapped).
-      const double mean_speed = 0.5 * (forward_speed_mps + last.speed_mps);
-      const double mean_yaw = last.yaw_rad + 0.5 * filter::wrapAngle(yaw_rad - last.yaw_rad);
+      const double mean_speed = 0.5 * (forward_speed_mps + recent_.lastSpeed());
+      const double mean_yaw = recent_.lastYaw() + 0.5 * filter::wrapAngle(yaw_rad - recent_.lastYaw());
       odometry_x_m_ += mean_speed * dt_s * std::cos(mean_yaw);
       odometry_y_m_ += mean_speed * dt_s * std::sin(mean_yaw);
     }
@@ -61,57 +60,7 @@ void OdometryScaleEstimator::addOdometry(double time_s, double forward_speed_mps
       anchored_ = false;  // the odometry over the gap is unknown: start a new comparison
     }
   }
-  recent_.push_back({ time_s, forward_speed_mps, yaw_rad });
-  while (recent_.front().time_s < time_s - 2.0 * options_.steady_window_s)
-  {
-    recent_.pop_front();
-  }
-}
-
-double OdometryScaleEstimator::steadySpeed(double time_s) const
-{
-  // Steady means the two halves of the window have the same mean speed: single samples jump by a
-  // count per period (3 mm in 20 ms is 0.15 m/s), their means over a second do not.
-  const double start_s = time_s - options_.steady_window_s, middle_s = time_s - 0.5 * options_.steady_window_s;
-  double sums[2] = { 0.0, 0.0 };
-  int counts[2] = { 0, 0 };
-  double first_s = -1.0, last_s = -1.0, first_yaw = 0.0, last_yaw = 0.0;
-  for (const OdometrySample& sample : recent_)
-  {
-    if (sample.time_s < start_s || sample.time_s > time_s)
-    {
-      continue;
-    }
-    if (last_s >= 0.0 && sample.time_s - last_s > kMaxOdometryGapS)
-    {
-      return -1.0;
-    }
-    if (first_s < 0.0)
-    {
-      first_s = sample.time_s;
-      first_yaw = sample.yaw_rad;
-    }
-    last_s = sample.time_s;
-    last_yaw = sample.yaw_rad;
-    const int half = sample.time_s < middle_s ? 0 : 1;
-    sums[half] += sample.speed_mps;
-    ++counts[half];
-  }
-  // The samples must cover most of the window (and reach up to the stamp).
-  if (counts[0] == 0 || counts[1] == 0 || last_s - first_s < 0.8 * options_.steady_window_s ||
-      time_s - last_s > kMaxOdometryGapS)
-  {
-    return -1.0;
-  }
-  const double first_half = sums[0] / counts[0], second_half = sums[1] / counts[1];
-  const double mean = (sums[0] + sums[1]) / (counts[0] + counts[1]);
-  const double yaw_rate = std::abs(filter::wrapAngle(last_yaw - first_yaw)) / (last_s - first_s);
-  if (mean < options_.min_speed_mps || std::abs(second_half - first_half) > options_.steady_speed_band_mps ||
-      yaw_rate > options_.max_yaw_rate_radps)
-  {
-    return -1.0;
-  }
-  return mean;
+  recent_.add(time_s, forward_speed_mps, yaw_rad);
 }
 
 void OdometryScaleEstimator::update(double hh, double hy, double yy, double r, double gate_chi_square)
@@ -137,7 +86,7 @@ void OdometryScaleEstimator::addGroundSpeed(double time_s, double speed_mps, dou
     return;
   }
   last_ground_speed_time_s_ = time_s;
-  const double odometry_speed = steadySpeed(time_s);
+  const double odometry_speed = recent_.steadySpeed(time_s);
   if (odometry_speed <= 0.0 || !std::isfinite(speed_mps) || !(variance_m2ps2 > 0.0))
   {
     return;
@@ -154,7 +103,7 @@ void OdometryScaleEstimator::addFix(double time_s, double x_m, double y_m, doubl
   const double white_variance_m2 =
       reported_variance_m2 * white_std2 / (white_std2 + options_.gps_bias_std_m * options_.gps_bias_std_m);
   const Anchor here{ time_s, x_m, y_m, white_variance_m2, odometry_x_m_, odometry_y_m_ };
-  if (!anchored_ || recent_.empty() || time_s - recent_.back().time_s > kMaxOdometryGapS)
+  if (!anchored_ || recent_.empty() || time_s - recent_.lastTime() > kMaxOdometryGapS)
   {
     anchor_ = here;
     anchored_ = !recent_.empty();

@@ -128,8 +128,15 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
     ++counters_.rejected_by_gate;
     return result;
   }
-  const Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize> gain =
+  Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize> gain =
       s_llt.solve(cross.transpose()).transpose();
+  for (int i = 0; i < kAugmentedStateSize; ++i)
+  {
+    if (jacobian.frozen[i])
+    {
+      gain.row(i).setZero();
+    }
+  }
   AugmentedVector state;
   state << state_, bias_;
   state.noalias() += gain * residual;

@@ -166,7 +166,9 @@ bool FusionScheduler::process(const Measurement& measurement)
       state_time_s_ = std::max(state_time_s_, measurement.time_s);
       return false;
     }
-    result = ekf_.correct(adjusted);
+    MeasurementJacobian jacobian;
+    const bool modelled = ekf_.hasBiasStates() && adjuster_->linearize(ekf_, adjusted, jacobian);
+    result = ekf_.correct(adjusted, modelled ? &jacobian : nullptr);
     adjuster_->afterUpdate(adjusted, result);
   }
   else

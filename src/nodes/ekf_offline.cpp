@@ -81,7 +81,13 @@ void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
       out << ", \"chair\": {\"compass_disturbances\": " << status.compass_disturbances
           << ", \"yaw_samples_skipped\": " << status.yaw_samples_skipped
           << ", \"zero_velocity_updates\": " << status.zero_velocity_updates
-          << ", \"gps_fixes_gated\": " << status.gps_fixes_gated << "}";
+          << ", \"gps_fixes_gated\": " << status.gps_fixes_gated
+          << ", \"gyro_bias_z_radps\": " << status.gyro_bias_radps[2]
+          << ", \"gyro_bias_z_std_radps\": " << status.gyro_bias_std_radps[2]
+          << ", \"odometry_scale\": " << status.odometry_scale
+          << ", \"odometry_scale_std\": " << status.odometry_scale_std
+          << ", \"gps_bias_m\": [" << status.gps_bias_m[0] << ", " << status.gps_bias_m[1] << "]"
+          << ", \"ground_speeds_fused\": " << status.ground_speeds_fused << "}";
     }
     out << "}";
   }
@@ -118,7 +124,10 @@ void printSummary(const wl::OfflineRunner& runner, const wl::OfflineSummary& sum
       std::cout << "  " << filter.first.name << " wheelchair model: " << status.compass_disturbances
                 << " compass disturbances flagged, " << status.yaw_samples_skipped << " compass samples skipped, "
                 << status.zero_velocity_updates << " zero-velocity updates, " << status.gps_fixes_gated
-                << " GPS fixes gated\n";
+                << " GPS fixes gated; gyro bias z " << status.gyro_bias_radps[2] << " +- "
+                << status.gyro_bias_std_radps[2] << " rad/s, odometry scale " << status.odometry_scale << " +- "
+                << status.odometry_scale_std << ", GPS bias " << status.gps_bias_m[0] << ", " << status.gps_bias_m[1]
+                << " m\n";
     }
   }
 }

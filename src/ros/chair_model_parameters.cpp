@@ -30,6 +30,7 @@ const std::set<std::string> kChairModelParameterNames = {
   "compass_yaw_noise",
   "compass_local_deviation_std",
   "compass_correlation_time",
+  "compass_correlation_length",
   "compass_std_floor",
   "disturbed_yaw_std",
   "gps_bias_estimation",
@@ -45,6 +46,8 @@ const std::set<std::string> kChairModelParameterNames = {
   "odometry_scale_random_walk",
   "odometry_scale_window",
   "odometry_scale_min_displacement",
+  "odometry_yaw_rate_scale_initial_std",
+  "bias_states",
   "chair_odometry_sensor",
   "chair_imu_sensor",
   "chair_gps_sensor",
@@ -101,6 +104,8 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   o.magnetic_disturbance_recovery_s = readDouble(source, "magnetic_disturbance_recovery", 10.0, 0.0, 3600.0);
   o.compass_correlation_time_s = readDouble(source, "compass_correlation_time", 0.0, 0.0, 600.0);
   o.compass_std_floor_rad = readDouble(source, "compass_std_floor", 0.0, 0.0, 3.2);
+  o.compass_correlation_length_m =
+      readDouble(source, "compass_correlation_length", o.compass_correlation_length_m, 0.0, 1000.0);
   o.gps_bias_estimation = readBool(source, "gps_bias_estimation", false);
   o.gps_bias_time_constant_s = readDouble(source, "gps_bias_time_constant", 300.0, 1.0, 1e6);
   o.gps_bias_std_m = readDouble(source, "gps_bias_std", 2.0, 0.0, 1000.0);
@@ -115,12 +120,16 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   o.odometry_scale.window_s = readDouble(source, "odometry_scale_window", 60.0, 1.0, 3600.0);
   o.odometry_scale.min_displacement_m = readDouble(source, "odometry_scale_min_displacement", 20.0, 0.1, 1e4);
   // The defaults are the options struct's (chair_model.h says why they are what they are).
+  o.bias_states = readBool(source, "bias_states", o.bias_states);
+  o.odometry_yaw_rate_scale_initial_std =
+      readDouble(source, "odometry_yaw_rate_scale_initial_std", o.odometry_yaw_rate_scale_initial_std, 1e-6, 0.5);
   o.imu_timeout_s = readDouble(source, "chair_imu_timeout", o.imu_timeout_s, 1e-3, 60.0);
   o.odometry_timeout_s = readDouble(source, "chair_odometry_timeout", o.odometry_timeout_s, 1e-3, 60.0);
   o.gps_timeout_s = readDouble(source, "chair_gps_timeout", o.gps_timeout_s, 0.1, 3600.0);
-  if (o.odometry_scale_estimation && !o.gps_bias_estimation)
+  if (o.odometry_scale_estimation && !o.gps_bias_estimation && !o.bias_states)
   {
-    throw ParameterError("odometry_scale_estimation", "needs gps_bias_estimation (it shares the GPS bias model)");
+    throw ParameterError("odometry_scale_estimation", "needs gps_bias_estimation (it shares the GPS bias model) "
+                                                      "unless bias_states is on");
   }
   const bool needs_odometry = o.diff_drive_constraint || o.prefer_gyro_yaw_rate || o.zero_velocity_updates ||
                               o.gyro_bias_estimation || o.odometry_scale_estimation;
@@ -141,6 +150,11 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   }
   o.gps_velocity_sensor_id =
       gps_velocity.empty() ? -1 : sensorId(sensors, "chair_gps_velocity_sensor", gps_velocity, true);
+  if (o.bias_states && !(o.gyro_bias_estimation || o.odometry_scale_estimation || o.gps_bias_estimation))
+  {
+    throw ParameterError("bias_states", "needs one of gyro_bias_estimation, odometry_scale_estimation and "
+                                        "gps_bias_estimation (the biases it puts in the state)");
+  }
   if (o.any() && smooth_lagged_data)
   {
     throw ParameterError("smooth_lagged_data", "cannot be combined with the wheelchair options (a rewind would "

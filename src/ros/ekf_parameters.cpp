@@ -203,6 +203,7 @@ filter::EkfOptions EkfNodeParameters::ekfOptions() const
   options.initial_state = initial_state;
   options.initial_covariance = initial_estimate_covariance;
   options.two_d_mode = two_d_mode;
+  options.bias_states = chair::biasStateOptions(chair_model);
   return options;
 }
 

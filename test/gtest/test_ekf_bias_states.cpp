@@ -175,6 +175,32 @@ TEST(EkfBiasStates, PositionFixesTeachTheOdometryScale)
   EXPECT_NEAR(ekf.state()(kVx), speed_mps, 3e-3);
 }
 
+TEST(EkfBiasStates, AFrozenStateKeepsItsEstimateAndVarianceButGainsCorrelation)
+{
+  Ekf ekf(withBias(planarOptions(), kGyroBiasYaw, 0.01));
+  StateMatrix prior = diagonalPrior(1e-4);
+  prior(kVyaw, kVyaw) = 0.01;
+  ekf.setState(StateVector::Zero(), prior);
+  ekf.predict(0.5);  // yaw now correlated with the yaw rate
+  const double yaw_before = ekf.state()(kYaw);
+  const AugmentedMatrix before = ekf.augmentedCovariance();
+  const int bias = kStateSize + kGyroBiasYaw;
+  const Measurement gyro = scalarMeasurement(kVyaw, 0.2, 1e-4);
+  MeasurementJacobian jacobian = gyroJacobian(ekf, gyro);
+  jacobian.freezeBias(kGyroBiasYaw);
+  jacobian.freezePose();
+  ASSERT_EQ(ekf.correct(gyro, &jacobian).outcome, UpdateOutcome::kFused);
+  EXPECT_EQ(ekf.biasState()(kGyroBiasYaw), 0.0);
+  EXPECT_EQ(ekf.state()(kYaw), yaw_before);
+  EXPECT_NEAR(ekf.augmentedCovariance()(bias, bias), before(bias, bias), 1e-15);
+  EXPECT_NEAR(ekf.covariance()(kYaw, kYaw), before(kYaw, kYaw), 1e-15);
+  EXPECT_GT(ekf.state()(kVyaw), 0.1);  // the rate moved
+  // The rate now carries the bias' uncertainty: a later still moment or compass can separate them.
+  EXPECT_LT(ekf.augmentedCovariance()(kVyaw, bias), -1e-5);
+  const Eigen::LLT<AugmentedMatrix> llt(ekf.augmentedCovariance());
+  EXPECT_EQ(llt.info(), Eigen::Success);
+}
+
 TEST(EkfBiasStates, JacobianRefusedWithoutBiasStatesOrForOtherRows)
 {
   Ekf plain(planarOptions());

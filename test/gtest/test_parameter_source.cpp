@@ -147,3 +147,30 @@ TEST(EkfParametersWithoutMaster, TheShippedConfigurationsLoad)
     EXPECT_TRUE(ignored.empty()) << name << ": " << (ignored.empty() ? "" : ignored[0]);
   }
 }
+
+TEST(EkfParametersWithoutMaster, BiasStatesNeedABiasAndReachTheFilter)
+{
+  const std::string sensors = "odom0: wheel/odom\n"
+                              "odom0_config: [false, false, false, false, false, false,\n"
+                              "               true, false, false, false, false, true,\n"
+                              "               false, false, false]\n"
+                              "imu0: imu/data\n"
+                              "imu0_config: [false, false, false, false, false, true,\n"
+                              "              false, false, false, false, false, true,\n"
+                              "              false, false, false]\n";
+  EXPECT_EQ(parameterErrorName(sensors + "bias_states: true\nzero_velocity_updates: true\n"), "bias_states");
+  EXPECT_EQ(parameterErrorName(sensors + "odometry_scale_estimation: true\n"), "odometry_scale_estimation");
+  EXPECT_EQ(parameterErrorName(sensors + "compass_correlation_length: -1\n"), "compass_correlation_length");
+  const wl::EkfNodeParameters p =
+      load(sensors + "bias_states: true\ngyro_bias_estimation: true\nodometry_scale_estimation: true\n"
+                     "gyro_bias_initial_std: 0.003\nodometry_yaw_rate_scale_initial_std: 0.04\n");
+  const wheelchair_localization::filter::EkfOptions options = p.ekfOptions();
+  using wheelchair_localization::filter::kGyroBiasYaw;
+  using wheelchair_localization::filter::kOdometryYawRateScale;
+  using wheelchair_localization::filter::kGpsBiasX;
+  EXPECT_TRUE(options.bias_states.models[kGyroBiasYaw].enabled);
+  EXPECT_DOUBLE_EQ(options.bias_states.models[kGyroBiasYaw].initial_std, 0.003);
+  EXPECT_DOUBLE_EQ(options.bias_states.models[kOdometryYawRateScale].initial_std, 0.04);
+  EXPECT_FALSE(options.bias_states.models[kGpsBiasX].enabled);
+  EXPECT_FALSE(load(sensors + "gyro_bias_estimation: true\n").ekfOptions().bias_states.any());
+}

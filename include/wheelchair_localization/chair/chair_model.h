@@ -16,6 +16,7 @@
 #include "wheelchair_localization/chair/gps_bias_model.h"
 #include "wheelchair_localization/chair/gyro_bias_estimator.h"
 #include "wheelchair_localization/chair/odometry_scale_estimator.h"
+#include "wheelchair_localization/chair/steady_driving_detector.h"
 #include "wheelchair_localization/chair/yaw_consistency_gate.h"
 #include "wheelchair_localization/chair/zero_velocity_detector.h"
 #include "wheelchair_localization/filter/measurement_adjuster.h"
@@ -70,6 +71,13 @@ struct ChairModelOptions
   // An AHRS's heading errors last about its filter's time constant (s): samples closer than that
   // are not independent, so each is fused with its variance times (this / sample interval).
   double compass_correlation_time_s = 0.0;
+  // The field's local deviations (compass_local_deviation_std, or compass_std_floor where larger) belong
+  // to places, not times: two compass samples tell about them independently only once the chair has
+  // moved on by about this distance (m), and a parked chair's compass repeats the same error however
+  // long it stands. With a length, each sample is fused with its device variance (times the correlation
+  // time's factor above) plus the local deviation's variance times (this / distance moved since the last
+  // sample): the heading learns a deviation's worth per length driven. 0: off (the floor alone).
+  double compass_correlation_length_m = 0.0;
   // The compass yaw is fused with at least this standard deviation (rad): what its device reports is its
   // accuracy in a clean field, and a building's steel disturbs it by several degrees in ways a still
   // chair cannot reveal (compass and gyro agree while nothing moves). 0: the device's own.
@@ -94,7 +102,9 @@ struct ChairModelOptions
   double imu_latency_limit_s = 0.25;
 
   // The odometry's common scale learnt from GPS displacements (needs gps_bias_estimation, whose
-  // bias parameters it shares) and applied to the wheels' speeds.
+  // bias parameters it shares) and applied to the wheels' speeds. With bias_states a state of the
+  // filter, also without a GPS: unobserved, it still makes the position's covariance grow with the
+  // distance driven as a scale error makes the position's error grow.
   bool odometry_scale_estimation = false;
   OdometryScaleOptions odometry_scale;
 
@@ -112,6 +122,18 @@ struct ChairModelOptions
   double imu_timeout_s = 0.5;
   double odometry_timeout_s = 0.5;
   double gps_timeout_s = 3.0;
+
+  // The gyro bias, the odometry scale and the GPS bias (those of the three switched on above) as states
+  // of the filter (bias_states.h) instead of estimators beside it: their uncertainty then stays
+  // correlated with the pose it causes, instead of entering each sample as white noise, and the
+  // Doppler ground speed becomes a measurement of the chair's speed. The estimators' own parameters
+  // (windows, comparisons) are then unused; the priors and processes carry over.
+  bool bias_states = false;
+  // The wheels' yaw rate errs beyond the common scale by the wheelbase's error and tyre scrub: the
+  // contact patches of the chair's drive tyres are some 5 cm wide against a track of about 0.55 m, so
+  // the effective wheelbase is uncertain by a few percent. Learnt (with bias_states) only where the
+  // wheels' yaw rate is fused.
+  double odometry_yaw_rate_scale_initial_std = 0.03;
 
   bool any() const
   {
@@ -143,6 +165,10 @@ struct ChairModelStatus
   std::uint64_t imu_restated = 0;
   double odometry_scale = 1.0;
   double odometry_scale_std = 0.0;
+  double odometry_yaw_rate_scale = 1.0;  // with bias_states
+  double gyro_bias_std_radps[3] = { 0.0, 0.0, 0.0 };
+  double gps_bias_std_m[2] = { 0.0, 0.0 };
+  std::uint64_t ground_speeds_fused = 0;  // with bias_states: Doppler speeds handed to the filter
   std::uint64_t odometry_scale_comparisons = 0;
   std::uint64_t odometry_scale_rejected = 0;
 };
@@ -153,6 +179,8 @@ public:
   explicit ChairModel(const ChairModelOptions& options);
 
   bool adjust(const filter::Ekf& predicted, filter::Measurement& measurement) override;
+  bool linearize(const filter::Ekf& predicted, const filter::Measurement& measurement,
+                 filter::MeasurementJacobian& jacobian) override;
   void afterUpdate(const filter::Measurement& measurement, const filter::UpdateResult& result) override;
   bool bringForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s) override;
   void reset() override;
@@ -171,7 +199,9 @@ private:
   void observeGroundSpeed(const filter::Measurement& measurement);
   bool bringOdometryForward(const filter::Measurement& measurement, double state_time_s);
   bool bringImuForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s);
-  void adjustAngularVelocity(filter::Measurement& measurement);
+  void adjustAngularVelocity(const filter::Ekf& predicted, filter::Measurement& measurement);
+  bool adjustGpsBiasState(filter::Measurement& measurement);
+  bool adjustGroundSpeed(filter::Measurement& measurement);
   // Whether the sensor last spoke within `timeout_s` of now_s (false if it never spoke).
   static bool heardWithin(double last_time_s, double now_s, double timeout_s);
   // For the status: silent past the timeout, or never heard for the timeout since the first measurement.
@@ -188,6 +218,8 @@ private:
   YawConsistencyGate yaw_gate_;
   GpsBiasModel gps_bias_;
   OdometryScaleEstimator odometry_scale_;
+  SteadyDrivingDetector steady_driving_;  // with bias_states: when a ground speed may be fused
+  double last_ground_speed_time_s_;
   std::uint64_t zero_velocity_updates_ = 0;
   std::uint64_t yaw_samples_skipped_ = 0;
   std::uint64_t compass_repeats_skipped_ = 0;
@@ -196,6 +228,12 @@ private:
   std::uint64_t imu_restated_ = 0;
   std::uint64_t wheel_yaw_rates_for_silent_imu_ = 0;
   bool gps_pending_ = false;
+  bool zero_velocity_applied_ = false;  // to the measurement being adjusted
+  // With bias_states: the filter's biases and their standard deviations as last seen, for the status.
+  filter::BiasVector filter_bias_ = filter::BiasVector::Zero();
+  filter::BiasVector filter_bias_std_ = filter::BiasVector::Zero();
+  std::uint64_t gps_fixes_gated_by_filter_ = 0;
+  std::uint64_t ground_speeds_fused_ = 0;
   double last_compass_time_s_ = -1.0;
   // When each relied-on sensor last spoke (measurement time; -inf: not since the start or a clock jump).
   double first_measurement_time_s_;
@@ -204,6 +242,9 @@ private:
   std::array<double, 3> last_stamp_s_;
   std::array<double, 3> last_arrival_s_;
 };
+
+// The filter's bias states for these options (ChairModelOptions::bias_states; none without).
+filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options);
 
 // Measurement row helpers: the row measuring `state_index`, or -1.
 int findRow(const filter::Measurement& measurement, int state_index);

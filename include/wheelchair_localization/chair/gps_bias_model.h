@@ -31,6 +31,8 @@ public:
   // `reported_variance` is the fix's whole variance; the bias' share is taken out of it.
   bool prepare(int axis, double fix_m, double reported_variance, double predicted_m, double predicted_variance,
                double& fused_value, double& fused_variance);
+  // The part of a fix's reported variance that is white (fix to fix): what is left after the bias'.
+  double whiteVariance(double reported_variance) const;
   // After the update: moves the bias by its share of the innovation.
   void learn(int axis);
 

@@ -18,7 +18,8 @@
 #define WHEELCHAIR_LOCALIZATION_CHAIR_ODOMETRY_SCALE_ESTIMATOR_H
 
 #include <cstdint>
-#include <deque>
+
+#include "wheelchair_localization/chair/steady_driving_detector.h"
 
 namespace wheelchair_localization
 {
@@ -36,13 +37,8 @@ struct OdometryScaleOptions
   double gps_white_noise_std_m = 0.5;       // the receiver's fix-to-fix jitter
   double gate_chi_square = 13.8;            // displacements: 2 dof, 99.9%
   double speed_gate_chi_square = 10.83;     // ground speeds: 1 dof, 99.9%
-  // Ground speeds are used while, over steady_window_s before the GPS stamp, the odometry's mean
-  // speeds of the window's two halves differ by less than steady_speed_band_mps, the mean is above
-  // min_speed_mps and the heading changed by less than max_yaw_rate_radps.
-  double steady_window_s = 2.0;
-  double steady_speed_band_mps = 0.05;
-  double min_speed_mps = 0.5;
-  double max_yaw_rate_radps = 0.05;
+  // Ground speeds are used while the chair drives steadily straight (SteadyDrivingDetector).
+  SteadyDrivingOptions steady;
   // A receiver reports each epoch's speed twice (RMC and VTG): speeds closer than this are one.
   double min_speed_interval_s = 0.5;
 };
@@ -73,17 +69,10 @@ private:
     double time_s, x_m, y_m, white_variance_m2, odometry_x_m, odometry_y_m;
   };
 
-  struct OdometrySample
-  {
-    double time_s, speed_mps, yaw_rad;
-  };
-
   void predict(double time_s);
   // The scalar update for z = scale h + e, in the terms both kinds of observation share:
   // h^T h, h^T y, y^T y (y = z - scale h) and the variance r of each of e's (independent) components.
   void update(double hh, double hy, double yy, double r, double gate_chi_square);
-  // The mean odometry speed over the steady window before time_s, or a negative value if not steady.
-  double steadySpeed(double time_s) const;
 
   OdometryScaleOptions options_;
   double scale_ = 1.0;
@@ -91,8 +80,8 @@ private:
   double time_s_ = -1.0;
   // The unscaled odometry integrated in the world frame since the start.
   double odometry_x_m_ = 0.0, odometry_y_m_ = 0.0;
-  // The last seconds of odometry samples (the steadiness test); back() is the latest.
-  std::deque<OdometrySample> recent_;
+  // The last seconds of odometry samples (the steadiness test, and the integration's previous sample).
+  SteadyDrivingDetector recent_;
   double last_ground_speed_time_s_ = -1e300;
   bool anchored_ = false;
   Anchor anchor_{};

@@ -19,6 +19,15 @@ public:
   virtual ~MeasurementAdjuster() = default;
   // `predicted` is the filter at the measurement's time. Return false to drop the measurement.
   virtual bool adjust(const Ekf& predicted, Measurement& measurement) = 0;
+  // After adjust: the measurement's model at the predicted state, for a filter with bias states.
+  // Return false to fuse it as a plain selection.
+  virtual bool linearize(const Ekf& predicted, const Measurement& measurement, MeasurementJacobian& jacobian)
+  {
+    (void)predicted;
+    (void)measurement;
+    (void)jacobian;
+    return false;
+  }
   virtual void afterUpdate(const Measurement& measurement, const UpdateResult& result) = 0;
   // The filter restarted (reset, set_pose): forget everything learnt.
   virtual void reset() {}

@@ -1,0 +1,38 @@
+// The chair's sensors as measurements of the filter's augmented state (ChairModelOptions::bias_states):
+// each function turns the selection jacobian of one sensor's measurement into that sensor's model,
+// linearised at the predicted state. Rows the model does not concern keep the selection.
+//   gyro rates        h = omega + b_gyro                          (per axis)
+//   wheel speed       h = (1 + s) vx                               (s: the odometry's common scale error)
+//   wheel yaw rate    h = (1 + s + w) omega_z                      (w: the wheelbase's and scrub's share)
+//   GPS fix           h = p + b_gps                                (x, y; a Gauss-Markov bias)
+//   Doppler speed     h = |(vx, vy)|                               (no scale: what the wheels are judged by)
+// A sensor's update does not move its own bias (MeasurementJacobian::frozen says why). ROS-free.
+#ifndef WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H
+#define WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H
+
+#include "wheelchair_localization/filter/ekf.h"
+#include "wheelchair_localization/filter/measurement_jacobian.h"
+
+namespace wheelchair_localization
+{
+namespace chair
+{
+
+void linearizeGyroRates(const filter::Ekf& predicted, const filter::Measurement& measurement,
+                        filter::MeasurementJacobian& jacobian);
+
+// `yaw_rate_scale`: whether the wheels' yaw rate carries the yaw-rate scale state too.
+void linearizeWheelOdometry(const filter::Ekf& predicted, const filter::Measurement& measurement,
+                            bool yaw_rate_scale, filter::MeasurementJacobian& jacobian);
+
+void linearizeGpsFix(const filter::Ekf& predicted, const filter::Measurement& measurement,
+                     filter::MeasurementJacobian& jacobian);
+
+// The measurement's kVx row holds a ground speed (m/s).
+void linearizeGroundSpeed(const filter::Ekf& predicted, const filter::Measurement& measurement,
+                          filter::MeasurementJacobian& jacobian);
+
+}  // namespace chair
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H

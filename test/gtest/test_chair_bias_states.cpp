@@ -1,0 +1,185 @@
+// The wheelchair model with its biases as filter states (ChairModelOptions::bias_states): the
+// scheduler, the model and the augmented filter together, on synthetic sensor streams.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "chair_test_support.h"
+#include "wheelchair_localization/filter/angles.h"
+#include "wheelchair_localization/filter/fusion_scheduler.h"
+
+using namespace wheelchair_localization;
+using namespace wheelchair_localization::chair_test;
+using chair::ChairModel;
+using chair::ChairModelOptions;
+using filter::Measurement;
+
+namespace
+{
+
+ChairModelOptions biasStatesOn()
+{
+  ChairModelOptions options = allOn();
+  options.magnetic_disturbance_rejection = false;
+  options.gps_velocity_sensor_id = kGpsVelocity;
+  options.odometry_scale_estimation = true;
+  options.bias_states = true;
+  return options;
+}
+
+filter::EkfOptions filterFor(const ChairModelOptions& chair_options)
+{
+  filter::EkfOptions options = planarOptions();
+  options.bias_states = chair::biasStateOptions(chair_options);
+  return options;
+}
+
+}  // namespace
+
+TEST(ChairBiasStates, TheOptionsChooseTheStatesAndTheirProcesses)
+{
+  ChairModelOptions options = biasStatesOn();
+  options.bias_states = false;
+  EXPECT_FALSE(chair::biasStateOptions(options).any());
+  options.bias_states = true;
+  options.gyro_bias_initial_std_radps = 0.004;
+  options.gps_bias_std_m = 1.5;
+  options.gps_bias_time_constant_s = 120.0;
+  const filter::BiasStateOptions states = chair::biasStateOptions(options);
+  EXPECT_TRUE(states.models[filter::kGyroBiasYaw].enabled);
+  EXPECT_DOUBLE_EQ(states.models[filter::kGyroBiasYaw].initial_std, 0.004);
+  EXPECT_EQ(states.models[filter::kGyroBiasYaw].time_constant_s, 0.0);  // a random walk
+  EXPECT_TRUE(states.models[filter::kOdometryScale].enabled);
+  EXPECT_TRUE(states.models[filter::kOdometryYawRateScale].enabled);
+  EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].initial_std, 1.5);
+  EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].time_constant_s, 120.0);
+  options.odometry_scale_estimation = options.gps_bias_estimation = false;
+  const filter::BiasStateOptions gyro_only = chair::biasStateOptions(options);
+  EXPECT_FALSE(gyro_only.models[filter::kOdometryScale].enabled);
+  EXPECT_FALSE(gyro_only.models[filter::kGpsBiasX].enabled);
+}
+
+TEST(ChairBiasStates, AParkedChairTeachesTheFilterItsGyroBias)
+{
+  const ChairModelOptions options = biasStatesOn();
+  filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= 3000; ++i)  // 30 s at 100 Hz
+  {
+    const double t = i * 0.01;
+    scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.01, 0.0035 * 0.0035, t, kImu));
+    if (i % 2 == 0)
+    {
+      scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-2, t, kOdometry));
+    }
+    scheduler.integrateUpTo(t);
+  }
+  const filter::Ekf& ekf = scheduler.filter();
+  EXPECT_NEAR(ekf.biasState()(filter::kGyroBiasYaw), 0.01, 5e-4);
+  EXPECT_LT(std::abs(ekf.state()(filter::kYaw)), 0.01);
+  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
+  EXPECT_NEAR(status.gyro_bias_radps[2], 0.01, 5e-4);
+  EXPECT_GT(status.gyro_bias_std_radps[2], 0.0);
+  EXPECT_LT(status.gyro_bias_std_radps[2], 5e-4);
+  EXPECT_GT(status.zero_velocity_updates, 0u);
+}
+
+TEST(ChairBiasStates, DopplerSpeedTeachesTheOdometryScale)
+{
+  // Straight ahead at 1 m/s; the wheels read 2% fast; the receiver's velocity (0.1 m/s noise per axis)
+  // once a second, and a few epochs whose speed static navigation zeroed.
+  const ChairModelOptions options = biasStatesOn();
+  filter::EkfOptions filter_options = filterFor(options);
+  filter_options.initial_covariance(filter::kVx, filter::kVx) = 1.0;  // it may be moving when the filter starts
+  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  std::mt19937 random(3);
+  std::normal_distribution<double> doppler_noise(0.0, 0.1);
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= 12000; ++i)  // 240 s at 50 Hz
+  {
+    const double t = i * 0.02;
+    scheduler.enqueue(twoRows(filter::kVx, 1.02, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+    if (i % 50 == 0)
+    {
+      // East and north each with their noise: the magnitude is biased long, which the model takes out.
+      const double east = 1.0 + doppler_noise(random), north = doppler_noise(random);
+      const bool zeroed = i % 500 == 0;
+      scheduler.enqueue(twoRows(filter::kVx, zeroed ? 0.0 : east, filter::kVy, zeroed ? 0.0 : north, 0.01, t,
+                                kGpsVelocity));
+    }
+    scheduler.integrateUpTo(t);
+  }
+  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
+  // 215 speeds of 0.1 m/s noise tell the scale to about 0.1 / sqrt(215) = 0.007.
+  EXPECT_GT(status.odometry_scale_std, 0.004);
+  EXPECT_LT(status.odometry_scale_std, 0.01);
+  EXPECT_NEAR(status.odometry_scale, 1.02, 3.0 * status.odometry_scale_std);
+  EXPECT_NEAR(scheduler.filter().state()(filter::kVx) * status.odometry_scale, 1.02, 0.01);
+  // The zeroed speeds are not the chair's, and the first second's is not yet after 2 s of steady driving.
+  EXPECT_EQ(status.ground_speeds_fused, 240u - 24u - 1u);
+}
+
+TEST(ChairBiasStates, AGpsOffsetBecomesBiasAndAJumpIsGated)
+{
+  // A parked chair (wheels still), its GPS offset by 1.5 m east for ten minutes, then one fix 30 m off.
+  ChairModelOptions options = biasStatesOn();
+  options.gps_bias_time_constant_s = 300.0;
+  options.gps_bias_std_m = 2.0;
+  filter::EkfOptions filter_options = filterFor(options);
+  // A parked chair's position does not wander: the offset can only be the GPS'.
+  filter_options.process_noise.covariance_per_s(filter::kX, filter::kX) = 1e-8;
+  filter_options.process_noise.covariance_per_s(filter::kY, filter::kY) = 1e-8;
+  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= 600 * 50; ++i)
+  {
+    const double t = i * 0.02;
+    scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+    if (i % 50 == 0)
+    {
+      const double east = i == 600 * 50 ? 31.5 : 1.5;
+      scheduler.enqueue(twoRows(filter::kX, east, filter::kY, 0.0, 9.0, t, kGps));
+    }
+    scheduler.integrateUpTo(t);
+  }
+  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
+  EXPECT_EQ(status.gps_fixes_gated, 1u);
+  EXPECT_NEAR(status.gps_bias_m[0], 1.5, 0.2);
+  EXPECT_LT(std::abs(scheduler.filter().state()(filter::kX)), 0.2);
+}
+
+TEST(ChairBiasStates, ATurnStartingBeforeTheWheelsSayItIsNotLearntAsBias)
+{
+  // Parked for 10 s with a gyro bias of 0.004 rad/s, then turning on the spot at 0.5 rad/s; the wheels'
+  // messages show the turn 0.3 s late (a slow encoder board), so for 0.3 s the chair still looks parked.
+  const ChairModelOptions options = biasStatesOn();
+  filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  const double bias = 0.004, turn_start_s = 10.0, wheel_lag_s = 0.3, rate = 0.5;
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  double true_yaw = 0.0;
+  for (int i = 1; i <= 1200; ++i)  // 12 s at 100 Hz
+  {
+    const double t = i * 0.01;
+    const double true_rate = t > turn_start_s ? rate : 0.0;
+    true_yaw += true_rate * 0.01;
+    scheduler.enqueue(scalarMeasurement(filter::kVyaw, true_rate + bias, 1e-6, t, kImu));
+    if (i % 2 == 0)
+    {
+      const double wheel_rate = t > turn_start_s + wheel_lag_s ? rate : 0.0;
+      scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, wheel_rate, 1e-4, t, kOdometry));
+    }
+    scheduler.integrateUpTo(t);
+  }
+  const filter::Ekf& ekf = scheduler.filter();
+  EXPECT_NEAR(ekf.biasState()(filter::kGyroBiasYaw), bias, 5e-4);
+  EXPECT_NEAR(filter::wrapAngle(ekf.state()(filter::kYaw) - true_yaw), 0.0, 0.02);
+}
