@@ -67,8 +67,12 @@ add_library(${PROJECT_NAME}_filter
 add_library(${PROJECT_NAME}_chair
   src/chair/biased_sensor_models.cpp
   src/chair/chair_model.cpp
+  src/chair/chair_model_bias_states.cpp
+  src/chair/chair_model_late_data.cpp
+  src/chair/measurement_rows.cpp
   src/chair/gps_bias_model.cpp
   src/chair/gyro_bias_estimator.cpp
+  src/chair/magnetic_field_check.cpp
   src/chair/odometry_scale_estimator.cpp
   src/chair/steady_driving_detector.cpp
   src/chair/yaw_consistency_gate.cpp
@@ -159,7 +163,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_network_thread_clock ${PROJECT_NAME}_ros gtest_main)
 
   catkin_add_gtest(test_chair_model test/gtest/test_chair_model.cpp test/gtest/test_chair_model_degrade.cpp
-                   test/gtest/test_chair_bias_states.cpp)
+                   test/gtest/test_chair_bias_states.cpp test/gtest/test_magnetic_field_check.cpp)
   target_link_libraries(test_chair_model ${PROJECT_NAME}_chair gtest_main)
   catkin_add_gtest(test_navsat_transform test/gtest/test_navsat_transform.cpp)
   target_link_libraries(test_navsat_transform ${PROJECT_NAME}_navsat gtest_main)

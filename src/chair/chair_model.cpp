@@ -14,62 +14,6 @@ namespace chair
 
 using filter::Measurement;
 
-int findRow(const Measurement& measurement, int state_index)
-{
-  for (int row = 0; row < measurement.size(); ++row)
-  {
-    if (measurement.state_indices[row] == state_index)
-    {
-      return row;
-    }
-  }
-  return -1;
-}
-
-void setRow(Measurement& measurement, int state_index, double value, double variance)
-{
-  int row = findRow(measurement, state_index);
-  if (row < 0)
-  {
-    row = measurement.size();
-    measurement.values.conservativeResize(row + 1);
-    measurement.covariance.conservativeResize(row + 1, row + 1);
-    measurement.state_indices[row] = state_index;
-  }
-  measurement.values(row) = value;
-  measurement.covariance.row(row).setZero();
-  measurement.covariance.col(row).setZero();
-  measurement.covariance(row, row) = variance;
-}
-
-void removeRow(Measurement& measurement, int row)
-{
-  const int m = measurement.size();
-  for (int r = row; r + 1 < m; ++r)
-  {
-    measurement.state_indices[r] = measurement.state_indices[r + 1];
-    measurement.values(r) = measurement.values(r + 1);
-  }
-  filter::MeasurementMatrix kept(m - 1, m - 1);
-  for (int r = 0, rr = 0; r < m; ++r)
-  {
-    if (r == row)
-    {
-      continue;
-    }
-    for (int c = 0, cc = 0; c < m; ++c)
-    {
-      if (c != row)
-      {
-        kept(rr, cc++) = measurement.covariance(r, c);
-      }
-    }
-    ++rr;
-  }
-  measurement.values.conservativeResize(m - 1);
-  measurement.covariance = kept;
-}
-
 namespace
 {
 constexpr double kNever = -std::numeric_limits<double>::infinity();
@@ -78,13 +22,6 @@ constexpr double kNever = -std::numeric_limits<double>::infinity();
 constexpr double kStillRateGateSigma = 5.0;
 // A parked chair's compass is fused as if it had moved this far (m): its samples then barely count.
 constexpr double kMinCompassTravel_m = 1e-6;
-
-void enableRandomWalk(filter::BiasStateModel& model, double initial_std, double random_walk)
-{
-  model.enabled = true;
-  model.initial_std = initial_std;
-  model.random_walk = random_walk;
-}
 
 OdometryScaleOptions withGpsBias(const ChairModelOptions& options)
 {
@@ -96,41 +33,6 @@ OdometryScaleOptions withGpsBias(const ChairModelOptions& options)
 }
 }  // namespace
 
-filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options)
-{
-  filter::BiasStateOptions states;
-  if (!options.bias_states)
-  {
-    return states;
-  }
-  if (options.gyro_bias_estimation)
-  {
-    for (int axis = 0; axis < 3; ++axis)
-    {
-      enableRandomWalk(states.models[filter::kGyroBiasRoll + axis], options.gyro_bias_initial_std_radps,
-                       options.gyro_bias_random_walk);
-    }
-  }
-  if (options.odometry_scale_estimation)
-  {
-    enableRandomWalk(states.models[filter::kOdometryScale], options.odometry_scale.initial_std,
-                     options.odometry_scale.random_walk_per_sqrt_s);
-    enableRandomWalk(states.models[filter::kOdometryYawRateScale], options.odometry_yaw_rate_scale_initial_std,
-                     options.odometry_scale.random_walk_per_sqrt_s);
-  }
-  if (options.gps_bias_estimation)
-  {
-    for (int axis = 0; axis < 2; ++axis)
-    {
-      filter::BiasStateModel& model = states.models[filter::kGpsBiasX + axis];
-      model.enabled = true;
-      model.initial_std = options.gps_bias_std_m;
-      model.time_constant_s = options.gps_bias_time_constant_s;
-    }
-  }
-  return states;
-}
-
 ChairModel::ChairModel(const ChairModelOptions& options)
   : options_(options)
   , zero_velocity_(options.zero_velocity_window_s, options.zero_velocity_speed_mps,
@@ -140,6 +42,7 @@ ChairModel::ChairModel(const ChairModelOptions& options)
               options.gyro_noise_density,
               options.compass_local_deviation_std_rad * options.compass_local_deviation_std_rad,
               options.magnetic_disturbance_recovery_s)
+  , magnetic_field_(options.magnetic_field)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
   , odometry_scale_(withGpsBias(options))
   , steady_driving_(options.odometry_scale.steady)
@@ -160,6 +63,7 @@ void ChairModel::restartClock()
   gyro_bias_.restartClock();
   gps_bias_.restartClock();
   yaw_gate_.restartClock();
+  magnetic_field_.restartClock();
   odometry_scale_.restartClock();
   steady_driving_.forget();
   last_ground_speed_time_s_ = kNever;
@@ -195,6 +99,15 @@ void ChairModel::noteArrival(const Measurement& measurement, double arrival_s)
   if (sensor >= 0)
   {
     last_arrival_s_[sensor] = std::max(last_arrival_s_[sensor], arrival_s);
+  }
+}
+
+void ChairModel::addMagneticField(double time_s, const double field_body[3], double roll_rad, double pitch_rad)
+{
+  if (options_.magnetic_field_check)
+  {
+    magnetic_field_.add(time_s, field_body, roll_rad, pitch_rad, !yaw_gate_.disturbed());
+    ++magnetic_field_samples_;
   }
 }
 
@@ -258,94 +171,6 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
     return options_.bias_states ? adjustGpsBiasState(measurement) : adjustGps(predicted, measurement);
   }
   return measurement.size() > 0;
-}
-
-bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& measurement,
-                           filter::MeasurementJacobian& jacobian)
-{
-  if (!options_.bias_states)
-  {
-    return false;
-  }
-  filter_bias_ = predicted.biasState();
-  filter_bias_std_ = predicted.biasCovariance().diagonal().cwiseSqrt();
-  jacobian = filter::MeasurementJacobian::selection(predicted.state(), measurement);
-  if (measurement.sensor_id == options_.imu_sensor_id && options_.gyro_bias_estimation)
-  {
-    linearizeGyroRates(predicted, measurement, jacobian);
-  }
-  else if (measurement.sensor_id == options_.odometry_sensor_id && options_.odometry_scale_estimation &&
-           !zero_velocity_applied_)
-  {
-    linearizeWheelOdometry(predicted, measurement, true, jacobian);
-  }
-  else if (measurement.sensor_id == options_.gps_sensor_id && options_.gps_bias_estimation)
-  {
-    linearizeGpsFix(predicted, measurement, jacobian);
-  }
-  else if (measurement.sensor_id == options_.gps_velocity_sensor_id)
-  {
-    linearizeGroundSpeed(predicted, measurement, jacobian);
-  }
-  return true;
-}
-
-bool ChairModel::adjustGpsBiasState(Measurement& measurement)
-{
-  // The filter's bias states take the slowly wandering part of the fix's error: the fix is fused with
-  // the white rest of its reported variance, and a jump beyond the gate (multipath) is not fused.
-  for (int axis = 0; axis < 2; ++axis)
-  {
-    const int row = findRow(measurement, filter::kX + axis);
-    if (row >= 0)
-    {
-      setRow(measurement, filter::kX + axis, measurement.values(row),
-             gps_bias_.whiteVariance(measurement.covariance(row, row)));
-    }
-  }
-  measurement.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold, options_.gps_innovation_gate_sigma);
-  gps_pending_ = true;
-  return measurement.size() > 0;
-}
-
-bool ChairModel::adjustGroundSpeed(Measurement& measurement)
-{
-  const int east_row = findRow(measurement, filter::kVx), north_row = findRow(measurement, filter::kVy);
-  if (!options_.odometry_scale_estimation || east_row < 0 || north_row < 0)
-  {
-    return false;
-  }
-  // A receiver's speed is compared with the chair's only while it drives steadily straight: below a
-  // walking pace a SiRF receiver's static navigation holds or zeroes it, and accelerating or turning
-  // the receiver's latency and the antenna's lever arm would enter. Its direction is left out (static
-  // navigation holds the course too; the compass and the GPS positions carry the heading): the
-  // magnitude is what the wheels are judged by. Each epoch is reported twice (RMC and VTG).
-  if (measurement.time_s - last_ground_speed_time_s_ < options_.odometry_scale.min_speed_interval_s ||
-      steady_driving_.steadySpeed(measurement.time_s) < 0.0)
-  {
-    return false;
-  }
-  last_ground_speed_time_s_ = measurement.time_s;
-  const double measured_speed = std::hypot(measurement.values(east_row), measurement.values(north_row));
-  if (measured_speed < options_.odometry_scale.steady.min_speed_mps)
-  {
-    return false;  // static navigation's zero while the wheels say the chair drives
-  }
-  const double variance =
-      0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row));
-  // The magnitude of a velocity with noise across it is biased long by about variance / (2 speed).
-  const double speed = measured_speed - 0.5 * variance / std::max(measured_speed, 1e-3);
-  Measurement ground_speed = measurement;
-  ground_speed.values.resize(1);
-  ground_speed.covariance.resize(1, 1);
-  ground_speed.state_indices[0] = filter::kVx;
-  ground_speed.values(0) = speed;
-  ground_speed.covariance(0, 0) = variance;
-  ground_speed.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold,
-                                                std::sqrt(options_.odometry_scale.speed_gate_chi_square));
-  measurement = ground_speed;
-  ++ground_speeds_fused_;
-  return true;
 }
 
 void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measurement)
@@ -531,10 +356,12 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
       !options_.gyro_bias_estimation ? options_.gyro_bias_initial_std_radps * options_.gyro_bias_initial_std_radps
       : options_.bias_states         ? predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw)
                                      : gyro_bias_.variance(2);
-  const bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
+  bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
                                        options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad,
                                        rate_bias_variance, predicted.state()(filter::kYaw),
                                        predicted.covariance()(filter::kYaw, filter::kYaw));
+  // The field's own magnitude and dip catch what the gyro cannot see (a parked chair's disturbance).
+  accept = accept && !(options_.magnetic_field_check && magnetic_field_.disturbed());
   if (accept)
   {
     return true;
@@ -602,71 +429,6 @@ void ChairModel::afterUpdate(const Measurement& measurement, const filter::Updat
   gps_pending_ = false;
 }
 
-bool ChairModel::bringForward(const filter::Ekf& filter, Measurement& measurement, double state_time_s)
-{
-  if (measurement.sensor_id == options_.odometry_sensor_id)
-  {
-    return bringOdometryForward(measurement, state_time_s);
-  }
-  if (measurement.sensor_id == options_.imu_sensor_id)
-  {
-    return bringImuForward(filter, measurement, state_time_s);
-  }
-  if (measurement.sensor_id != options_.gps_sensor_id || !options_.gps_bias_estimation)
-  {
-    return false;
-  }
-  const filter::StateVector& x = filter.state();
-  const double lag_s = state_time_s - measurement.time_s;
-  const double c = std::cos(x(filter::kYaw)), s = std::sin(x(filter::kYaw));
-  const double velocity[2] = { c * x(filter::kVx) - s * x(filter::kVy), s * x(filter::kVx) + c * x(filter::kVy) };
-  for (int axis = 0; axis < 2; ++axis)
-  {
-    const int row = findRow(measurement, filter::kX + axis);
-    if (row >= 0)
-    {
-      measurement.values(row) += velocity[axis] * lag_s;
-    }
-  }
-  ++gps_fixes_restated_;
-  return true;
-}
-
-bool ChairModel::bringImuForward(const filter::Ekf& filter, Measurement& measurement, double state_time_s)
-{
-  const double lag_s = state_time_s - measurement.time_s;
-  if (lag_s > options_.imu_latency_limit_s)
-  {
-    return false;
-  }
-  // Rates and accelerations barely change in the lag; the heading has turned by the filter's yaw rate.
-  const int yaw_row = findRow(measurement, filter::kYaw);
-  if (yaw_row >= 0)
-  {
-    measurement.values(yaw_row) = filter::wrapAngle(measurement.values(yaw_row) +
-                                                    filter.state()(filter::kVyaw) * lag_s);
-  }
-  ++imu_restated_;
-  return true;
-}
-
-bool ChairModel::bringOdometryForward(const Measurement& measurement, double state_time_s)
-{
-  if (state_time_s - measurement.time_s > options_.odometry_latency_limit_s)
-  {
-    return false;
-  }
-  for (int row = 0; row < measurement.size(); ++row)
-  {
-    if (measurement.state_indices[row] < filter::kVx || measurement.state_indices[row] > filter::kVyaw)
-    {
-      return false;  // a pose (a differential or absolute odometry input) would need moving, not restating
-    }
-  }
-  ++odometry_restated_;
-  return true;
-}
-
 ChairModelStatus ChairModel::status(double now_s) const
 {
   ChairModelStatus status;
@@ -686,6 +448,9 @@ ChairModelStatus ChairModel::status(double now_s) const
   }
   status.compass_disturbed = yaw_gate_.disturbed();
   status.compass_disturbances = yaw_gate_.disturbances();
+  status.magnetic_field_disturbed = magnetic_field_.disturbed();
+  status.magnetic_field_disturbances = magnetic_field_.disturbances();
+  status.magnetic_field_samples = magnetic_field_samples_;
   status.yaw_samples_skipped = yaw_samples_skipped_;
   status.compass_repeats_skipped = compass_repeats_skipped_;
   status.gyro_gaps = yaw_gate_.rateGaps();

@@ -55,7 +55,13 @@ const std::set<std::string> kChairModelParameterNames = {
   "chair_imu_timeout",
   "chair_odometry_timeout",
   "chair_gps_timeout",
+  "chair_magnetic_field_topic",
+  "magnetic_field_magnitude_tolerance",
+  "magnetic_field_dip_tolerance",
+  "magnetic_field_learning_time",
 };
+
+using chair::MagneticFieldCheckOptions;
 
 namespace
 {
@@ -121,6 +127,17 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   o.odometry_scale.min_displacement_m = readDouble(source, "odometry_scale_min_displacement", 20.0, 0.1, 1e4);
   // The defaults are the options struct's (chair_model.h says why they are what they are).
   o.bias_states = readBool(source, "bias_states", o.bias_states);
+  o.magnetic_field_check = !readString(source, "chair_magnetic_field_topic", "").empty();
+  MagneticFieldCheckOptions& field = o.magnetic_field;
+  field.magnitude_tolerance =
+      readDouble(source, "magnetic_field_magnitude_tolerance", field.magnitude_tolerance, 1e-3, 1.0);
+  field.dip_tolerance_rad = readDouble(source, "magnetic_field_dip_tolerance", field.dip_tolerance_rad, 1e-3, 1.6);
+  field.learning_time_s = readDouble(source, "magnetic_field_learning_time", field.learning_time_s, 0.1, 86400.0);
+  if (o.magnetic_field_check && !o.magnetic_disturbance_rejection)
+  {
+    throw ParameterError("chair_magnetic_field_topic", "needs magnetic_disturbance_rejection (the field check is "
+                                                       "part of the compass' disturbance test)");
+  }
   o.odometry_yaw_rate_scale_initial_std =
       readDouble(source, "odometry_yaw_rate_scale_initial_std", o.odometry_yaw_rate_scale_initial_std, 1e-6, 0.5);
   o.imu_timeout_s = readDouble(source, "chair_imu_timeout", o.imu_timeout_s, 1e-3, 60.0);

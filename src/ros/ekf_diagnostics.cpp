@@ -90,6 +90,11 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("gyro bias y (rad/s)", s.gyro_bias_radps[1]);
   status.add("gyro bias z (rad/s)", s.gyro_bias_radps[2]);
   status.add("compass disturbances", s.compass_disturbances);
+  if (s.magnetic_field_samples > 0)
+  {
+    status.add("magnetic field disturbed", s.magnetic_field_disturbed);
+    status.add("magnetic field disturbances", s.magnetic_field_disturbances);
+  }
   status.add("yaw samples skipped", s.yaw_samples_skipped);
   status.add("compass samples repeating a stamp (not fused)", s.compass_repeats_skipped);
   status.add("gyro gaps (compass window restarted)", s.gyro_gaps);

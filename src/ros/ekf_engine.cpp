@@ -211,5 +211,25 @@ void EkfEngine::reset()
   }
 }
 
+void EkfEngine::onMagneticField(const sensor_msgs::MagneticField& field)
+{
+  if (!chair_model_ || !parameters_.chair_model.magnetic_field_check)
+  {
+    return;
+  }
+  Eigen::Isometry3d base_from_sensor;
+  if (!transforms_.lookup(parameters_.base_link_frame, field.header.frame_id, field.header.stamp, base_from_sensor))
+  {
+    ROS_WARN_STREAM_THROTTLE(5.0, "ekf_node: no transform " << parameters_.base_link_frame << " <- "
+                                                            << field.header.frame_id << " for the magnetic field");
+    return;
+  }
+  const Eigen::Vector3d body =
+      base_from_sensor.linear() * Eigen::Vector3d(field.magnetic_field.x, field.magnetic_field.y, field.magnetic_field.z);
+  const double field_body[3] = { body.x(), body.y(), body.z() };
+  const filter::StateVector& state = scheduler_.filter().state();
+  chair_model_->addMagneticField(field.header.stamp.toSec(), field_body, state(filter::kRoll), state(filter::kPitch));
+}
+
 }  // namespace ros_interface
 }  // namespace wheelchair_localization

@@ -32,6 +32,12 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
     acceleration_publisher_ = nh.advertise<geometry_msgs::AccelWithCovarianceStamped>("accel/filtered", 20);
   }
   set_pose_subscriber_ = node_nh.subscribe("set_pose", 1, &EkfNode::onSetPoseTopic, this);
+  if (!parameters.chair_magnetic_field_topic.empty())
+  {
+    magnetic_field_subscriber_ =
+        node_nh.subscribe(parameters.chair_magnetic_field_topic, 50, &EkfNode::onMagneticField, this);
+    ROS_INFO_STREAM("ekf_node: magnetic field <- " << nh.resolveName(parameters.chair_magnetic_field_topic));
+  }
   set_pose_service_ = node_nh.advertiseService("set_pose", &EkfNode::onSetPose, this);
   toggle_service_ = node_nh.advertiseService("toggle", &EkfNode::onToggle, this);
   enable_service_ = node_nh.advertiseService("enable", &EkfNode::onEnable, this);

@@ -298,6 +298,7 @@ EkfNodeParameters loadEkfNodeParameters(const ParameterSource& source, std::vect
     }
   }
   p.chair_model = loadChairModelOptions(source, p.sensors, p.smooth_lagged_data);
+  p.chair_magnetic_field_topic = readString(source, "chair_magnetic_field_topic", "");
   findIgnored(source, p, ignored);
   return p;
 }

@@ -117,6 +117,13 @@ EkfEngine& OfflineRunner::addFilter(const OfflineNodeSetup& setup, const EkfNode
         break;
     }
   }
+  if (!parameters.chair_magnetic_field_topic.empty())
+  {
+    const std::string topic = resolve(setup, parameters.chair_magnetic_field_topic);
+    magnetic_field_handlers_[topic].push_back(
+        [&engine](const sensor_msgs::MagneticField::ConstPtr& m) { engine.onMagneticField(*m); });
+    topic_types_[topic] = "sensor_msgs/MagneticField";
+  }
   pose_handlers_[resolve(setup, "set_pose")].push_back(
       [&engine](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { engine.applyPose(*m); });
   node.odometry_topic = resolve(setup, "odometry/filtered");
@@ -273,6 +280,10 @@ void OfflineRunner::deliverFromBag(const rosbag::MessageInstance& message)
   else if (datatype == "sensor_msgs/NavSatFix")
   {
     deliver(fix_handlers_, message.instantiate<sensor_msgs::NavSatFix>());
+  }
+  else if (datatype == "sensor_msgs/MagneticField")
+  {
+    deliver(magnetic_field_handlers_, message.instantiate<sensor_msgs::MagneticField>());
   }
   if (!delivered && type != topic_types_.end())
   {

@@ -14,7 +14,9 @@
 #include <memory>
 
 #include "wheelchair_localization/chair/gps_bias_model.h"
+#include "wheelchair_localization/chair/measurement_rows.h"
 #include "wheelchair_localization/chair/gyro_bias_estimator.h"
+#include "wheelchair_localization/chair/magnetic_field_check.h"
 #include "wheelchair_localization/chair/odometry_scale_estimator.h"
 #include "wheelchair_localization/chair/steady_driving_detector.h"
 #include "wheelchair_localization/chair/yaw_consistency_gate.h"
@@ -65,6 +67,11 @@ struct ChairModelOptions
   // without being disturbed; only what goes beyond it is steel. 3 deg keeps a full +-5 deg swing at
   // 2.4 sigma (below the 3.3 sigma of the 99.9% threshold).
   double compass_local_deviation_std_rad = 0.0524;
+  // With a magnetometer input (addMagneticField; needs magnetic_disturbance_rejection): the compass is
+  // also taken as disturbed while the field's magnitude or dip departs from the local field learnt while
+  // the compass agreed with the gyro (MagneticFieldCheck).
+  bool magnetic_field_check = false;
+  MagneticFieldCheckOptions magnetic_field;
   // While disturbed the compass yaw is fused with at least this standard deviation (rad), so the
   // gyro carries the heading and the compass only pulls on average; 0 skips it altogether.
   double disturbed_yaw_std_rad = 1.0;  // per sample: at 100 Hz the compass then steers over ~30 s
@@ -154,6 +161,9 @@ struct ChairModelStatus
   double gyro_bias_radps[3] = { 0.0, 0.0, 0.0 };
   bool compass_disturbed = false;
   std::uint64_t compass_disturbances = 0;
+  bool magnetic_field_disturbed = false;  // magnetic_field_check: the field itself is off
+  std::uint64_t magnetic_field_disturbances = 0;
+  std::uint64_t magnetic_field_samples = 0;
   std::uint64_t yaw_samples_skipped = 0;  // skipped or down-weighted
   // Compass samples stamped with or before the last one (compass_correlation_time_s): not fused.
   std::uint64_t compass_repeats_skipped = 0;
@@ -189,6 +199,8 @@ public:
   // is alive even while they are late (a loaded machine delivers them in bursts): silence is judged
   // by the later of a sensor's last stamp and its last arrival.
   void noteArrival(const filter::Measurement& measurement, double arrival_s);
+  // A magnetometer sample (magnetic_field_check) in the body frame, with the chair's roll and pitch then.
+  void addMagneticField(double time_s, const double field_body[3], double roll_rad, double pitch_rad);
 
   // As of now_s (the node's clock: silence is judged against it).
   ChairModelStatus status(double now_s) const;
@@ -216,6 +228,8 @@ private:
   ZeroVelocityDetector zero_velocity_;
   GyroBiasEstimator gyro_bias_;
   YawConsistencyGate yaw_gate_;
+  MagneticFieldCheck magnetic_field_;
+  std::uint64_t magnetic_field_samples_ = 0;
   GpsBiasModel gps_bias_;
   OdometryScaleEstimator odometry_scale_;
   SteadyDrivingDetector steady_driving_;  // with bias_states: when a ground speed may be fused
@@ -245,12 +259,6 @@ private:
 
 // The filter's bias states for these options (ChairModelOptions::bias_states; none without).
 filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options);
-
-// Measurement row helpers: the row measuring `state_index`, or -1.
-int findRow(const filter::Measurement& measurement, int state_index);
-// Sets (adding if absent) a row measuring state_index, uncorrelated with the others.
-void setRow(filter::Measurement& measurement, int state_index, double value, double variance);
-void removeRow(filter::Measurement& measurement, int row);
 
 }  // namespace chair
 }  // namespace wheelchair_localization

@@ -14,6 +14,7 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <sensor_msgs/MagneticField.h>
 
 #include "wheelchair_localization/chair/chair_model.h"
 #include "wheelchair_localization/filter/fusion_scheduler.h"
@@ -55,6 +56,8 @@ public:
   // set_pose (topic or service); false, having changed nothing, when its frame cannot be brought into
   // the world frame.
   bool applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose);
+  // A magnetometer sample (chair_magnetic_field_topic) for the wheelchair model's field check.
+  void onMagneticField(const sensor_msgs::MagneticField& field);
   bool enabled() const { return enabled_; }
   void setEnabled(bool enabled) { enabled_ = enabled; }
 

@@ -35,6 +35,7 @@ public:
 private:
   void cycle(const ros::Time& now, const ros::Time& previous_cycle);
   void onSetPoseTopic(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& pose);
+  void onMagneticField(const sensor_msgs::MagneticField::ConstPtr& field) { engine_.onMagneticField(*field); }
   bool onSetPose(SetPose::Request& request, SetPose::Response& response);
   bool onToggle(ToggleFilterProcessing::Request& request, ToggleFilterProcessing::Response& response);
   bool onEnable(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
@@ -47,6 +48,7 @@ private:
   ros::Publisher odometry_publisher_;
   ros::Publisher acceleration_publisher_;
   ros::Subscriber set_pose_subscriber_;
+  ros::Subscriber magnetic_field_subscriber_;
   ros::ServiceServer set_pose_service_;
   ros::ServiceServer toggle_service_;
   ros::ServiceServer enable_service_;

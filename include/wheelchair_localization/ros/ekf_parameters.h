@@ -73,6 +73,7 @@ struct EkfNodeParameters
 
   std::vector<SensorParameters> sensors;
   chair::ChairModelOptions chair_model;  // the wheelchair options (off by default)
+  std::string chair_magnetic_field_topic;  // sensor_msgs/MagneticField for chair_model.magnetic_field_check
 
   filter::EkfOptions ekfOptions() const;
   filter::SchedulerOptions schedulerOptions() const;

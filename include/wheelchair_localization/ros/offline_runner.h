@@ -93,6 +93,7 @@ private:
   Handlers<geometry_msgs::PoseWithCovarianceStamped> pose_handlers_;
   Handlers<geometry_msgs::TwistWithCovarianceStamped> twist_handlers_;
   Handlers<sensor_msgs::NavSatFix> fix_handlers_;
+  Handlers<sensor_msgs::MagneticField> magnetic_field_handlers_;
   std::map<std::string, std::string> topic_types_;  // of what the nodes subscribe to, for the wrong-type count
   rosbag::Bag* output_ = nullptr;
   OfflineSummary summary_;

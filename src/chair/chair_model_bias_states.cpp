@@ -1,0 +1,152 @@
+// The wheelchair model's side of the filter's bias states (ChairModelOptions::bias_states): which
+// states, and the sensors' measurement models and gates that use them.
+#include "wheelchair_localization/chair/chair_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "wheelchair_localization/chair/biased_sensor_models.h"
+
+namespace wheelchair_localization
+{
+namespace chair
+{
+
+using filter::Measurement;
+
+namespace
+{
+void enableRandomWalk(filter::BiasStateModel& model, double initial_std, double random_walk)
+{
+  model.enabled = true;
+  model.initial_std = initial_std;
+  model.random_walk = random_walk;
+}
+}  // namespace
+
+filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options)
+{
+  filter::BiasStateOptions states;
+  if (!options.bias_states)
+  {
+    return states;
+  }
+  if (options.gyro_bias_estimation)
+  {
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      enableRandomWalk(states.models[filter::kGyroBiasRoll + axis], options.gyro_bias_initial_std_radps,
+                       options.gyro_bias_random_walk);
+    }
+  }
+  if (options.odometry_scale_estimation)
+  {
+    enableRandomWalk(states.models[filter::kOdometryScale], options.odometry_scale.initial_std,
+                     options.odometry_scale.random_walk_per_sqrt_s);
+    enableRandomWalk(states.models[filter::kOdometryYawRateScale], options.odometry_yaw_rate_scale_initial_std,
+                     options.odometry_scale.random_walk_per_sqrt_s);
+  }
+  if (options.gps_bias_estimation)
+  {
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      filter::BiasStateModel& model = states.models[filter::kGpsBiasX + axis];
+      model.enabled = true;
+      model.initial_std = options.gps_bias_std_m;
+      model.time_constant_s = options.gps_bias_time_constant_s;
+    }
+  }
+  return states;
+}
+
+bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& measurement,
+                           filter::MeasurementJacobian& jacobian)
+{
+  if (!options_.bias_states)
+  {
+    return false;
+  }
+  filter_bias_ = predicted.biasState();
+  filter_bias_std_ = predicted.biasCovariance().diagonal().cwiseSqrt();
+  jacobian = filter::MeasurementJacobian::selection(predicted.state(), measurement);
+  if (measurement.sensor_id == options_.imu_sensor_id && options_.gyro_bias_estimation)
+  {
+    linearizeGyroRates(predicted, measurement, jacobian);
+  }
+  else if (measurement.sensor_id == options_.odometry_sensor_id && options_.odometry_scale_estimation &&
+           !zero_velocity_applied_)
+  {
+    linearizeWheelOdometry(predicted, measurement, true, jacobian);
+  }
+  else if (measurement.sensor_id == options_.gps_sensor_id && options_.gps_bias_estimation)
+  {
+    linearizeGpsFix(predicted, measurement, jacobian);
+  }
+  else if (measurement.sensor_id == options_.gps_velocity_sensor_id)
+  {
+    linearizeGroundSpeed(predicted, measurement, jacobian);
+  }
+  return true;
+}
+
+bool ChairModel::adjustGpsBiasState(Measurement& measurement)
+{
+  // The filter's bias states take the slowly wandering part of the fix's error: the fix is fused with
+  // the white rest of its reported variance, and a jump beyond the gate (multipath) is not fused.
+  for (int axis = 0; axis < 2; ++axis)
+  {
+    const int row = findRow(measurement, filter::kX + axis);
+    if (row >= 0)
+    {
+      setRow(measurement, filter::kX + axis, measurement.values(row),
+             gps_bias_.whiteVariance(measurement.covariance(row, row)));
+    }
+  }
+  measurement.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold, options_.gps_innovation_gate_sigma);
+  gps_pending_ = true;
+  return measurement.size() > 0;
+}
+
+bool ChairModel::adjustGroundSpeed(Measurement& measurement)
+{
+  const int east_row = findRow(measurement, filter::kVx), north_row = findRow(measurement, filter::kVy);
+  if (!options_.odometry_scale_estimation || east_row < 0 || north_row < 0)
+  {
+    return false;
+  }
+  // A receiver's speed is compared with the chair's only while it drives steadily straight: below a
+  // walking pace a SiRF receiver's static navigation holds or zeroes it, and accelerating or turning
+  // the receiver's latency and the antenna's lever arm would enter. Its direction is left out (static
+  // navigation holds the course too; the compass and the GPS positions carry the heading): the
+  // magnitude is what the wheels are judged by. Each epoch is reported twice (RMC and VTG).
+  if (measurement.time_s - last_ground_speed_time_s_ < options_.odometry_scale.min_speed_interval_s ||
+      steady_driving_.steadySpeed(measurement.time_s) < 0.0)
+  {
+    return false;
+  }
+  last_ground_speed_time_s_ = measurement.time_s;
+  const double measured_speed = std::hypot(measurement.values(east_row), measurement.values(north_row));
+  if (measured_speed < options_.odometry_scale.steady.min_speed_mps)
+  {
+    return false;  // static navigation's zero while the wheels say the chair drives
+  }
+  const double variance =
+      0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row));
+  // The magnitude of a velocity with noise across it is biased long by about variance / (2 speed).
+  const double speed = measured_speed - 0.5 * variance / std::max(measured_speed, 1e-3);
+  Measurement ground_speed = measurement;
+  ground_speed.values.resize(1);
+  ground_speed.covariance.resize(1, 1);
+  ground_speed.state_indices[0] = filter::kVx;
+  ground_speed.values(0) = speed;
+  ground_speed.covariance(0, 0) = variance;
+  ground_speed.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold,
+                                                std::sqrt(options_.odometry_scale.speed_gate_chi_square));
+  measurement = ground_speed;
+  ++ground_speeds_fused_;
+  return true;
+}
+
+}  // namespace chair
+}  // namespace wheelchair_localization
