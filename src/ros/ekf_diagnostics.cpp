@@ -1,6 +1,7 @@
 #include "wheelchair_localization/ros/ekf_diagnostics.h"
 
 #include <algorithm>
+#include <string>
 
 namespace wheelchair_localization
 {
@@ -89,6 +90,7 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("gyro bias x (rad/s)", s.gyro_bias_radps[0]);
   status.add("gyro bias y (rad/s)", s.gyro_bias_radps[1]);
   status.add("gyro bias z (rad/s)", s.gyro_bias_radps[2]);
+  status.add("gyro bias z std (rad/s)", s.gyro_bias_std_radps[2]);
   status.add("compass disturbances", s.compass_disturbances);
   if (s.magnetic_field_samples > 0)
   {
@@ -100,12 +102,15 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("gyro gaps (compass window restarted)", s.gyro_gaps);
   status.add("GPS bias x (m)", s.gps_bias_m[0]);
   status.add("GPS bias y (m)", s.gps_bias_m[1]);
+  status.add("GPS bias std x, y (m)", std::to_string(s.gps_bias_std_m[0]) + ", " + std::to_string(s.gps_bias_std_m[1]));
   status.add("GPS fixes gated", s.gps_fixes_gated);
   status.add("late GPS fixes moved to the state time", s.gps_fixes_restated);
   status.add("late wheel speeds fused at the state time", s.odometry_restated);
   status.add("late IMU samples moved to the state time", s.imu_restated);
   status.add("odometry scale", s.odometry_scale);
   status.add("odometry scale std", s.odometry_scale_std);
+  status.add("odometry yaw-rate scale", s.odometry_yaw_rate_scale);
+  status.add("GPS ground speeds fused", s.ground_speeds_fused);
   status.add("odometry scale comparisons", s.odometry_scale_comparisons);
   status.add("odometry scale comparisons rejected", s.odometry_scale_rejected);
 }

@@ -224,8 +224,8 @@ void EkfEngine::onMagneticField(const sensor_msgs::MagneticField& field)
                                                             << field.header.frame_id << " for the magnetic field");
     return;
   }
-  const Eigen::Vector3d body =
-      base_from_sensor.linear() * Eigen::Vector3d(field.magnetic_field.x, field.magnetic_field.y, field.magnetic_field.z);
+  const geometry_msgs::Vector3& b = field.magnetic_field;
+  const Eigen::Vector3d body = base_from_sensor.linear() * Eigen::Vector3d(b.x, b.y, b.z);
   const double field_body[3] = { body.x(), body.y(), body.z() };
   const filter::StateVector& state = scheduler_.filter().state();
   chair_model_->addMagneticField(field.header.stamp.toSec(), field_body, state(filter::kRoll), state(filter::kPitch));
