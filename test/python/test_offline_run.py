@@ -113,3 +113,22 @@ def test_the_outdoor_pipeline_runs_both_configurations_with_gps(tmp_path):
     for namespace in ('/baseline', '/chair'):
         # One odometry/gps per fix from the first (the datum) on; a fix before the filter's first output waits.
         assert fixes - 2 <= counts[namespace + '/odometry/gps'].message_count <= fixes
+
+
+def test_the_magnetometer_reaches_the_wheelchair_models_field_check(square_run, tmp_path):
+    """With chair_magnetic_field_topic, every /imu/mag sample is rotated into base_link and judged."""
+    import rosbag
+    from wheelchair_localization.bag_replay import replay_bag_offline
+    with rosbag.Bag(square_run.bag) as bag:
+        magnetometer_samples = bag.get_message_count('/imu/mag')
+    assert magnetometer_samples > 10 * square_run.simulated_s
+    result = replay_bag_offline(square_run.bag, offline_experiments.filter_configurations('indoor')['chair'],
+                                str(tmp_path / 'filtered.bag'), parameters=['chair_magnetic_field_topic=/imu/mag'])
+    chair = result.summary['filters'][0]['chair']
+    # Samples that arrive before the filter's first cycle are judged too: the check needs no filter state
+    # beyond the roll and pitch.
+    assert chair['magnetic_field_samples'] == magnetometer_samples
+    assert chair['magnetic_field_disturbances'] >= 0
+    without = replay_bag_offline(square_run.bag, offline_experiments.filter_configurations('indoor')['chair'],
+                                 str(tmp_path / 'plain.bag'))
+    assert without.summary['filters'][0]['chair']['magnetic_field_samples'] == 0
