@@ -69,9 +69,6 @@ magnetic_disturbance_rejection: true
 magnetic_disturbance_window: 5.0
 magnetic_disturbance_recovery: 30.0
 compass_correlation_time: 5.0
-# The field's local deviations belong to places: objects a metre or two across (street furniture, cars,
-# manhole covers, rebar) a few metres away bend it over a couple of metres of travel.
-compass_correlation_length: 2.0
 disturbed_yaw_std: 0.0
 chair_odometry_sensor: odom0
 chair_imu_sensor: imu0
@@ -83,10 +80,9 @@ gps_innovation_gate: 4.0
 chair_gps_sensor: odom1
 odometry_scale_estimation: true
 chair_gps_velocity_sensor: twist0
-# The gyro bias, the odometry scale and (with a GPS) its bias as states of the filter, with their
-# cross-covariance (docs: the wheelchair model). The scale is carried without a GPS too: unobserved,
-# it makes the position's covariance grow with the distance driven, as a scale error does the error.
-bias_states: true
+# Not yet bias_states (and compass_correlation_length) here, as the odom filter has them: with them this
+# filter's ATE in the faulted outdoor run (simulated_faults.test) was 0.34-0.35 m in 2 of 4 runs, against
+# 0.13-0.23 m in 19 runs without (README Results).
 
 # A chair moves by its velocities: little noise on the pose itself, so the gyro and the wheels
 # carry it between absolute fixes (robot_localization's default lets yaw wander 14 deg/sqrt(s)).

@@ -122,6 +122,7 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
     return result;
   }
   result.squared_mahalanobis = squaredMahalanobisDistance(residual, s_llt);
+  result.rows = m;
   if (!passesMahalanobisGate(result.squared_mahalanobis, measurement.mahalanobis_threshold))
   {
     result.outcome = UpdateOutcome::kRejectedByGate;
@@ -221,6 +222,7 @@ UpdateResult Ekf::correct(const Measurement& measurement_in, const MeasurementJa
     return result;
   }
   result.squared_mahalanobis = squaredMahalanobisDistance(innovation.residual, s_llt);
+  result.rows = measurement.size();
   if (!passesMahalanobisGate(result.squared_mahalanobis, measurement.mahalanobis_threshold))
   {
     result.outcome = UpdateOutcome::kRejectedByGate;

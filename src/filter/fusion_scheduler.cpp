@@ -195,6 +195,7 @@ void FusionScheduler::count(const Measurement& measurement, const UpdateResult& 
     counters.last_nis = result.squared_mahalanobis;
     counters.nis_sum += result.squared_mahalanobis;
     ++counters.nis_count;
+    counters.nis_rows += static_cast<std::uint64_t>(result.rows);
   }
   adjustOutcomeCount(counters, result.outcome, +1);
 }

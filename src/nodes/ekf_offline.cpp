@@ -72,7 +72,7 @@ void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
       out << (i ? ", " : "") << "\"" << sensors[i].name << "\": {\"received\": " << c.received
           << ", \"fused\": " << c.fused << ", \"corrected_late\": " << c.corrected_late
           << ", \"rejected_by_gate\": " << c.rejected_by_gate << ", \"dropped_by_model\": " << c.dropped_by_model
-          << "}";
+          << ", \"nis_sum\": " << c.nis_sum << ", \"nis_rows\": " << c.nis_rows << "}";
     }
     out << "}";
     if (const wheelchair_localization::chair::ChairModel* chair = filter.second->chairModel())

@@ -187,3 +187,24 @@ TEST(FusionScheduler, SetStateDropsOlderQueuedMeasurements)
   scheduler.integrateUpTo(3.0);
   EXPECT_NEAR(scheduler.filter().state()(kX), -4.0, 1e-9);
 }
+
+TEST(FusionScheduler, EachSensorsNisIsSummedWithItsDegreesOfFreedom)
+{
+  FusionScheduler scheduler(options(), SchedulerOptions());
+  scheduler.enqueue(scalar(1.0, 0, kVx, 1.0, 0.01));  // initialises: no NIS
+  Measurement twist = scalar(2.0, 0, kVx, 1.2, 0.01);
+  twist.state_indices[1] = kVyaw;
+  twist.values.conservativeResize(2);
+  twist.values(1) = 0.1;
+  twist.covariance = MeasurementMatrix::Identity(2, 2) * 0.01;
+  scheduler.enqueue(twist);
+  scheduler.enqueue(scalar(3.0, 1, kX, 2.0, 0.5));
+  scheduler.integrateUpTo(3.0);
+  const SensorCounters& wheels = scheduler.sensorCounters()[0];
+  const SensorCounters& fix = scheduler.sensorCounters()[1];
+  EXPECT_EQ(wheels.nis_count, 1u);
+  EXPECT_EQ(wheels.nis_rows, 2u);
+  EXPECT_EQ(fix.nis_rows, 1u);
+  EXPECT_GT(wheels.nis_sum, 0.0);
+  EXPECT_DOUBLE_EQ(fix.nis_sum, fix.last_nis);
+}

@@ -132,3 +132,22 @@ def test_the_magnetometer_reaches_the_wheelchair_models_field_check(square_run, 
     without = replay_bag_offline(square_run.bag, offline_experiments.filter_configurations('indoor')['chair'],
                                  str(tmp_path / 'plain.bag'))
     assert without.summary['filters'][0]['chair']['magnetic_field_samples'] == 0
+
+
+def test_each_sensors_nis_and_its_degrees_of_freedom_are_counted(square_run, tmp_path):
+    from wheelchair_localization.bag_replay import replay_bag_offline
+    result = replay_bag_offline(square_run.bag, offline_experiments.filter_configurations('indoor')['chair'],
+                                str(tmp_path / 'filtered.bag'))
+    sensors = result.summary['filters'][0]['sensors']
+    for name in ('odom0', 'imu0'):
+        # Every fused measurement counts its rows: at least one per message, at most the 15 elements.
+        assert sensors[name]['fused'] <= sensors[name]['nis_rows'] <= 15 * sensors[name]['received']
+        assert np.isfinite(sensors[name]['nis_sum']) and sensors[name]['nis_sum'] > 0.0
+
+
+def test_pooled_nis_is_the_summed_nis_over_the_summed_degrees_of_freedom():
+    def run(nis):
+        return offline_experiments.FilterRun(0.0, 0.0, None, None, 0.0, None, nis)
+    pooled = offline_experiments.pooled_nis([run({'odom0': (6.0, 3), 'imu0': (0.0, 0)}),
+                                             run({'odom0': (3.0, 6)})])
+    assert pooled == {'odom0': 1.0}  # 9 over 9; a sensor with no degrees of freedom is left out

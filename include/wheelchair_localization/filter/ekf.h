@@ -44,6 +44,7 @@ struct UpdateResult
   MeasurementCheck check = MeasurementCheck::kValid;
   // Normalised innovation squared, y^T S^-1 y (NIS); NaN when not computed.
   double squared_mahalanobis = 0.0;
+  int rows = 0;  // the rows it was computed over (its chi-square degrees of freedom)
 };
 
 struct EkfCounters

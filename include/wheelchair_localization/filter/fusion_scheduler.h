@@ -52,6 +52,7 @@ struct SensorCounters
   double last_nis = 0.0;
   double nis_sum = 0.0;
   std::uint64_t nis_count = 0;
+  std::uint64_t nis_rows = 0;  // the summed NIS' degrees of freedom: nis_sum / nis_rows is 1 when consistent
 };
 
 class FusionScheduler

@@ -78,7 +78,8 @@ def pipeline(environment, with_gps, chair_params=None):
 
 # Per filter and run: ATE, loop closure, and the NEES at the family's common times (NaN past the run's end).
 # compass_flags: the disturbances the wheelchair model flagged (None for a filter without it).
-FilterRun = namedtuple('FilterRun', 'ate_m closure_m position_nees heading_nees cpu_s compass_flags')
+# nis: sensor name -> (summed NIS, summed degrees of freedom) of the measurements fused or gated.
+FilterRun = namedtuple('FilterRun', 'ate_m closure_m position_nees heading_nees cpu_s compass_flags nis')
 RunResult = namedtuple('RunResult', 'family seed distance_m simulated_s dead_reckoning_ate_m filters')
 
 
@@ -137,13 +138,16 @@ def run_one(family, route, seed, times_after_start_s, workdir, world='randomized
     estimated = trajectory.read_bag(output, list(estimates.values()))
     flags = {(f['namespace'], f['name']): f['chair']['compass_disturbances']
              for f in result.summary['filters'] if 'chair' in f}
+    nis = {(f['namespace'], f['name']): {name: (s.get('nis_sum', 0.0), s.get('nis_rows', 0))
+                                         for name, s in f['sensors'].items()}
+           for f in result.summary['filters']}
     filters = OrderedDict()
     for label, topic in estimates.items():
         score = metrics.score(estimated[topic], truth)
         position, heading = nees_at(read_states(output, topic), truth, run.start_xy_m, times)
         node = (topic.rsplit('/odometry/', 1)[0], 'ekf_map' if topic.endswith('_map') else 'ekf_odom')
         filters[label] = FilterRun(score.ate_rms_m, score.loop_closure_m, position, heading, result.cpu_s,
-                                   flags.get(node))
+                                   flags.get(node), nis.get(node, {}))
     dead_reckoning = metrics.score(recorded[WHEELS], truth).ate_rms_m
     for path in (bag, output, pipeline_path):
         os.remove(path)
@@ -167,6 +171,16 @@ def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=3600.0, prog
 
 
 FamilySummary = namedtuple('FamilySummary', 'family filter runs median_ate_m p90_ate_m position heading')
+
+
+def pooled_nis(runs):
+    """Sensor name -> summed NIS over summed degrees of freedom across the FilterRuns (1 when consistent)."""
+    sums = OrderedDict()
+    for run in runs:
+        for name, (nis_sum, rows) in run.nis.items():
+            total, dof = sums.get(name, (0.0, 0))
+            sums[name] = (total + nis_sum, dof + rows)
+    return OrderedDict((name, total / dof) for name, (total, dof) in sums.items() if dof > 0)
 
 
 def summarize(results):

@@ -61,6 +61,10 @@ def main(argv=None):
                   'heading NEES %s' % (summary.filter, summary.median_ate_m, summary.p90_ate_m,
                                         float(np.median(closures)), format_judgement(summary.position),
                                         format_judgement(summary.heading)))
+            nis = offline_experiments.pooled_nis([r.filters[summary.filter] for r in results])
+            if nis:
+                print('  %-14s NIS per degree of freedom (1 when consistent): %s' % (
+                    summary.filter, ', '.join('%s %.2f' % item for item in nis.items())))
             flags = [r.filters[summary.filter].compass_flags for r in results]
             if flags[0] is not None:
                 print('  %-14s compass disturbances flagged: %d in %d of %d runs' % (
