@@ -274,7 +274,8 @@ void ChairModel::adjustAngularVelocity(const filter::Ekf& predicted, Measurement
       // The filter's gyro-rate model subtracts the bias state; the compass window integrates rates too.
       if (axis == 2 && options_.magnetic_disturbance_rejection)
       {
-        yaw_gate_.addRate(measurement.time_s, measurement.values(row) - predicted.biasState()(filter::kGyroBiasYaw));
+        const double rate = measurement.values(row) - predicted.biasState()(filter::kGyroBiasYaw);
+        yaw_gate_.addRate(measurement.time_s, rate);
       }
       continue;
     }
@@ -338,8 +339,8 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
     }
     if (spatial)
     {
-      const double local_variance =
-          std::max(floor_variance, options_.compass_local_deviation_std_rad * options_.compass_local_deviation_std_rad);
+      const double deviation_std = options_.compass_local_deviation_std_rad;
+      const double local_variance = std::max(floor_variance, deviation_std * deviation_std);
       const double speed_mps = std::hypot(predicted.state()(filter::kVx), predicted.state()(filter::kVy));
       const double moved_m = first ? options_.compass_correlation_length_m : speed_mps * interval_s;
       const double samples_per_length =
@@ -357,9 +358,8 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
       : options_.bias_states         ? predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw)
                                      : gyro_bias_.variance(2);
   bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
-                                       options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad,
-                                       rate_bias_variance, predicted.state()(filter::kYaw),
-                                       predicted.covariance()(filter::kYaw, filter::kYaw));
+                                 options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad, rate_bias_variance,
+                                 predicted.state()(filter::kYaw), predicted.covariance()(filter::kYaw, filter::kYaw));
   // The field's own magnitude and dip catch what the gyro cannot see (a parked chair's disturbance).
   accept = accept && !(options_.magnetic_field_check && magnetic_field_.disturbed());
   if (accept)
@@ -443,8 +443,9 @@ ChairModelStatus ChairModel::status(double now_s) const
   {
     status.gyro_bias_radps[axis] = options_.bias_states ? filter_bias_(filter::kGyroBiasRoll + axis)
                                                         : gyro_bias_.bias(axis);
-    status.gyro_bias_std_radps[axis] = options_.bias_states ? filter_bias_std_(filter::kGyroBiasRoll + axis)
-                                                            : std::sqrt(gyro_bias_.variance(axis));
+    status.gyro_bias_std_radps[axis] = std::sqrt(options_.bias_states
+                                                     ? filter_bias_variance_(filter::kGyroBiasRoll + axis)
+                                                     : gyro_bias_.variance(axis));
   }
   status.compass_disturbed = yaw_gate_.disturbed();
   status.compass_disturbances = yaw_gate_.disturbances();
@@ -457,16 +458,16 @@ ChairModelStatus ChairModel::status(double now_s) const
   for (int axis = 0; axis < 2; ++axis)
   {
     status.gps_bias_m[axis] = options_.bias_states ? filter_bias_(filter::kGpsBiasX + axis) : gps_bias_.bias(axis);
-    status.gps_bias_std_m[axis] = options_.bias_states ? filter_bias_std_(filter::kGpsBiasX + axis)
-                                                       : std::sqrt(gps_bias_.variance(axis));
+    status.gps_bias_std_m[axis] =
+        std::sqrt(options_.bias_states ? filter_bias_variance_(filter::kGpsBiasX + axis) : gps_bias_.variance(axis));
   }
   status.gps_fixes_gated = options_.bias_states ? gps_fixes_gated_by_filter_ : gps_bias_.rejected();
   status.gps_fixes_restated = gps_fixes_restated_;
   status.odometry_restated = odometry_restated_;
   status.imu_restated = imu_restated_;
   status.odometry_scale = options_.bias_states ? 1.0 + filter_bias_(filter::kOdometryScale) : odometry_scale_.scale();
-  status.odometry_scale_std = options_.bias_states ? filter_bias_std_(filter::kOdometryScale)
-                                                   : std::sqrt(odometry_scale_.variance());
+  status.odometry_scale_std =
+      std::sqrt(options_.bias_states ? filter_bias_variance_(filter::kOdometryScale) : odometry_scale_.variance());
   status.odometry_yaw_rate_scale = 1.0 + filter_bias_(filter::kOdometryYawRateScale);
   status.ground_speeds_fused = ground_speeds_fused_;
   status.odometry_scale_comparisons = odometry_scale_.comparisons();

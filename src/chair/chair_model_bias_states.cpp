@@ -68,7 +68,7 @@ bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& meas
     return false;
   }
   filter_bias_ = predicted.biasState();
-  filter_bias_std_ = predicted.biasCovariance().diagonal().cwiseSqrt();
+  filter_bias_variance_ = predicted.biasCovariance().diagonal();
   jacobian = filter::MeasurementJacobian::selection(predicted.state(), measurement);
   if (measurement.sensor_id == options_.imu_sensor_id && options_.gyro_bias_estimation)
   {

@@ -21,6 +21,14 @@ constexpr double kMinCovarianceEigenvalue = 1e-12;
 // Steps between full positive-definiteness checks (a 15x15 Cholesky each).
 constexpr int kFullCheckInterval = 16;
 
+void wrapOrientation(StateVector& state)
+{
+  for (int i = kRoll; i <= kYaw; ++i)
+  {
+    state(i) = wrapAngle(state(i));
+  }
+}
+
 }  // namespace
 
 Ekf::Ekf(const EkfOptions& options) : options_(options), has_bias_states_(options.bias_states.any())
@@ -96,6 +104,27 @@ void Ekf::predictAugmented(double dt_s)
   guardCovariance();
 }
 
+bool Ekf::passesInnovationChecks(const MeasurementVector& residual, const Eigen::LLT<MeasurementMatrix>& s_llt,
+                                 double mahalanobis_threshold, UpdateResult& result)
+{
+  if (s_llt.info() != Eigen::Success)
+  {
+    result.outcome = UpdateOutcome::kRejectedNumerical;
+    result.squared_mahalanobis = std::numeric_limits<double>::quiet_NaN();
+    ++counters_.rejected_numerical;
+    return false;
+  }
+  result.squared_mahalanobis = squaredMahalanobisDistance(residual, s_llt);
+  result.rows = static_cast<int>(residual.size());
+  if (!passesMahalanobisGate(result.squared_mahalanobis, mahalanobis_threshold))
+  {
+    result.outcome = UpdateOutcome::kRejectedByGate;
+    ++counters_.rejected_by_gate;
+    return false;
+  }
+  return true;
+}
+
 UpdateResult Ekf::correctAugmented(const Measurement& measurement, const MeasurementJacobian& jacobian)
 {
   UpdateResult result;
@@ -114,19 +143,8 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
       augmented_covariance_ * h.transpose();
   const MeasurementMatrix innovation_covariance = h * cross + measurement.covariance;
   const Eigen::LLT<MeasurementMatrix> s_llt(innovation_covariance);
-  if (s_llt.info() != Eigen::Success)
+  if (!passesInnovationChecks(residual, s_llt, measurement.mahalanobis_threshold, result))
   {
-    result.outcome = UpdateOutcome::kRejectedNumerical;
-    result.squared_mahalanobis = std::numeric_limits<double>::quiet_NaN();
-    ++counters_.rejected_numerical;
-    return result;
-  }
-  result.squared_mahalanobis = squaredMahalanobisDistance(residual, s_llt);
-  result.rows = m;
-  if (!passesMahalanobisGate(result.squared_mahalanobis, measurement.mahalanobis_threshold))
-  {
-    result.outcome = UpdateOutcome::kRejectedByGate;
-    ++counters_.rejected_by_gate;
     return result;
   }
   Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize> gain =
@@ -154,10 +172,7 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
   }
   state_ = state.head<kStateSize>();
   bias_ = state.tail<kBiasStateSize>();
-  for (int i = kRoll; i <= kYaw; ++i)
-  {
-    state_(i) = wrapAngle(state_(i));
-  }
+  wrapOrientation(state_);
   augmented_covariance_ = covariance;
   applyPlanarConstraint(state_, augmented_covariance_);
   guardCovariance();
@@ -214,19 +229,8 @@ UpdateResult Ekf::correct(const Measurement& measurement_in, const MeasurementJa
 
   const Innovation innovation = computeInnovation(state_, covariance_, measurement);
   const Eigen::LLT<MeasurementMatrix> s_llt(innovation.covariance);
-  if (s_llt.info() != Eigen::Success)
+  if (!passesInnovationChecks(innovation.residual, s_llt, measurement.mahalanobis_threshold, result))
   {
-    result.outcome = UpdateOutcome::kRejectedNumerical;
-    result.squared_mahalanobis = std::numeric_limits<double>::quiet_NaN();
-    ++counters_.rejected_numerical;
-    return result;
-  }
-  result.squared_mahalanobis = squaredMahalanobisDistance(innovation.residual, s_llt);
-  result.rows = measurement.size();
-  if (!passesMahalanobisGate(result.squared_mahalanobis, measurement.mahalanobis_threshold))
-  {
-    result.outcome = UpdateOutcome::kRejectedByGate;
-    ++counters_.rejected_by_gate;
     return result;
   }
 
@@ -241,10 +245,7 @@ UpdateResult Ekf::correct(const Measurement& measurement_in, const MeasurementJa
     ++counters_.rejected_numerical;
     return result;
   }
-  for (int i = kRoll; i <= kYaw; ++i)
-  {
-    state(i) = wrapAngle(state(i));
-  }
+  wrapOrientation(state);
   applyPlanarConstraint(state, covariance);
   state_ = state;
   covariance_ = covariance;
@@ -258,10 +259,7 @@ void Ekf::setState(const StateVector& state, const StateMatrix& covariance)
 {
   state_ = state;
   covariance_ = covariance;
-  for (int i = kRoll; i <= kYaw; ++i)
-  {
-    state_(i) = wrapAngle(state_(i));
-  }
+  wrapOrientation(state_);
   applyPlanarConstraint(state_, covariance_);
   augmented_covariance_.topLeftCorner<kStateSize, kStateSize>() = covariance_;
   augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>().setZero();

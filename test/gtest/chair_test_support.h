@@ -6,6 +6,7 @@
 #include "scalar_measurement.h"
 #include "wheelchair_localization/chair/chair_model.h"
 #include "wheelchair_localization/filter/ekf.h"
+#include "wheelchair_localization/filter/fusion_scheduler.h"
 
 namespace wheelchair_localization
 {
@@ -41,6 +42,23 @@ inline chair::ChairModelOptions allOn()
   options.diff_drive_constraint = options.zero_velocity_updates = options.gyro_bias_estimation = true;
   options.magnetic_disturbance_rejection = options.gps_bias_estimation = true;
   return options;
+}
+
+// A parked chair for `seconds`: its heading once at t = 0, then its gyro reading `gyro_yaw_rate` (a bias;
+// 0.0035 rad/s noise) at 100 Hz and the wheels standing still at 50 Hz.
+inline void parkWithBiasedGyro(filter::FusionScheduler& scheduler, double gyro_yaw_rate, double seconds)
+{
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= static_cast<int>(seconds * 100.0); ++i)
+  {
+    const double t = i * 0.01;
+    scheduler.enqueue(scalarMeasurement(filter::kVyaw, gyro_yaw_rate, 0.0035 * 0.0035, t, kImu));
+    if (i % 2 == 0)
+    {
+      scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-2, t, kOdometry));
+    }
+    scheduler.integrateUpTo(t);
+  }
 }
 
 }  // namespace chair_test

@@ -66,17 +66,7 @@ TEST(ChairBiasStates, AParkedChairTeachesTheFilterItsGyroBias)
   filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
   ChairModel model(options);
   scheduler.setAdjuster(&model);
-  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
-  for (int i = 1; i <= 3000; ++i)  // 30 s at 100 Hz
-  {
-    const double t = i * 0.01;
-    scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.01, 0.0035 * 0.0035, t, kImu));
-    if (i % 2 == 0)
-    {
-      scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-2, t, kOdometry));
-    }
-    scheduler.integrateUpTo(t);
-  }
+  parkWithBiasedGyro(scheduler, 0.01, 30.0);
   const filter::Ekf& ekf = scheduler.filter();
   EXPECT_NEAR(ekf.biasState()(filter::kGyroBiasYaw), 0.01, 5e-4);
   EXPECT_LT(std::abs(ekf.state()(filter::kYaw)), 0.01);

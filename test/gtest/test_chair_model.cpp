@@ -381,17 +381,7 @@ TEST(ChairModel, AParkedChairWithABiasedGyroKeepsItsHeading)
     {
       scheduler.setAdjuster(&model);
     }
-    scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
-    for (int i = 1; i <= 6000; ++i)  // 60 s at 100 Hz
-    {
-      const double t = i * 0.01;
-      scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.01, 0.0035 * 0.0035, t, kImu));
-      if (i % 2 == 0)
-      {
-        scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-2, t, kOdometry));
-      }
-      scheduler.integrateUpTo(t);
-    }
+    parkWithBiasedGyro(scheduler, 0.01, 60.0);
     const double yaw = scheduler.filter().state()(filter::kYaw);
     if (with_model)
     {

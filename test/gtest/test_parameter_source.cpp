@@ -15,6 +15,16 @@ using XmlRpc::XmlRpcValue;
 namespace
 {
 
+// Wheel odometry (vx, vyaw) and an IMU (yaw, yaw rate), as the chair's filters read them.
+const char* const kWheelsAndImu = "odom0: wheel/odom\n"
+                                  "odom0_config: [false, false, false, false, false, false,\n"
+                                  "               true, false, false, false, false, true,\n"
+                                  "               false, false, false]\n"
+                                  "imu0: imu/data\n"
+                                  "imu0_config: [false, false, false, false, false, true,\n"
+                                  "              false, false, false, false, false, true,\n"
+                                  "              false, false, false]\n";
+
 wl::EkfNodeParameters load(const std::string& yaml, std::vector<std::string>* ignored = nullptr)
 {
   std::vector<std::string> unused;
@@ -104,14 +114,7 @@ TEST(EkfParametersWithoutMaster, DefaultsAreRobotLocalizations)
 
 TEST(EkfParametersWithoutMaster, SensorsAreReadInOrder)
 {
-  const wl::EkfNodeParameters p = load("odom0: wheel/odom\n"
-                                       "odom0_config: [false, false, false, false, false, false,\n"
-                                       "               true, false, false, false, false, true,\n"
-                                       "               false, false, false]\n"
-                                       "imu0: imu/data\n"
-                                       "imu0_config: [false, false, false, false, false, true,\n"
-                                       "              false, false, false, false, false, true,\n"
-                                       "              false, false, false]\n");
+  const wl::EkfNodeParameters p = load(kWheelsAndImu);
   ASSERT_EQ(p.sensors.size(), 2u);
   EXPECT_EQ(p.sensors[0].topic, "wheel/odom");
   EXPECT_TRUE(p.sensors[0].update_vector[6]);
@@ -150,14 +153,7 @@ TEST(EkfParametersWithoutMaster, TheShippedConfigurationsLoad)
 
 TEST(EkfParametersWithoutMaster, BiasStatesNeedABiasAndReachTheFilter)
 {
-  const std::string sensors = "odom0: wheel/odom\n"
-                              "odom0_config: [false, false, false, false, false, false,\n"
-                              "               true, false, false, false, false, true,\n"
-                              "               false, false, false]\n"
-                              "imu0: imu/data\n"
-                              "imu0_config: [false, false, false, false, false, true,\n"
-                              "              false, false, false, false, false, true,\n"
-                              "              false, false, false]\n";
+  const std::string sensors = kWheelsAndImu;
   EXPECT_EQ(parameterErrorName(sensors + "bias_states: true\nzero_velocity_updates: true\n"), "bias_states");
   EXPECT_EQ(parameterErrorName(sensors + "odometry_scale_estimation: true\n"), "odometry_scale_estimation");
   EXPECT_EQ(parameterErrorName(sensors + "compass_correlation_length: -1\n"), "compass_correlation_length");

@@ -128,7 +128,6 @@ def test_the_magnetometer_reaches_the_wheelchair_models_field_check(square_run, 
     # Samples that arrive before the filter's first cycle are judged too: the check needs no filter state
     # beyond the roll and pitch.
     assert chair['magnetic_field_samples'] == magnetometer_samples
-    assert chair['magnetic_field_disturbances'] >= 0
     without = replay_bag_offline(square_run.bag, offline_experiments.filter_configurations('indoor')['chair'],
                                  str(tmp_path / 'plain.bag'))
     assert without.summary['filters'][0]['chair']['magnetic_field_samples'] == 0

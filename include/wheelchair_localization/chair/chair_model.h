@@ -14,9 +14,9 @@
 #include <memory>
 
 #include "wheelchair_localization/chair/gps_bias_model.h"
-#include "wheelchair_localization/chair/measurement_rows.h"
 #include "wheelchair_localization/chair/gyro_bias_estimator.h"
 #include "wheelchair_localization/chair/magnetic_field_check.h"
+#include "wheelchair_localization/chair/measurement_rows.h"
 #include "wheelchair_localization/chair/odometry_scale_estimator.h"
 #include "wheelchair_localization/chair/steady_driving_detector.h"
 #include "wheelchair_localization/chair/yaw_consistency_gate.h"
@@ -243,9 +243,9 @@ private:
   std::uint64_t wheel_yaw_rates_for_silent_imu_ = 0;
   bool gps_pending_ = false;
   bool zero_velocity_applied_ = false;  // to the measurement being adjusted
-  // With bias_states: the filter's biases and their standard deviations as last seen, for the status.
+  // With bias_states: the filter's biases and their variances as last seen, for the status.
   filter::BiasVector filter_bias_ = filter::BiasVector::Zero();
-  filter::BiasVector filter_bias_std_ = filter::BiasVector::Zero();
+  filter::BiasVector filter_bias_variance_ = filter::BiasVector::Zero();
   std::uint64_t gps_fixes_gated_by_filter_ = 0;
   std::uint64_t ground_speeds_fused_ = 0;
   double last_compass_time_s_ = -1.0;

@@ -84,7 +84,7 @@ public:
   bool hasBiasStates() const { return has_bias_states_; }
   // Zero and the prior's covariance without bias states.
   const BiasVector& biasState() const { return bias_; }
-  BiasMatrix biasCovariance() const
+  Eigen::Block<const AugmentedMatrix, kBiasStateSize, kBiasStateSize> biasCovariance() const
   {
     return augmented_covariance_.bottomRightCorner<kBiasStateSize, kBiasStateSize>();
   }
@@ -105,6 +105,9 @@ private:
   void guardMatrix(Matrix& covariance);
   void predictAugmented(double dt_s);
   UpdateResult correctAugmented(const Measurement& measurement, const MeasurementJacobian& jacobian);
+  // False (result filled in and counted) when S cannot be factorised or the gate rejects the innovation.
+  bool passesInnovationChecks(const MeasurementVector& residual, const Eigen::LLT<MeasurementMatrix>& s_llt,
+                              double mahalanobis_threshold, UpdateResult& result);
   // covariance_ from the augmented covariance's pose-and-twist block.
   void syncFromAugmented() { covariance_ = augmented_covariance_.topLeftCorner<kStateSize, kStateSize>(); }
 
