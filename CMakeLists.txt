@@ -70,7 +70,9 @@ add_library(${PROJECT_NAME}_chair
   src/chair/chair_model_bias_states.cpp
   src/chair/chair_model_late_data.cpp
   src/chair/measurement_rows.cpp
+  src/chair/doppler_noise_estimator.cpp
   src/chair/gps_bias_model.cpp
+  src/chair/gps_error_process_estimator.cpp
   src/chair/gyro_bias_estimator.cpp
   src/chair/magnetic_field_check.cpp
   src/chair/odometry_scale_estimator.cpp
@@ -127,10 +129,10 @@ install(TARGETS ekf_node ekf_offline navsat_transform_node ${PROJECT_NAME}_filte
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch udev urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/replay_bag scripts/encoder_odometry scripts/orientus_driver
   scripts/nmea_gps_driver scripts/wheelchair_simulator scripts/trajectory_paths scripts/run_experiments
-  scripts/umbmark scripts/magcal scripts/loop_report
+  scripts/umbmark scripts/magcal scripts/loop_report scripts/check_devices
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks: built by `make bench`, not by default.
@@ -163,7 +165,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_network_thread_clock ${PROJECT_NAME}_ros gtest_main)
 
   catkin_add_gtest(test_chair_model test/gtest/test_chair_model.cpp test/gtest/test_chair_model_degrade.cpp
-                   test/gtest/test_chair_bias_states.cpp test/gtest/test_magnetic_field_check.cpp)
+                   test/gtest/test_chair_bias_states.cpp test/gtest/test_magnetic_field_check.cpp
+                   test/gtest/test_gps_error_models.cpp)
   target_link_libraries(test_chair_model ${PROJECT_NAME}_chair gtest_main)
   catkin_add_gtest(test_navsat_transform test/gtest/test_navsat_transform.cpp)
   target_link_libraries(test_navsat_transform ${PROJECT_NAME}_navsat gtest_main)

@@ -80,9 +80,12 @@ gps_innovation_gate: 4.0
 chair_gps_sensor: odom1
 odometry_scale_estimation: true
 chair_gps_velocity_sensor: twist0
-# Not yet bias_states (and compass_correlation_length) here, as the odom filter has them: with them this
-# filter's ATE in the faulted outdoor run (simulated_faults.test) was 0.34-0.35 m in 2 of 4 runs, against
-# 0.13-0.23 m in 19 runs without (README Results).
+# The biases as filter states, as in the odom filter: the GPS error a Gauss-Markov state whose wander
+# rate is learnt from the fixes against the dead reckoning (gps_bias_std and gps_bias_time_constant are
+# where it starts, and it never goes below them), the Doppler velocity's noise learnt from its spread
+# across the chair's heading.
+bias_states: true
+compass_correlation_length: 2.0
 
 # A chair moves by its velocities: little noise on the pose itself, so the gyro and the wheels
 # carry it between absolute fixes (robot_localization's default lets yaw wander 14 deg/sqrt(s)).

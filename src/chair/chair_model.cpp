@@ -46,6 +46,8 @@ ChairModel::ChairModel(const ChairModelOptions& options)
   , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
   , odometry_scale_(withGpsBias(options))
   , steady_driving_(options.odometry_scale.steady)
+  , gps_error_process_(GpsErrorProcessOptions(), options.gps_white_noise_std_m, options.gps_bias_std_m,
+                       options.gps_bias_time_constant_s)
   , first_measurement_time_s_(kNever)
 {
   last_stamp_s_.fill(kNever);
@@ -66,6 +68,7 @@ void ChairModel::restartClock()
   magnetic_field_.restartClock();
   odometry_scale_.restartClock();
   steady_driving_.forget();
+  gps_error_process_.restartClock();
   last_ground_speed_time_s_ = kNever;
   zero_velocity_.forget();
   gps_pending_ = false;
@@ -149,7 +152,7 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   {
     if (options_.bias_states)
     {
-      return adjustGroundSpeed(measurement);
+      return adjustGroundSpeed(predicted, measurement);
     }
     observeGroundSpeed(measurement);
     return false;  // an ENU velocity is not a body twist: only its magnitude is used
@@ -185,6 +188,10 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
   else if (options_.odometry_scale_estimation)
   {
     steady_driving_.add(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
+  }
+  if (options_.bias_states && options_.gps_bias_estimation)
+  {
+    gps_error_process_.addOdometry(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
   }
   const double yaw_rate = yaw_rate_row >= 0 ? measurement.values(yaw_rate_row) : 0.0;
   if (options_.zero_velocity_updates &&
@@ -470,6 +477,12 @@ ChairModelStatus ChairModel::status(double now_s) const
       std::sqrt(options_.bias_states ? filter_bias_variance_(filter::kOdometryScale) : odometry_scale_.variance());
   status.odometry_yaw_rate_scale = 1.0 + filter_bias_(filter::kOdometryYawRateScale);
   status.ground_speeds_fused = ground_speeds_fused_;
+  status.doppler_std_mps = std::sqrt(ground_speed_variance_);
+  if (options_.bias_states && options_.gps_bias_estimation)
+  {
+    status.gps_bias_process_std_m =
+        std::sqrt(0.5 * gps_error_process_.wanderRate() * options_.gps_bias_time_constant_s);
+  }
   status.odometry_scale_comparisons = odometry_scale_.comparisons();
   status.odometry_scale_rejected = odometry_scale_.rejected();
   return status;

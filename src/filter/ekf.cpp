@@ -57,6 +57,20 @@ void Ekf::extrapolate(double dt_s, StateVector& state, StateMatrix& covariance) 
   applyPlanarConstraint(state, covariance);
 }
 
+void Ekf::setBiasProcess(const BiasStateOptions& process)
+{
+  for (int i = 0; i < kBiasStateSize; ++i)
+  {
+    BiasStateModel& model = options_.bias_states.models[i];
+    if (model.enabled)
+    {
+      model.initial_std = process.models[i].initial_std;
+      model.random_walk = process.models[i].random_walk;
+      model.time_constant_s = process.models[i].time_constant_s;
+    }
+  }
+}
+
 void Ekf::predict(double dt_s)
 {
   if (dt_s <= 0.0)

@@ -152,6 +152,14 @@ bool FusionScheduler::process(const Measurement& measurement)
   ++revision_;
   HistoryEntry entry{ measurement.time_s, true, measurement, UpdateOutcome::kFused, ekf_.state(),
                       ekf_.covariance(), state_time_s_, ekf_.isInitialized() };
+  if (adjuster_ != nullptr && ekf_.hasBiasStates())
+  {
+    BiasStateOptions process = ekf_.biasProcess();
+    if (adjuster_->learnedBiasProcess(process))
+    {
+      ekf_.setBiasProcess(process);
+    }
+  }
   if (ekf_.isInitialized())
   {
     ekf_.predict(measurement.time_s - state_time_s_);

@@ -88,6 +88,8 @@ void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
           << ", \"odometry_scale_std\": " << status.odometry_scale_std
           << ", \"gps_bias_m\": [" << status.gps_bias_m[0] << ", " << status.gps_bias_m[1] << "]"
           << ", \"ground_speeds_fused\": " << status.ground_speeds_fused
+          << ", \"doppler_std_mps\": " << status.doppler_std_mps
+          << ", \"gps_bias_process_std_m\": " << status.gps_bias_process_std_m
           << ", \"magnetic_field_samples\": " << status.magnetic_field_samples
           << ", \"magnetic_field_disturbances\": " << status.magnetic_field_disturbances << "}";
     }

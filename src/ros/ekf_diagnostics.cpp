@@ -111,6 +111,8 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("odometry scale std", s.odometry_scale_std);
   status.add("odometry yaw-rate scale", s.odometry_yaw_rate_scale);
   status.add("GPS ground speeds fused", s.ground_speeds_fused);
+  status.add("GPS Doppler noise in use (m/s)", s.doppler_std_mps);
+  status.add("GPS error wander sigma in use (m)", s.gps_bias_process_std_m);
   status.add("odometry scale comparisons", s.odometry_scale_comparisons);
   status.add("odometry scale comparisons rejected", s.odometry_scale_rejected);
 }

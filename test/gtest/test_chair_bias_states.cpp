@@ -114,6 +114,43 @@ TEST(ChairBiasStates, DopplerSpeedTeachesTheOdometryScale)
   EXPECT_EQ(status.ground_speeds_fused, 240u - 24u - 1u);
 }
 
+TEST(ChairBiasStates, ANoisyReceiversVelocityDoesNotStretchTheScale)
+{
+  // Driving north-east at 1 m/s with true wheels, for an hour; the receiver's velocity has 0.3 m/s of
+  // noise per axis but reports the datasheet's 0.1. Its magnitude would read 4.5% long (0.3^2 / 2), and
+  // a filter that believed the 0.1 would hold that as the wheels' scale to within 0.3%: the speed along
+  // the heading is unbiased, and its noise is learnt from the velocity across the heading.
+  const ChairModelOptions options = biasStatesOn();
+  filter::EkfOptions filter_options = filterFor(options);
+  filter_options.initial_covariance(filter::kVx, filter::kVx) = 1.0;
+  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  std::mt19937 random(5);
+  std::normal_distribution<double> doppler_noise(0.0, 0.3);
+  const double yaw = 0.7;
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, yaw, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= 50 * 3600; ++i)
+  {
+    const double t = i * 0.02;
+    scheduler.enqueue(twoRows(filter::kVx, 1.0, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+    if (i % 50 == 0)
+    {
+      scheduler.enqueue(scalarMeasurement(filter::kYaw, yaw, 1e-4, t, kImu));
+      scheduler.enqueue(twoRows(filter::kVx, std::cos(yaw) + doppler_noise(random), filter::kVy,
+                                std::sin(yaw) + doppler_noise(random), 0.01, t, kGpsVelocity));
+    }
+    scheduler.integrateUpTo(t);
+  }
+  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
+  EXPECT_NEAR(status.doppler_std_mps, 0.3, 0.06);
+  const double fused = static_cast<double>(status.ground_speeds_fused);
+  ASSERT_GT(fused, 3000.0);
+  // Honest: about 0.3 / sqrt(fused), and the scale within three of it.
+  EXPECT_GT(status.odometry_scale_std, 0.7 * 0.3 / std::sqrt(fused));
+  EXPECT_NEAR(status.odometry_scale, 1.0, 3.0 * status.odometry_scale_std);
+}
+
 TEST(ChairBiasStates, AGpsOffsetBecomesBiasAndAJumpIsGated)
 {
   // A parked chair (wheels still), its GPS offset by 1.5 m east for ten minutes, then one fix 30 m off.

@@ -105,6 +105,28 @@ TEST(EkfBiasStates, GaussMarkovDecaysExactlyOverAnyStep)
   EXPECT_GT(one_step.biasState()(kGpsBiasY), 0.0);
 }
 
+TEST(EkfBiasStates, ANewBiasProcessHoldsFromTheNextPrediction)
+{
+  // A Gauss-Markov bias at its stationary variance stays there; given a larger stationary std it grows
+  // towards the new one, and which biases are states does not change.
+  EkfOptions options = withBias(planarOptions(), kGpsBiasX, 2.0, 0.0, 300.0);
+  Ekf ekf(options);
+  ekf.setState(StateVector::Zero(), diagonalPrior(1.0));
+  ekf.predict(10.0);
+  EXPECT_NEAR(ekf.biasCovariance()(kGpsBiasX, kGpsBiasX), 4.0, 1e-9);
+  BiasStateOptions process = ekf.biasProcess();
+  process.models[kGpsBiasX].initial_std = 10.0;
+  process.models[kGpsBiasY].enabled = true;  // ignored: the state layout stays
+  process.models[kGpsBiasY].initial_std = 5.0;
+  ekf.setBiasProcess(process);
+  EXPECT_NEAR(ekf.biasCovariance()(kGpsBiasX, kGpsBiasX), 4.0, 1e-9);  // the estimate is untouched
+  ekf.predict(30.0);
+  const double phi = std::exp(-30.0 / 300.0);
+  EXPECT_NEAR(ekf.biasCovariance()(kGpsBiasX, kGpsBiasX), phi * phi * 4.0 + 100.0 * (1.0 - phi * phi), 1e-9);
+  EXPECT_FALSE(ekf.biasProcess().models[kGpsBiasY].enabled);
+  EXPECT_LT(ekf.biasCovariance()(kGpsBiasY, kGpsBiasY), 1e-9);
+}
+
 TEST(EkfBiasStates, StillChairTeachesTheGyroBias)
 {
   Ekf ekf(withBias(planarOptions(), kGyroBiasYaw, 0.01));

@@ -5,7 +5,8 @@
 //   wheel speed       h = (1 + s) vx                               (s: the odometry's common scale error)
 //   wheel yaw rate    h = (1 + s + w) omega_z                      (w: the wheelbase's and scrub's share)
 //   GPS fix           h = p + b_gps                                (x, y; a Gauss-Markov bias)
-//   Doppler speed     h = |(vx, vy)|                               (no scale: what the wheels are judged by)
+//   Doppler speed     h = |(vx, vy)|       (no scale: what the wheels are judged by; the receiver's
+//                                          velocity along the heading, see ChairModel::adjustGroundSpeed)
 // A sensor's update does not move its own bias (MeasurementJacobian::frozen says why). ROS-free.
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H

@@ -13,7 +13,9 @@
 #include <cstdint>
 #include <memory>
 
+#include "wheelchair_localization/chair/doppler_noise_estimator.h"
 #include "wheelchair_localization/chair/gps_bias_model.h"
+#include "wheelchair_localization/chair/gps_error_process_estimator.h"
 #include "wheelchair_localization/chair/gyro_bias_estimator.h"
 #include "wheelchair_localization/chair/magnetic_field_check.h"
 #include "wheelchair_localization/chair/measurement_rows.h"
@@ -178,6 +180,8 @@ struct ChairModelStatus
   double odometry_yaw_rate_scale = 1.0;  // with bias_states
   double gyro_bias_std_radps[3] = { 0.0, 0.0, 0.0 };
   double gps_bias_std_m[2] = { 0.0, 0.0 };
+  double gps_bias_process_std_m = 0.0;  // with bias_states: the Gauss-Markov sigma in use (learnt)
+  double doppler_std_mps = 0.0;         // with bias_states: the Doppler velocity's noise in use (learnt)
   std::uint64_t ground_speeds_fused = 0;  // with bias_states: Doppler speeds handed to the filter
   std::uint64_t odometry_scale_comparisons = 0;
   std::uint64_t odometry_scale_rejected = 0;
@@ -192,6 +196,7 @@ public:
   bool linearize(const filter::Ekf& predicted, const filter::Measurement& measurement,
                  filter::MeasurementJacobian& jacobian) override;
   void afterUpdate(const filter::Measurement& measurement, const filter::UpdateResult& result) override;
+  bool learnedBiasProcess(filter::BiasStateOptions& process) override;
   bool bringForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s) override;
   void reset() override;
   void restartClock() override;
@@ -213,7 +218,7 @@ private:
   bool bringImuForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s);
   void adjustAngularVelocity(const filter::Ekf& predicted, filter::Measurement& measurement);
   bool adjustGpsBiasState(filter::Measurement& measurement);
-  bool adjustGroundSpeed(filter::Measurement& measurement);
+  bool adjustGroundSpeed(const filter::Ekf& predicted, filter::Measurement& measurement);
   // Whether the sensor last spoke within `timeout_s` of now_s (false if it never spoke).
   static bool heardWithin(double last_time_s, double now_s, double timeout_s);
   // For the status: silent past the timeout, or never heard for the timeout since the first measurement.
@@ -231,8 +236,10 @@ private:
   MagneticFieldCheck magnetic_field_;
   std::uint64_t magnetic_field_samples_ = 0;
   GpsBiasModel gps_bias_;
+  DopplerNoiseEstimator doppler_noise_;  // with bias_states: the Doppler velocity's own spread
   OdometryScaleEstimator odometry_scale_;
   SteadyDrivingDetector steady_driving_;  // with bias_states: when a ground speed may be fused
+  GpsErrorProcessEstimator gps_error_process_;  // with bias_states: how fast the GPS error wanders
   double last_ground_speed_time_s_;
   std::uint64_t zero_velocity_updates_ = 0;
   std::uint64_t yaw_samples_skipped_ = 0;
@@ -248,6 +255,7 @@ private:
   filter::BiasVector filter_bias_variance_ = filter::BiasVector::Zero();
   std::uint64_t gps_fixes_gated_by_filter_ = 0;
   std::uint64_t ground_speeds_fused_ = 0;
+  double ground_speed_variance_ = 0.0;  // the last one fused
   double last_compass_time_s_ = -1.0;
   // When each relied-on sensor last spoke (measurement time; -inf: not since the start or a clock jump).
   double first_measurement_time_s_;

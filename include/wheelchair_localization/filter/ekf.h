@@ -91,6 +91,11 @@ public:
   // [pose-and-twist, bias] as one covariance (its top-left block is covariance()).
   const AugmentedMatrix& augmentedCovariance() const { return augmented_covariance_; }
 
+  // The bias states' processes (random walk or Gauss-Markov, bias_states.h) from the next prediction on:
+  // for a model that learns from the data how fast a bias wanders. Which biases are states stays.
+  const BiasStateOptions& biasProcess() const { return options_.bias_states; }
+  void setBiasProcess(const BiasStateOptions& process);
+
   // The state and covariance dt_s ahead, without changing the filter.
   void extrapolate(double dt_s, StateVector& state, StateMatrix& covariance) const;
 

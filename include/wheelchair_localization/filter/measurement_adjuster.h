@@ -29,6 +29,13 @@ public:
     return false;
   }
   virtual void afterUpdate(const Measurement& measurement, const UpdateResult& result) = 0;
+  // Before each prediction of a filter with bias states: a model that learns from the data how fast a
+  // bias wanders changes `process` (the filter's, see Ekf::setBiasProcess) and returns true.
+  virtual bool learnedBiasProcess(BiasStateOptions& process)
+  {
+    (void)process;
+    return false;
+  }
   // The filter restarted (reset, set_pose): forget everything learnt.
   virtual void reset() {}
   // The clock jumped back and the filter kept its estimate: keep what was learnt, forget the times.
