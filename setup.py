@@ -6,6 +6,6 @@ setup(**generate_distutils_setup(
               'wheelchair_localization.kinematics', 'wheelchair_localization.drivers',
               'wheelchair_localization.imu', 'wheelchair_localization.gps', 'wheelchair_localization.sim',
               'wheelchair_localization.visualization', 'wheelchair_localization.evaluation',
-              'wheelchair_localization.calibration'],
+              'wheelchair_localization.calibration', 'wheelchair_localization.bringup'],
     package_dir={'': 'src'},
 ))

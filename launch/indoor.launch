@@ -4,8 +4,12 @@
        chair's devices (the drivers still read bytes from ports). -->
   <arg name="sim" default="false"/>
   <arg name="rviz" default="false"/>
-  <arg name="encoder_port" default="/dev/ttyACM0"/>
-  <arg name="imu_port" default="/dev/ttyUSB0"/>
+  <!-- The devices by their stable udev names (udev/, tools/install-udev-rules); where those rules are not
+       installed the drivers fall back to the kernel's names below (and say so in the log). -->
+  <arg name="encoder_port" default="/dev/wheelchair/encoders"/>
+  <arg name="encoder_fallback_port" default="/dev/ttyACM0"/>
+  <arg name="imu_port" default="/dev/wheelchair/imu"/>
+  <arg name="imu_fallback_port" default="/dev/ttyUSB0"/>
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
   <!-- sim:=true only: fixed or randomized (sim/randomized_world.py: the seed draws the errors). -->
@@ -27,7 +31,9 @@
   <include file="$(find wheelchair_localization)/launch/include/devices.launch">
     <arg name="sim" value="$(arg sim)"/>
     <arg name="encoder_port" value="$(arg encoder_port)"/>
+    <arg name="encoder_fallback_port" value="$(arg encoder_fallback_port)"/>
     <arg name="imu_port" value="$(arg imu_port)"/>
+    <arg name="imu_fallback_port" value="$(arg imu_fallback_port)"/>
     <arg name="route" value="$(arg route)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="world" value="$(arg world)"/>

@@ -3,9 +3,16 @@
        navsat_transform_node into a map-frame filter that publishes map -> odom. -->
   <arg name="sim" default="false"/>
   <arg name="rviz" default="false"/>
-  <arg name="encoder_port" default="/dev/ttyACM0"/>
-  <arg name="imu_port" default="/dev/ttyUSB0"/>
-  <arg name="gps_port" default="/dev/ttyUSB1"/>
+  <!-- The devices by their stable udev names (udev/, tools/install-udev-rules); where those rules are not
+       installed the drivers fall back to the kernel's names below (and say so in the log). -->
+  <arg name="encoder_port" default="/dev/wheelchair/encoders"/>
+  <arg name="encoder_fallback_port" default="/dev/ttyACM0"/>
+  <arg name="imu_port" default="/dev/wheelchair/imu"/>
+  <arg name="imu_fallback_port" default="/dev/ttyUSB0"/>
+  <arg name="gps_port" default="/dev/wheelchair/gps"/>
+  <arg name="gps_fallback_port" default="/dev/ttyUSB1"/>
+  <!-- The BU-353 speaks NMEA at 4800 baud; check_devices says when yours was set to another rate. -->
+  <arg name="gps_baud" default="4800"/>
   <arg name="route" default="outdoor_quad"/>
   <arg name="seed" default="1"/>
   <!-- sim:=true only: fixed or randomized (sim/randomized_world.py: the seed draws the errors). -->
@@ -32,8 +39,12 @@
     <arg name="sim" value="$(arg sim)"/>
     <arg name="gps" value="true"/>
     <arg name="encoder_port" value="$(arg encoder_port)"/>
+    <arg name="encoder_fallback_port" value="$(arg encoder_fallback_port)"/>
     <arg name="imu_port" value="$(arg imu_port)"/>
+    <arg name="imu_fallback_port" value="$(arg imu_fallback_port)"/>
     <arg name="gps_port" value="$(arg gps_port)"/>
+    <arg name="gps_fallback_port" value="$(arg gps_fallback_port)"/>
+    <arg name="gps_baud" value="$(arg gps_baud)"/>
     <arg name="route" value="$(arg route)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="world" value="$(arg world)"/>

@@ -3,9 +3,16 @@
        pseudo-terminals carrying the same bytes. -->
   <arg name="sim" default="false"/>
   <arg name="gps" default="false"/>
-  <arg name="encoder_port" default="/dev/ttyACM0"/>
-  <arg name="imu_port" default="/dev/ttyUSB0"/>
-  <arg name="gps_port" default="/dev/ttyUSB1"/>
+  <!-- The devices by their stable udev names (udev/, tools/install-udev-rules); where those rules are not
+       installed the drivers fall back to the kernel's names below (and say so in the log). -->
+  <arg name="encoder_port" default="/dev/wheelchair/encoders"/>
+  <arg name="encoder_fallback_port" default="/dev/ttyACM0"/>
+  <arg name="imu_port" default="/dev/wheelchair/imu"/>
+  <arg name="imu_fallback_port" default="/dev/ttyUSB0"/>
+  <arg name="gps_port" default="/dev/wheelchair/gps"/>
+  <arg name="gps_fallback_port" default="/dev/ttyUSB1"/>
+  <!-- The BU-353 speaks NMEA at 4800 baud; check_devices says when yours was set to another rate. -->
+  <arg name="gps_baud" default="4800"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
@@ -49,14 +56,21 @@
 
   <node pkg="wheelchair_localization" type="encoder_odometry" name="encoder_odometry" respawn="true">
     <param name="port" value="$(arg encoder_device)"/>
+    <param name="fallback_port" value="$(arg encoder_fallback_port)" unless="$(arg sim)"/>
+    <param name="fallback_port" value="" if="$(arg sim)"/>
     <param name="calibration_file" value="$(arg calibration_file)"/>
   </node>
   <node pkg="wheelchair_localization" type="orientus_driver" name="orientus_driver" respawn="true">
     <param name="port" value="$(arg imu_device)"/>
+    <param name="fallback_port" value="$(arg imu_fallback_port)" unless="$(arg sim)"/>
+    <param name="fallback_port" value="" if="$(arg sim)"/>
   </node>
   <node if="$(arg gps)" pkg="wheelchair_localization" type="nmea_gps_driver" name="nmea_gps_driver"
         respawn="true">
     <param name="port" value="$(arg gps_device)"/>
+    <param name="fallback_port" value="$(arg gps_fallback_port)" unless="$(arg sim)"/>
+    <param name="fallback_port" value="" if="$(arg sim)"/>
+    <param name="baud" value="$(arg gps_baud)" unless="$(arg sim)"/>
     <param name="velocity_std_dev_mps" value="0.1"/>  <!-- the BU-353's specified velocity accuracy -->
   </node>
 </launch>

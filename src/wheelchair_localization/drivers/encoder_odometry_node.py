@@ -14,7 +14,7 @@ from wheelchair_localization.drivers.parameters import ParameterError
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 
 EncoderOdometryParameters = namedtuple('EncoderOdometryParameters', [
-    'port', 'baud', 'frame_id', 'child_frame_id', 'publish_tf', 'counts_per_revolution',
+    'port', 'fallback_port', 'baud', 'frame_id', 'child_frame_id', 'publish_tf', 'counts_per_revolution',
     'encoder_wheel_diameter_m', 'wheel_base_m', 'left_diameter_factor', 'right_diameter_factor',
     'wheel_base_factor', 'left_variance_per_m', 'right_variance_per_m', 'max_wheel_speed_mps',
     'max_frame_gap_s'])
@@ -46,7 +46,8 @@ def load_parameters(reader):
         return reader.number(name, calibration.get(name, 1e-4), minimum=0.0, maximum=1.0)
 
     return EncoderOdometryParameters(
-        port=reader.text('port', '/dev/ttyACM0'),
+        port=reader.text('port', '/dev/wheelchair/encoders'),
+        fallback_port=reader.text('fallback_port', '/dev/ttyACM0', allow_empty=True),
         baud=reader.baud('baud', 115200),
         frame_id=reader.frame_id('frame_id', 'odom'),
         child_frame_id=reader.frame_id('child_frame_id', 'base_link'),
@@ -69,7 +70,8 @@ class EncoderOdometryDriver(object):
     def __init__(self, parameters):
         self.parameters = parameters
         self.converter = EncoderOdometryConverter(parameters, on_boot=self._check_boot)
-        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
+        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
+                                           fallback_port=parameters.fallback_port)
         self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=50)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster() if parameters.publish_tf else None
         self.updater = node_support.diagnostics_updater('galileo_encoders@%s' % parameters.port, 'encoder board', self._diagnose)

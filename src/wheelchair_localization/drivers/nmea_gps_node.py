@@ -15,8 +15,8 @@ from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX
 from wheelchair_localization.protocols.nmea import sirf_switch_to_nmea_command
 
 GpsParameters = namedtuple('GpsParameters', [
-    'port', 'baud', 'frame_id', 'time_ref_source', 'uere_gps_m', 'uere_sbas_m', 'uere_rtk_float_m',
-    'uere_rtk_fixed_m', 'velocity_std_dev_mps', 'min_speed_for_course_mps', 'switch_sirf_to_nmea'])
+    'port', 'fallback_port', 'baud', 'frame_id', 'time_ref_source', 'uere_gps_m', 'uere_sbas_m',
+    'uere_rtk_float_m', 'uere_rtk_fixed_m', 'velocity_std_dev_mps', 'min_speed_for_course_mps', 'switch_sirf_to_nmea'])
 
 # A receiver in SiRF binary mode is told at most this often to switch back.
 SIRF_SWITCH_INTERVAL_S = 5.0
@@ -27,7 +27,8 @@ def load_parameters(reader):
         return reader.number(name, default, minimum=0.0, exclusive_minimum=True, maximum=1000.0)
 
     return GpsParameters(
-        port=reader.text('port', '/dev/ttyUSB0'),
+        port=reader.text('port', '/dev/wheelchair/gps'),
+        fallback_port=reader.text('fallback_port', '/dev/ttyUSB0', allow_empty=True),
         baud=reader.baud('baud', 4800),
         frame_id=reader.frame_id('frame_id', 'gps_link'),
         time_ref_source=reader.text('time_ref_source', 'gps'),
@@ -48,7 +49,8 @@ class NmeaGpsDriver(object):
         self.fix_publisher = rospy.Publisher('fix', NavSatFix, queue_size=10)
         self.velocity_publisher = rospy.Publisher('vel', TwistWithCovarianceStamped, queue_size=10)
         self.time_publisher = rospy.Publisher('time_reference', TimeReference, queue_size=10)
-        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
+        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
+                                           fallback_port=parameters.fallback_port)
         self.last_status = None
         self.published_fixes = 0
         self.sirf_switch_commands = 0

@@ -23,9 +23,9 @@ def run_driver(node_name, load_parameters, driver_class):
     driver.spin()
 
 
-def open_link(port, baud, on_connect=None, read_timeout_s=0.05):
+def open_link(port, baud, on_connect=None, read_timeout_s=0.05, fallback_port=''):
     return SerialLink(port, baud, read_timeout_s=read_timeout_s, on_connect=on_connect,
-                      log_info=rospy.loginfo, log_warn=rospy.logwarn)
+                      log_info=rospy.loginfo, log_warn=rospy.logwarn, fallback_port=fallback_port)
 
 
 class ClockJumpSafeUpdater(diagnostic_updater.Updater):

@@ -15,7 +15,8 @@ from wheelchair_localization.drivers.parameters import ParameterError
 from wheelchair_localization.protocols import anpp
 
 OrientusParameters = namedtuple('OrientusParameters', [
-    'port', 'baud', 'frame_id', 'rate_hz', 'packet_timer_period_us', 'configure_device', 'roll_pitch_std_dev_deg',
+    'port', 'fallback_port', 'baud', 'frame_id', 'rate_hz', 'packet_timer_period_us', 'configure_device',
+    'roll_pitch_std_dev_deg',
     'heading_std_dev_deg', 'angular_velocity_std_dev_radps', 'linear_acceleration_std_dev_mps2',
     'magnetic_field_std_dev_tesla', 'use_device_std_dev', 'magnetic_calibration'])
 
@@ -35,7 +36,8 @@ def load_magnetic_calibration(path):
 
 def load_parameters(reader):
     parameters = OrientusParameters(
-        port=reader.text('port', '/dev/ttyUSB0'),
+        port=reader.text('port', '/dev/wheelchair/imu'),
+        fallback_port=reader.text('fallback_port', '/dev/ttyUSB0', allow_empty=True),
         baud=reader.baud('baud', 115200),
         frame_id=reader.frame_id('frame_id', 'imu_link'),
         rate_hz=reader.number('rate_hz', 100.0, minimum=1.0, maximum=1000.0),
@@ -95,7 +97,8 @@ class OrientusDriver(object):
         # 282 with 100).
         self.imu_publisher = rospy.Publisher('imu/data', Imu, queue_size=1000)
         self.mag_publisher = rospy.Publisher('imu/mag', MagneticField, queue_size=1000)
-        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect)
+        self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
+                                           fallback_port=parameters.fallback_port)
         self.published = 0
         self.clock = node_support.ClockGate('orientus_driver')
         self.updater = node_support.diagnostics_updater('orientus@%s' % parameters.port, 'orientus', self._diagnose)

@@ -9,6 +9,13 @@ there but cannot be opened (permissions not yet set by udev, busy) is retried
 with exponential backoff, and so is one another process holds (the port is
 opened exclusively). `on_connect` runs after every open, for drivers that
 must (re)configure the device. ROS-free (logging via callables).
+
+A port may have a fallback: the launch files name each device by its stable udev name
+(/dev/wheelchair/imu, udev/99-wheelchair-localization.rules) and fall back to the kernel's name
+(/dev/ttyUSB0) on a machine where the rules are not installed. The fallback is used only while the
+stable names' directory is absent altogether: where it exists the rules are installed and this device
+is merely unplugged, and the kernel name may then be another device's. Once the stable name has been
+seen the link never falls back.
 """
 import os
 import time
@@ -18,8 +25,11 @@ import serial
 
 class SerialLink(object):
     def __init__(self, port, baud, read_timeout_s=0.1, backoff_initial_s=0.1, backoff_max_s=5.0,
-                 on_connect=None, log_info=None, log_warn=None, clock=time.monotonic):
-        self.port = port
+                 on_connect=None, log_info=None, log_warn=None, clock=time.monotonic, fallback_port=''):
+        self.requested_port = port
+        self.fallback_port = fallback_port
+        self.port = port  # the one in use: the requested port or its fallback
+        self._stable_name_seen = False
         self.baud = baud
         self.read_timeout_s = read_timeout_s
         self.backoff_initial_s = backoff_initial_s
@@ -43,7 +53,26 @@ class SerialLink(object):
     def connected(self):
         return self._serial is not None
 
+    def _choose_port(self):
+        """The requested port, or its fallback while the requested one's directory is absent."""
+        if os.path.exists(self.requested_port):
+            self._stable_name_seen = True
+            return self.requested_port
+        directory = os.path.dirname(self.requested_port)
+        if self.fallback_port and not self._stable_name_seen and not os.path.isdir(directory):
+            return self.fallback_port
+        return self.requested_port
+
     def _try_open(self):
+        chosen = self._choose_port()
+        if chosen != self.port:
+            if chosen == self.fallback_port:
+                self._log_warn('%s is absent and so is %s (no udev rules installed: see tools/install-udev-rules): '
+                               'using %s' % (self.requested_port, os.path.dirname(self.requested_port), chosen))
+            else:
+                self._log_info('using %s' % chosen)
+            self.port = chosen
+            self._present = None
         if not os.path.exists(self.port):
             if self._present is not False:
                 self._log_warn('%s: no such device; opening it as soon as it appears' % self.port)

@@ -2,17 +2,27 @@
 fixed path (a symlink, as udev gives /dev/ttyUSB0 a stable name), so a driver
 opens it exactly as it opens the real device. `unplug()` closes the terminal
 and removes the path, as pulling the USB cable does; `plug()` brings it back.
-`write(..., baud=)` paces bytes at the line rate of a real UART.
+`write(..., baud=)` paces bytes at the line rate of a real UART. A device with a `device_baud` sends at
+that rate whatever the port is set to, so a reader at another rate gets what a real UART would get
+from it: garbage (sim/uart_line.py). On Linux a pseudo-terminal's master sees the line settings the
+reader set on its side.
 """
 import os
 import select
+import termios
 import time
 import tty
 
+from wheelchair_localization.sim import uart_line
+
+_BAUD_OF_SPEED = {getattr(termios, 'B%d' % b): b for b in (1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200,
+                                                            230400, 460800, 921600) if hasattr(termios, 'B%d' % b)}
+
 
 class PtyDevice(object):
-    def __init__(self, link_path, plugged=True):
+    def __init__(self, link_path, plugged=True, device_baud=None):
         self.link_path = link_path
+        self.device_baud = device_baud
         self._master_fd = None
         self.slave_name = None
         if plugged:
@@ -71,11 +81,21 @@ class PtyDevice(object):
             time.sleep(0.02)
         return False
 
+    def line_baud(self):
+        """The baud rate the reader set on the port (None when unplugged or not a standard rate)."""
+        if not self.plugged:
+            return None
+        return _BAUD_OF_SPEED.get(termios.tcgetattr(self._master_fd)[4])
+
     def write(self, data, baud=None):
         """Writes bytes to the driver's side; with `baud`, at 10 bits per byte (8N1).
         Returns False when unplugged."""
         if not self.plugged:
             return False
+        if self.device_baud is not None:
+            line = self.line_baud()
+            if line is not None and line != self.device_baud:
+                data = uart_line.received(data, self.device_baud, line)
         chunk = len(data) if baud is None else max(1, baud // 100)  # ~10 ms of line time per chunk
         for start in range(0, len(data), chunk):
             piece = data[start:start + chunk]
