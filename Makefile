@@ -9,7 +9,7 @@ ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 WS := $(ROOT)/catkin_ws
 CATKIN_ARGS := -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test test-repeat test-loaded demo bench bench-accuracy bench-accuracy-live soak lint clean
+.PHONY: deps build test test-repeat test-loaded demo bench bench-accuracy bench-accuracy-live bench-stack soak lint clean
 
 # How many runs test-repeat and test-loaded make (make test-repeat RUNS=20).
 RUNS ?= 10
@@ -47,6 +47,10 @@ bench-accuracy: build
 # The same comparison through the live stack (simulator, drivers and nodes on a roscore), a few seeds.
 bench-accuracy-live: build
 	@$(ROOT)/bench/accuracy_live
+
+# What the whole stack costs: each node's CPU and RSS in real time, IMU at 100 Hz and at 1 kHz.
+bench-stack: build
+	@$(ROOT)/bench/stack
 
 # A benchmark, not a test: two simulated hours of the long outdoor route (bench/soak --help).
 soak: build

@@ -10,6 +10,11 @@
   <arg name="encoder_fallback_port" default="/dev/ttyACM0"/>
   <arg name="imu_port" default="/dev/wheelchair/imu"/>
   <arg name="imu_fallback_port" default="/dev/ttyUSB0"/>
+  <!-- The Orientus' output rate and the baud rate that carries it (1 kHz: 921600). -->
+  <arg name="imu_rate_hz" default="100"/>
+  <arg name="imu_baud" default="115200"/>
+  <!-- sim:=true only: the simulator's step (an IMU rate above 200 Hz needs 1 / rate). -->
+  <arg name="sim_step_s" default="0.005"/>
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
   <!-- sim:=true only: fixed or randomized (sim/randomized_world.py: the seed draws the errors). -->
@@ -34,6 +39,9 @@
     <arg name="encoder_fallback_port" value="$(arg encoder_fallback_port)"/>
     <arg name="imu_port" value="$(arg imu_port)"/>
     <arg name="imu_fallback_port" value="$(arg imu_fallback_port)"/>
+    <arg name="imu_rate_hz" value="$(arg imu_rate_hz)"/>
+    <arg name="imu_baud" value="$(arg imu_baud)"/>
+    <arg name="sim_step_s" value="$(arg sim_step_s)"/>
     <arg name="route" value="$(arg route)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="world" value="$(arg world)"/>

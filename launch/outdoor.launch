@@ -9,6 +9,11 @@
   <arg name="encoder_fallback_port" default="/dev/ttyACM0"/>
   <arg name="imu_port" default="/dev/wheelchair/imu"/>
   <arg name="imu_fallback_port" default="/dev/ttyUSB0"/>
+  <!-- The Orientus' output rate and the baud rate that carries it (1 kHz: 921600). -->
+  <arg name="imu_rate_hz" default="100"/>
+  <arg name="imu_baud" default="115200"/>
+  <!-- sim:=true only: the simulator's step (an IMU rate above 200 Hz needs 1 / rate). -->
+  <arg name="sim_step_s" default="0.005"/>
   <arg name="gps_port" default="/dev/wheelchair/gps"/>
   <arg name="gps_fallback_port" default="/dev/ttyUSB1"/>
   <!-- The BU-353 speaks NMEA at 4800 baud; check_devices says when yours was set to another rate. -->
@@ -42,6 +47,9 @@
     <arg name="encoder_fallback_port" value="$(arg encoder_fallback_port)"/>
     <arg name="imu_port" value="$(arg imu_port)"/>
     <arg name="imu_fallback_port" value="$(arg imu_fallback_port)"/>
+    <arg name="imu_rate_hz" value="$(arg imu_rate_hz)"/>
+    <arg name="imu_baud" value="$(arg imu_baud)"/>
+    <arg name="sim_step_s" value="$(arg sim_step_s)"/>
     <arg name="gps_port" value="$(arg gps_port)"/>
     <arg name="gps_fallback_port" value="$(arg gps_fallback_port)"/>
     <arg name="gps_baud" value="$(arg gps_baud)"/>

@@ -13,6 +13,13 @@
   <arg name="gps_fallback_port" default="/dev/ttyUSB1"/>
   <!-- The BU-353 speaks NMEA at 4800 baud; check_devices says when yours was set to another rate. -->
   <arg name="gps_baud" default="4800"/>
+  <!-- The Orientus' output rate and the line that carries it (at most ~140 Hz at its factory 115200 baud;
+       1 kHz needs 921600, on the device as on the driver). -->
+  <arg name="imu_rate_hz" default="100"/>
+  <arg name="imu_baud" default="115200"/>
+  <!-- sim:=true only: the simulator's step (s); the Orientus emulator sends at most once a step, so a
+       rate above 200 Hz needs a shorter one (1 kHz: 0.001). -->
+  <arg name="sim_step_s" default="0.005"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <arg name="route" default="corridor_loop"/>
   <arg name="seed" default="1"/>
@@ -47,6 +54,8 @@
     <param name="encoder_port" value="$(arg encoder_device)"/>
     <param name="imu_port" value="$(arg imu_device)"/>
     <param name="gps_port" value="$(arg gps_device)"/>
+    <param name="imu_baud" value="$(arg imu_baud)"/>
+    <param name="step_s" value="$(arg sim_step_s)"/>
     <param name="estimate_frame" value="map" if="$(arg gps)"/>
     <param name="faults" value="$(arg faults)"/>
     <rosparam param="wait_for_topics" subst_value="true">$(arg wait_for_topics)</rosparam>
@@ -62,6 +71,8 @@
   </node>
   <node pkg="wheelchair_localization" type="orientus_driver" name="orientus_driver" respawn="true">
     <param name="port" value="$(arg imu_device)"/>
+    <param name="rate_hz" value="$(arg imu_rate_hz)"/>
+    <param name="baud" value="$(arg imu_baud)"/>
     <param name="fallback_port" value="$(arg imu_fallback_port)" unless="$(arg sim)"/>
     <param name="fallback_port" value="" if="$(arg sim)"/>
   </node>

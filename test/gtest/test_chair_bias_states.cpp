@@ -151,6 +151,60 @@ TEST(ChairBiasStates, ANoisyReceiversVelocityDoesNotStretchTheScale)
   EXPECT_NEAR(status.odometry_scale, 1.0, 3.0 * status.odometry_scale_std);
 }
 
+namespace
+{
+
+// Driving east at 1.5 m/s for ten minutes, the heading known; a fix each second whose error is a
+// Gauss-Markov process (std_m over tau_s) plus 0.3 m of jitter. Returns the GPS-bias process the filter
+// ends with (its stationary std).
+double gpsBiasProcessStdAfterDriving(double std_m, double tau_s, chair::ChairModelStatus* status_out)
+{
+  ChairModelOptions options = biasStatesOn();
+  options.gps_bias_std_m = 2.0;
+  options.gps_bias_time_constant_s = 300.0;
+  filter::EkfOptions filter_options = filterFor(options);
+  filter_options.initial_covariance(filter::kVx, filter::kVx) = 4.0;
+  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  std::mt19937 random(21);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  double error_x = std_m * unit(random), error_y = std_m * unit(random);
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= 50 * 600; ++i)
+  {
+    const double t = i * 0.02;
+    scheduler.enqueue(twoRows(filter::kVx, 1.5, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+    if (i % 50 == 0)
+    {
+      const double phi = std::exp(-1.0 / tau_s), drive = std_m * std::sqrt(1.0 - phi * phi);
+      error_x = phi * error_x + drive * unit(random);
+      error_y = phi * error_y + drive * unit(random);
+      scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-4, t, kImu));
+      scheduler.enqueue(twoRows(filter::kX, 1.5 * t + error_x + 0.3 * unit(random), filter::kY,
+                                error_y + 0.3 * unit(random), 9.0, t, kGps));
+    }
+    scheduler.integrateUpTo(t);
+  }
+  *status_out = model.status(scheduler.stateTime());
+  return scheduler.filter().biasProcess().models[filter::kGpsBiasX].initial_std;
+}
+
+}  // namespace
+
+TEST(ChairBiasStates, AReceiverThatWandersFasterThanConfiguredIsTrustedLess)
+{
+  // 4 m over 60 s wanders twenty times faster than the configured 2 m over 300 s: the filter's GPS-bias
+  // states take a larger sigma (2 sigma^2 / tau learnt at the configured tau); a receiver steadier than
+  // configured leaves the configured process as it is.
+  chair::ChairModelStatus status;
+  const double fast = gpsBiasProcessStdAfterDriving(4.0, 60.0, &status);
+  EXPECT_GT(fast, 4.0);
+  EXPECT_NEAR(status.gps_bias_process_std_m, fast, 0.01 * fast);  // applied when it moves by 0.1% or more
+  const double steady = gpsBiasProcessStdAfterDriving(1.0, 900.0, &status);
+  EXPECT_DOUBLE_EQ(steady, 2.0);
+}
+
 TEST(ChairBiasStates, AGpsOffsetBecomesBiasAndAJumpIsGated)
 {
   // A parked chair (wheels still), its GPS offset by 1.5 m east for ten minutes, then one fix 30 m off.

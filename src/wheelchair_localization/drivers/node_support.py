@@ -1,6 +1,7 @@
 """What every driver node shares: start-up with validated parameters, the serial
 link's diagnostics, and the read loop."""
 import sys
+import time
 
 import diagnostic_updater
 import rospy
@@ -95,13 +96,22 @@ def report_link(stat, link, clock=None):
     return True
 
 
-def read_loop(link, on_bytes, on_idle):
-    """Feeds the link's bytes to on_bytes until shutdown; on_idle runs every turn
-    (diagnostics, timeouts). The link waits up to its read timeout, so this loop
-    never spins when the device is quiet."""
+# How often (wall s) the read loop runs its idle work. diagnostic_updater's update() asks the parameter
+# server's cache for its period on every call: run on every read, it took a quarter to a third of each
+# driver's CPU (py-spy, the simulated outdoor chair), for diagnostics published once a second.
+IDLE_PERIOD_S = 0.1
+
+
+def read_loop(link, on_bytes, on_idle, clock=time.monotonic):
+    """Feeds the link's bytes to on_bytes until shutdown; on_idle (diagnostics, timeouts) runs at most every
+    IDLE_PERIOD_S. The link waits up to its read timeout, so this loop never spins when the device is quiet."""
+    next_idle_s = clock()
     while not rospy.is_shutdown():
         data = link.read()
         if data:
             on_bytes(data)
-        on_idle()
+        now_s = clock()
+        if now_s >= next_idle_s:
+            on_idle()
+            next_idle_s = now_s + IDLE_PERIOD_S
     link.close()

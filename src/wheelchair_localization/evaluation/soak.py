@@ -111,7 +111,7 @@ def route_lasting(base_route_path, minimum_s, directory):
 class Launch(object):
     """outdoor.launch sim:=true on a private master, its screen output in a log we follow."""
 
-    def __init__(self, route, rate, log_path, seed=1):
+    def __init__(self, route, rate, log_path, seed=1, extra_arguments=()):
         self.port = free_port()
         self.master_uri = 'http://127.0.0.1:%d' % self.port
         self.env = dict(os.environ, ROS_MASTER_URI=self.master_uri, ROS_HOSTNAME='127.0.0.1')
@@ -120,7 +120,7 @@ class Launch(object):
         self.log = open(log_path, 'w')
         command = ['roslaunch', '-p', str(self.port), '--screen', 'wheelchair_localization', 'outdoor.launch',
                    'sim:=true', 'route:=%s' % route, 'seed:=%d' % seed, 'rate:=%g' % rate,
-                   'sim_port_dir:=/tmp/wheelchair_soak_%d' % self.port]
+                   'sim_port_dir:=/tmp/wheelchair_soak_%d' % self.port] + list(extra_arguments)
         self.process = subprocess.Popen(command, env=self.env, stdout=self.log, stderr=subprocess.STDOUT,
                                         start_new_session=True)
         self._read_to = 0
