@@ -35,6 +35,24 @@ filter::EkfOptions filterFor(const ChairModelOptions& chair_options)
   return options;
 }
 
+// The model and its scheduler, for a chair that may already be moving when the filter starts.
+struct MovingChair
+{
+  MovingChair(const ChairModelOptions& options, double initial_speed_variance)
+    : model(options)
+    , scheduler(withSpeedVariance(filterFor(options), initial_speed_variance), filter::SchedulerOptions())
+  {
+    scheduler.setAdjuster(&model);
+  }
+  static filter::EkfOptions withSpeedVariance(filter::EkfOptions options, double variance)
+  {
+    options.initial_covariance(filter::kVx, filter::kVx) = variance;
+    return options;
+  }
+  ChairModel model;
+  filter::FusionScheduler scheduler;
+};
+
 }  // namespace
 
 TEST(ChairBiasStates, TheOptionsChooseTheStatesAndTheirProcesses)
@@ -77,39 +95,55 @@ TEST(ChairBiasStates, AParkedChairTeachesTheFilterItsGyroBias)
   EXPECT_GT(status.zero_velocity_updates, 0u);
 }
 
-TEST(ChairBiasStates, DopplerSpeedTeachesTheOdometryScale)
+namespace
 {
-  // Straight ahead at 1 m/s; the wheels read 2% fast; the receiver's velocity (0.1 m/s noise per axis)
-  // once a second, and a few epochs whose speed static navigation zeroed.
-  const ChairModelOptions options = biasStatesOn();
-  filter::EkfOptions filter_options = filterFor(options);
-  filter_options.initial_covariance(filter::kVx, filter::kVx) = 1.0;  // it may be moving when the filter starts
-  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
-  ChairModel model(options);
-  scheduler.setAdjuster(&model);
-  std::mt19937 random(3);
-  std::normal_distribution<double> doppler_noise(0.0, 0.1);
-  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
-  for (int i = 1; i <= 12000; ++i)  // 240 s at 50 Hz
+
+struct DopplerDrive
+{
+  double yaw_rad, wheel_speed_mps, noise_std_mps;
+  int seconds;
+  unsigned seed;
+  int zeroed_every;  // every n-th epoch's velocity zeroed, as static navigation does (0: none)
+};
+
+// Straight at 1 m/s along the drive's heading: the wheels at 50 Hz, the heading and the receiver's ENU
+// velocity (reported as the datasheet's 0.1 m/s per axis) once a second.
+chair::ChairModelStatus driveWithDoppler(MovingChair& chair, const DopplerDrive& drive)
+{
+  std::mt19937 random(drive.seed);
+  std::normal_distribution<double> doppler_noise(0.0, drive.noise_std_mps);
+  chair.scheduler.enqueue(scalarMeasurement(filter::kYaw, drive.yaw_rad, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= 50 * drive.seconds; ++i)
   {
     const double t = i * 0.02;
-    scheduler.enqueue(twoRows(filter::kVx, 1.02, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+    chair.scheduler.enqueue(twoRows(filter::kVx, drive.wheel_speed_mps, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
     if (i % 50 == 0)
     {
-      // East and north each with their noise: the magnitude is biased long, which the model takes out.
-      const double east = 1.0 + doppler_noise(random), north = doppler_noise(random);
-      const bool zeroed = i % 500 == 0;
-      scheduler.enqueue(twoRows(filter::kVx, zeroed ? 0.0 : east, filter::kVy, zeroed ? 0.0 : north, 0.01, t,
-                                kGpsVelocity));
+      const bool zeroed = drive.zeroed_every > 0 && (i / 50) % drive.zeroed_every == 0;
+      const double east = std::cos(drive.yaw_rad) + doppler_noise(random);
+      const double north = std::sin(drive.yaw_rad) + doppler_noise(random);
+      chair.scheduler.enqueue(scalarMeasurement(filter::kYaw, drive.yaw_rad, 1e-4, t, kImu));
+      chair.scheduler.enqueue(twoRows(filter::kVx, zeroed ? 0.0 : east, filter::kVy, zeroed ? 0.0 : north, 0.01, t,
+                                      kGpsVelocity));
     }
-    scheduler.integrateUpTo(t);
+    chair.scheduler.integrateUpTo(t);
   }
-  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
+  return chair.model.status(chair.scheduler.stateTime());
+}
+
+}  // namespace
+
+TEST(ChairBiasStates, DopplerSpeedTeachesTheOdometryScale)
+{
+  // Straight ahead at 1 m/s; the wheels read 2% fast; the receiver's velocity with 0.1 m/s noise per axis,
+  // and every tenth epoch's speed zeroed by static navigation.
+  MovingChair chair(biasStatesOn(), 1.0);
+  const chair::ChairModelStatus status = driveWithDoppler(chair, DopplerDrive{ 0.0, 1.02, 0.1, 240, 3, 10 });
   // 215 speeds of 0.1 m/s noise tell the scale to about 0.1 / sqrt(215) = 0.007.
   EXPECT_GT(status.odometry_scale_std, 0.004);
   EXPECT_LT(status.odometry_scale_std, 0.01);
   EXPECT_NEAR(status.odometry_scale, 1.02, 3.0 * status.odometry_scale_std);
-  EXPECT_NEAR(scheduler.filter().state()(filter::kVx) * status.odometry_scale, 1.02, 0.01);
+  EXPECT_NEAR(chair.scheduler.filter().state()(filter::kVx) * status.odometry_scale, 1.02, 0.01);
   // The zeroed speeds are not the chair's, and the first second's is not yet after 2 s of steady driving.
   EXPECT_EQ(status.ground_speeds_fused, 240u - 24u - 1u);
 }
@@ -120,29 +154,8 @@ TEST(ChairBiasStates, ANoisyReceiversVelocityDoesNotStretchTheScale)
   // noise per axis but reports the datasheet's 0.1. Its magnitude would read 4.5% long (0.3^2 / 2), and
   // a filter that believed the 0.1 would hold that as the wheels' scale to within 0.3%: the speed along
   // the heading is unbiased, and its noise is learnt from the velocity across the heading.
-  const ChairModelOptions options = biasStatesOn();
-  filter::EkfOptions filter_options = filterFor(options);
-  filter_options.initial_covariance(filter::kVx, filter::kVx) = 1.0;
-  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
-  ChairModel model(options);
-  scheduler.setAdjuster(&model);
-  std::mt19937 random(5);
-  std::normal_distribution<double> doppler_noise(0.0, 0.3);
-  const double yaw = 0.7;
-  scheduler.enqueue(scalarMeasurement(filter::kYaw, yaw, 1e-6, 0.0, kImu));
-  for (int i = 1; i <= 50 * 3600; ++i)
-  {
-    const double t = i * 0.02;
-    scheduler.enqueue(twoRows(filter::kVx, 1.0, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
-    if (i % 50 == 0)
-    {
-      scheduler.enqueue(scalarMeasurement(filter::kYaw, yaw, 1e-4, t, kImu));
-      scheduler.enqueue(twoRows(filter::kVx, std::cos(yaw) + doppler_noise(random), filter::kVy,
-                                std::sin(yaw) + doppler_noise(random), 0.01, t, kGpsVelocity));
-    }
-    scheduler.integrateUpTo(t);
-  }
-  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
+  MovingChair chair(biasStatesOn(), 1.0);
+  const chair::ChairModelStatus status = driveWithDoppler(chair, DopplerDrive{ 0.7, 1.0, 0.3, 3600, 5, 0 });
   EXPECT_NEAR(status.doppler_std_mps, 0.3, 0.06);
   const double fused = static_cast<double>(status.ground_speeds_fused);
   ASSERT_GT(fused, 3000.0);
@@ -162,11 +175,9 @@ double gpsBiasProcessStdAfterDriving(double std_m, double tau_s, chair::ChairMod
   ChairModelOptions options = biasStatesOn();
   options.gps_bias_std_m = 2.0;
   options.gps_bias_time_constant_s = 300.0;
-  filter::EkfOptions filter_options = filterFor(options);
-  filter_options.initial_covariance(filter::kVx, filter::kVx) = 4.0;
-  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
-  ChairModel model(options);
-  scheduler.setAdjuster(&model);
+  MovingChair chair(options, 4.0);
+  filter::FusionScheduler& scheduler = chair.scheduler;
+  const ChairModel& model = chair.model;
   std::mt19937 random(21);
   std::normal_distribution<double> unit(0.0, 1.0);
   double error_x = std_m * unit(random), error_y = std_m * unit(random);
