@@ -53,6 +53,10 @@ NavSatEngine::NavSatEngine(const NavSatParameters& parameters) : parameters_(par
 
 void NavSatEngine::onImu(const sensor_msgs::Imu& imu)
 {
+  if (!needsImu())
+  {
+    return;
+  }
   if (imu.orientation_covariance[0] == -1.0)
   {
     return;  // the IMU says it has no orientation

@@ -49,6 +49,11 @@ void NavSatTransformNode::onOdometry(const nav_msgs::Odometry::ConstPtr& odometr
 void NavSatTransformNode::onTimer(const ros::TimerEvent&)
 {
   engine_.cycle(output_);
+  if (!engine_.needsImu() && imu_subscriber_)
+  {
+    imu_subscriber_.shutdown();
+    ROS_INFO("navsat_transform: datum set; imu/data no longer read (its heading sets the datum only)");
+  }
   broadcastUtmTransform();
   if (output_.has_gps_odometry)
   {

@@ -111,6 +111,10 @@ class NavSatTransformNode(unittest.TestCase):
         utm = buffer.lookup_transform('utm', 'map', rospy.Time(0)).transform.translation
         self.assertGreater(utm.y, 6.9e6)  # southern hemisphere northing of the datum, zone 56
 
+        # The IMU's heading set the datum; with it set, the node no longer reads imu/data.
+        self.assertTrue(wait_for(lambda: imu_publisher.get_num_connections() == 0, 5.0))
+        self.assertGreater(fix_publisher.get_num_connections(), 0)
+
 
 if __name__ == '__main__':
     rospy.init_node('navsat_transform_node_test')

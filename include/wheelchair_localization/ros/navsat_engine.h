@@ -44,6 +44,10 @@ public:
   const navsat::NavSatTransform& transform() const { return transform_; }
 
   void onImu(const sensor_msgs::Imu& imu);
+  // Whether the IMU's heading is still needed: only to set the datum, and not with use_odometry_yaw.
+  // Once the datum is set its messages are not looked at (the node stops reading them: at 100 Hz and a
+  // transform lookup each they cost more than the rest of the node).
+  bool needsImu() const { return !transform_.hasDatum() && !parameters_.use_odometry_yaw; }
   void onFix(const sensor_msgs::NavSatFix& fix);
   void onOdometry(const nav_msgs::Odometry& odometry);
   // The timer's work: the latest fix transformed (setting the datum first if it can be set now).
