@@ -91,3 +91,12 @@ class DiagnosticsWatcher(object):
             value = self.value(status_suffix, key)
             return value is not None and predicate(value)
         return wait_for(matches, timeout_s)
+
+
+def wait_until_connected(device, diagnostics, status_suffix, connects, timeout_s=10.0):
+    """The driver holds the port and has finished opening it (its connects count has reached `connects`).
+    PtyDevice.wait_until_opened sees the file descriptor as soon as it exists, but pyserial flushes what
+    arrived before its open() returned: bytes written in between are lost (under load, a whole burst was).
+    The driver counts a connect only after open() returned, and says so in its diagnostics."""
+    return device.wait_until_opened(timeout_s) and \
+        diagnostics.wait_for_value(status_suffix, 'connects', lambda v: int(v) >= connects, timeout_s)

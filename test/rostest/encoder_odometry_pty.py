@@ -8,7 +8,7 @@ import rospy
 from nav_msgs.msg import Odometry
 
 import junit_runner
-from driver_test_support import DiagnosticsWatcher, TopicCollector, wait_for
+from driver_test_support import DiagnosticsWatcher, TopicCollector, wait_until_connected
 from wheelchair_localization.protocols import galileo
 from wheelchair_localization.sim.pty_device import PtyDevice
 
@@ -50,7 +50,8 @@ class EncoderOdometryOverPty(unittest.TestCase):
         # The device appears after the node started: it must have been retrying.
         rospy.sleep(1.0)
         device = PtyDevice(port)
-        self.assertTrue(device.wait_until_opened(10.0), 'encoder_odometry never opened %s' % port)
+        self.assertTrue(wait_until_connected(device, diagnostics, 'encoder board', 1),
+                        'encoder_odometry never opened %s' % port)
         self.assertTrue(odometry.wait_for_publisher(), 'no connection to wheel/odom')
         board = Board(device)
         board.boot()
@@ -64,10 +65,12 @@ class EncoderOdometryOverPty(unittest.TestCase):
         self.assertTrue(diagnostics.wait_for_value('encoder board', 'disconnects', lambda v: int(v) >= 1, 10.0))
         board.drive(30, 2, 2, send=False)  # the board keeps counting while the cable is out
         device.plug()
-        self.assertTrue(device.wait_until_opened(10.0), 'encoder_odometry did not reopen %s' % port)
+        self.assertTrue(wait_until_connected(device, diagnostics, 'encoder board', 2),
+                        'encoder_odometry did not reopen %s' % port)
         before = odometry.count()
         board.drive(100, 2, 2)
-        self.assertTrue(odometry.wait_for_count(before + 99))
+        self.assertTrue(odometry.wait_for_count(before + 99), 'got %d of 99 after replug; diagnostics %s' % (
+            odometry.count() - before, diagnostics.values_of('encoder_odometry')))
         odometry.wait_until_quiet()
         # Absolute counts: nothing driven while unplugged is lost.
         self.assertAlmostEqual(odometry.last().pose.pose.position.x, 458 * METRES_PER_COUNT, places=9)

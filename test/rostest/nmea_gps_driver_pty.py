@@ -12,7 +12,7 @@ from geometry_msgs.msg import TwistWithCovarianceStamped
 from sensor_msgs.msg import NavSatFix, NavSatStatus, TimeReference
 
 import junit_runner
-from driver_test_support import DiagnosticsWatcher, TopicCollector, wait_for
+from driver_test_support import DiagnosticsWatcher, TopicCollector, wait_for, wait_until_connected
 from wheelchair_localization.sim.pty_device import PtyDevice
 from wheelchair_localization.shared_data import shared_data_file
 
@@ -37,7 +37,7 @@ class NmeaGpsOverPty(unittest.TestCase):
         cls.times = TopicCollector('/time_reference', TimeReference)
         cls.diagnostics = DiagnosticsWatcher()
         cls.device = PtyDevice(rospy.get_param('~port'))
-        assert cls.device.wait_until_opened(10.0), 'the driver never opened its port'
+        assert wait_until_connected(cls.device, cls.diagnostics, 'gps', 1), 'the driver never opened its port'
         assert all(c.wait_for_publisher() for c in (cls.fixes, cls.velocities, cls.times)), \
             'no connection to the driver'
 
@@ -89,10 +89,11 @@ class NmeaGpsOverPty(unittest.TestCase):
     def test_4_an_unplugged_device_is_recovered(self):
         fixes, device = self.fixes, self.device
         count = fixes.count()
+        connects = int(self.diagnostics.value('gps', 'connects'))
         device.unplug()
         self.assertTrue(self.diagnostics.wait_for_value('gps', 'disconnects', lambda v: int(v) >= 1, 10.0))
         device.plug()
-        self.assertTrue(device.wait_until_opened(10.0))
+        self.assertTrue(wait_until_connected(device, self.diagnostics, 'gps', connects + 1))
         device.write(SYNTHETIC_EPOCH, baud=BAUD)
         self.assertTrue(fixes.wait_for_count(count + 1), 'no fix after replug')
 

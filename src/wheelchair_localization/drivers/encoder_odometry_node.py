@@ -72,7 +72,10 @@ class EncoderOdometryDriver(object):
         self.converter = EncoderOdometryConverter(parameters, on_boot=self._check_boot)
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
                                            fallback_port=parameters.fallback_port)
-        self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=50)
+        # Ten seconds of frames at the board's fastest 100 Hz: one read can carry a burst of them (after a
+        # stall, a replug), and rospy drops the oldest beyond the queue while its sending thread is held up
+        # (with 50, a loaded machine lost 1 to 6 of a burst of 100 in the pty rostest).
+        self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=1000)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster() if parameters.publish_tf else None
         self.updater = node_support.diagnostics_updater('galileo_encoders@%s' % parameters.port, 'encoder board', self._diagnose)
         self.published = 0
