@@ -48,6 +48,7 @@ ChairModel::ChairModel(const ChairModelOptions& options)
   , steady_driving_(options.odometry_scale.steady)
   , gps_error_process_(GpsErrorProcessOptions(), options.gps_white_noise_std_m, options.gps_bias_std_m,
                        options.gps_bias_time_constant_s)
+  , gps_bias_process_std_m_(options.gps_bias_std_m)
   , first_measurement_time_s_(kNever)
 {
   last_stamp_s_.fill(kNever);
@@ -480,8 +481,7 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.doppler_std_mps = std::sqrt(ground_speed_variance_);
   if (options_.bias_states && options_.gps_bias_estimation)
   {
-    status.gps_bias_process_std_m =
-        std::sqrt(0.5 * gps_error_process_.wanderRate() * options_.gps_bias_time_constant_s);
+    status.gps_bias_process_std_m = gps_bias_process_std_m_;
   }
   status.odometry_scale_comparisons = odometry_scale_.comparisons();
   status.odometry_scale_rejected = odometry_scale_.rejected();

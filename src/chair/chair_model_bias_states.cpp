@@ -96,9 +96,7 @@ bool ChairModel::learnedBiasProcess(filter::BiasStateOptions& process)
   {
     return false;
   }
-  // The learnt wander rate 2 sigma^2 / tau as a larger sigma at the configured tau: a receiver that
-  // wanders faster than configured is trusted less over minutes too, never more.
-  const double std_m = std::sqrt(0.5 * gps_error_process_.wanderRate() * options_.gps_bias_time_constant_s);
+  const double std_m = gps_bias_process_std_m_;
   bool changed = false;
   for (int index : { filter::kGpsBiasX, filter::kGpsBiasY })
   {
@@ -120,6 +118,10 @@ bool ChairModel::adjustGpsBiasState(Measurement& measurement)
   if (x_row >= 0 && y_row >= 0)
   {
     gps_error_process_.addFix(measurement.time_s, measurement.values(x_row), measurement.values(y_row));
+    // The learnt wander rate 2 sigma^2 / tau as a larger sigma at the configured tau: a receiver that
+    // wanders faster than configured is trusted less over minutes too, never more.
+    gps_bias_process_std_m_ =
+        std::sqrt(0.5 * gps_error_process_.wanderRate() * options_.gps_bias_time_constant_s);
   }
   for (int axis = 0; axis < 2; ++axis)
   {

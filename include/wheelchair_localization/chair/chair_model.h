@@ -240,6 +240,7 @@ private:
   OdometryScaleEstimator odometry_scale_;
   SteadyDrivingDetector steady_driving_;  // with bias_states: when a ground speed may be fused
   GpsErrorProcessEstimator gps_error_process_;  // with bias_states: how fast the GPS error wanders
+  double gps_bias_process_std_m_;  // its Gauss-Markov sigma at the configured tau, as of the last fix
   double last_ground_speed_time_s_;
   std::uint64_t zero_velocity_updates_ = 0;
   std::uint64_t yaw_samples_skipped_ = 0;

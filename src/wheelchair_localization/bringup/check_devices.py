@@ -21,8 +21,6 @@ STABLE_NAMES = {ident.ENCODERS: '/dev/wheelchair/encoders', ident.IMU: '/dev/whe
 LAUNCH_ARGUMENTS = {ident.ENCODERS: 'encoder_port', ident.IMU: 'imu_port', ident.GPS: 'gps_port'}
 DEFAULT_PATTERNS = ('/dev/ttyUSB*', '/dev/ttyACM*', '/dev/wheelchair/*')
 
-Row = dict  # port, aliases, device, baud, evidence, rate_hz, errors, note
-
 
 def discover(patterns=DEFAULT_PATTERNS):
     """Ports matching the patterns, one per device node (a stable name is listed as an alias of the
@@ -39,18 +37,14 @@ def discover(patterns=DEFAULT_PATTERNS):
     return ports
 
 
-def bauds_to_try(devices):
-    order = []
-    for baud in ident.BINARY_BAUDS + (ident.NMEA_BAUDS if ident.GPS in devices else ()):
-        if baud not in order:
-            order.append(baud)
-    return order
+# The binary devices' rate first, then the NMEA rates (115200 not twice).
+BAUDS_TO_TRY = ident.BINARY_BAUDS + tuple(b for b in ident.NMEA_BAUDS if b not in ident.BINARY_BAUDS)
 
 
-def listen(port, baud, duration_s, configure, open_serial=serial.Serial, clock=time.monotonic):
+def listen(port, baud, duration_s, configure, clock=time.monotonic):
     """What one port says at one baud rate over duration_s: (identification or None, sniffer)."""
     sniffer = ident.ProtocolSniffer()
-    with open_serial(port, baud, timeout=0.05, exclusive=True) as line:
+    with serial.Serial(port, baud, timeout=0.05, exclusive=True) as line:
         line.reset_input_buffer()  # what waited in the buffer was received at the previous baud rate
         start = clock()
         asked = False
@@ -67,7 +61,7 @@ def listen(port, baud, duration_s, configure, open_serial=serial.Serial, clock=t
 
 
 def check_port(port, bauds, duration_s, configure):
-    row = Row(port=port, device='', baud='', evidence='', rate_hz=0.0, errors=0, note='')
+    row = dict(port=port, device='', baud='', evidence='', rate_hz=0.0, errors=0, note='')
     heard = []
     for baud in bauds:
         try:
@@ -141,10 +135,9 @@ def main(argv=None):
     ports = [(p, []) for p in args.ports] if args.ports else discover()
     if not ports:
         print('check_devices: no serial ports (%s); are the devices plugged in?' % ' '.join(DEFAULT_PATTERNS))
-    bauds = bauds_to_try(ident.DEVICES)
     rows = []
     for port, aliases in ports:
-        row = check_port(port, bauds, args.listen, args.configure)
+        row = check_port(port, BAUDS_TO_TRY, args.listen, args.configure)
         row['aliases'] = aliases
         rows.append(row)
         sys.stdout.flush()

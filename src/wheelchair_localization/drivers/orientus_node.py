@@ -16,9 +16,8 @@ from wheelchair_localization.protocols import anpp
 
 OrientusParameters = namedtuple('OrientusParameters', [
     'port', 'fallback_port', 'baud', 'frame_id', 'rate_hz', 'packet_timer_period_us', 'configure_device',
-    'roll_pitch_std_dev_deg',
-    'heading_std_dev_deg', 'angular_velocity_std_dev_radps', 'linear_acceleration_std_dev_mps2',
-    'magnetic_field_std_dev_tesla', 'use_device_std_dev', 'magnetic_calibration'])
+    'roll_pitch_std_dev_deg', 'heading_std_dev_deg', 'angular_velocity_std_dev_radps',
+    'linear_acceleration_std_dev_mps2', 'magnetic_field_std_dev_tesla', 'use_device_std_dev', 'magnetic_calibration'])
 
 # The orientation standard deviations change slowly: a tenth of the IMU rate is plenty.
 STD_DEV_RATE_DIVISOR = 10
