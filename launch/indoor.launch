@@ -20,6 +20,8 @@
   <!-- sim:=true only: fixed or randomized (sim/randomized_world.py: the seed draws the errors). -->
   <arg name="world" default="fixed"/>
   <arg name="rate" default="1.0"/>
+  <!-- sim:=true only: false runs the simulation on the wall clock (no /clock; rate 1), as on the chair. -->
+  <arg name="sim_clock" default="true"/>
   <arg name="sim_port_dir" default="/tmp/wheelchair_sim"/>
   <!-- sim:=true only: timed device faults, a file of config/faults/ by name or a path. -->
   <arg name="faults" default=""/>
@@ -46,6 +48,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
+    <arg name="sim_clock" value="$(arg sim_clock)"/>
     <arg name="sim_port_dir" value="$(arg sim_port_dir)"/>
     <arg name="faults" value="$(arg faults)"/>
     <arg name="calibration_file" value="$(arg calibration_file)"/>

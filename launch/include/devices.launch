@@ -26,6 +26,9 @@
   <!-- sim:=true only: fixed (the error models' defaults) or randomized (the seed's own world). -->
   <arg name="world" default="fixed"/>
   <arg name="rate" default="1.0"/>
+  <!-- sim:=true only: true runs on simulated time (/clock, at any rate); false on the wall clock in real
+       time (rate 1), as the chair itself runs: no /clock into every node (bench/stack measures that way). -->
+  <arg name="sim_clock" default="true"/>
   <arg name="imu_dropouts" default="false"/>
   <arg name="wait_for_topics" default="[]"/>
   <!-- How long (wall s) the simulator waits for the drivers and wait_for_topics before it starts anyway. -->
@@ -42,7 +45,7 @@
   <arg name="gps_device" value="$(arg sim_port_dir)/bu353" if="$(arg sim)"/>
   <arg name="gps_device" value="$(arg gps_port)" unless="$(arg sim)"/>
 
-  <param name="/use_sim_time" value="$(arg sim)"/>
+  <param name="/use_sim_time" value="$(eval sim and sim_clock)"/>
 
   <node if="$(arg sim)" pkg="wheelchair_localization" type="wheelchair_simulator" name="wheelchair_simulator"
         required="$(arg exit_when_done)" output="screen">

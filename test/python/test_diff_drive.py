@@ -58,9 +58,11 @@ def test_covariance_grows_with_distance_and_stays_symmetric():
     traces = []
     for _ in range(50):
         odometry.update(40, 41, 0.1)
-        traces.append(np.trace(odometry.covariance))
-        assert np.allclose(odometry.covariance, odometry.covariance.T)
-        assert np.all(np.linalg.eigvalsh(odometry.covariance) > 0)
+        covariance = np.array(odometry.covariance)
+        traces.append(np.trace(covariance))
+        assert np.allclose(covariance, covariance.T)
+        # positive semi-definite: after the first step two wheels' noise spans only two of three dimensions
+        assert np.all(np.linalg.eigvalsh(covariance) > -1e-12 * np.trace(covariance))
     assert all(b > a for a, b in zip(traces, traces[1:]))
 
 
@@ -70,16 +72,16 @@ def test_straight_line_along_track_variance_is_half_k_times_distance():
         odometry.update(40, 40, 0.1)
     # (k d_L + k d_R) / 4 plus 50 steps of quantisation
     quantisation = 50 * 2 * geometry().metres_per_count ** 2 / 6 / 4
-    assert odometry.covariance[0, 0] == pytest.approx(0.5 * 1e-3 * odometry.distance_m + quantisation, rel=1e-9)
+    assert odometry.covariance[0][0] == pytest.approx(0.5 * 1e-3 * odometry.distance_m + quantisation, rel=1e-9)
     # heading error grows linearly, lateral error with distance cubed
-    assert odometry.covariance[1, 1] > odometry.covariance[0, 0]
+    assert odometry.covariance[1][1] > odometry.covariance[0][0]
 
 
 def test_standing_still_adds_only_quantisation():
     odometry = DiffDriveOdometry(geometry())
     odometry.update(0, 0, 0.01)
     quantum = geometry().metres_per_count
-    assert odometry.velocity_covariance[0, 0] == pytest.approx(0.5 * quantum ** 2 / 6 / 0.01 ** 2)
+    assert odometry.velocity_covariance[0][0] == pytest.approx(0.5 * quantum ** 2 / 6 / 0.01 ** 2)
 
 
 @pytest.mark.parametrize('bad', [0, -1, float('nan'), float('inf')])

@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from wheelchair_localization.calibration import magcal, magcal_tool
+from wheelchair_localization.calibration.calibration_file import apply_to_sample
 from wheelchair_localization.calibration.magcal import CalibrationError, calibrate
 from wheelchair_localization.drivers.orientus_node import load_magnetic_calibration
 from wheelchair_localization.drivers.parameters import ParameterError
@@ -153,6 +154,11 @@ def test_cli_writes_yaml_and_plot_and_the_driver_loads_it(tmp_path, capsys):
     assert np.allclose(loaded['hard_iron'], HARD_TRUE * 1e-3 * 1e-6, rtol=0.02)  # converted to tesla
     corrected = magcal.apply(loaded, samples[0] * 1e-6)
     assert np.linalg.norm(corrected) == pytest.approx(written['field_radius'] * 1e-6, rel=0.01)
+    # The driver's numpy-free correction of one sample is magcal's.
+    for sample in samples[:20] * 1e-6:
+        assert np.allclose(apply_to_sample(loaded, tuple(sample)), magcal.apply(loaded, sample), rtol=1e-12)
+    planar = {'hard_iron': [1e-6, -2e-6], 'soft_iron': [[1.1, 0.05], [0.05, 0.9]]}
+    assert np.allclose(apply_to_sample(planar, (3e-6, 4e-6, 5e-6)), magcal.apply(planar, (3e-6, 4e-6, 5e-6)))
 
 
 def test_driver_refuses_a_bad_calibration_file(tmp_path):

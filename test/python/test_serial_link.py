@@ -127,3 +127,55 @@ def test_a_port_another_link_holds_is_not_shared(tmp_path):
         owner.close()
         assert read_until_connected(intruder), 'the freed port was not opened'
         intruder.close()
+
+
+def read_lines(link, count, timeout_s=3.0):
+    """The next `count` non-empty reads (a load may delay one beyond a read's timeout)."""
+    lines = []
+    deadline = time.monotonic() + timeout_s
+    while len(lines) < count and time.monotonic() < deadline:
+        data = link.read()
+        if data:
+            lines.append(data)
+    return lines
+
+
+def test_line_mode_wakes_once_a_line_and_passes_every_byte(tmp_path):
+    # Every byte a terminal would otherwise act on (EOF, erase, kill, interrupt, NUL, CR, XON/XOFF, high bytes)
+    # reaches the driver unchanged; a read returns a whole line, ended by b'\n' or the extra end byte.
+    awkward = bytes([0x00, 0x03, 0x04, 0x08, 0x11, 0x13, 0x15, 0x16, 0x17, 0x12, 0x1a, 0x1c, 0x7f, 0x0d, 0xff])
+    with PtyDevice(str(tmp_path / 'ttyTEST')) as device:
+        link = SerialLink(device.link_path, 4800, read_timeout_s=0.05, line_ends=b'\n\xb3')
+        link.read()
+        assert link.connected
+        device.write(b'$GPGGA,1' + awkward)
+        assert link.read() == b'', 'a partial line was delivered'
+        device.write(b'2,3*00\r\n$GPRMC,4*00\r\n\xa0\xa2\x00\x02\x84\x00\x00\x84\xb0\xb3$GPV')
+        assert read_lines(link, 3) == [b'$GPGGA,1' + awkward + b'2,3*00\r\n', b'$GPRMC,4*00\r\n',
+                         b'\xa0\xa2\x00\x02\x84\x00\x00\x84\xb0\xb3']
+        assert link.read() == b''  # '$GPV' waits for its end
+        device.write(b'TG*00\r\n')
+        assert read_lines(link, 1) == [b'$GPVTG*00\r\n']
+        # Still line mode after the device comes back.
+        device.unplug()
+        deadline = time.monotonic() + 5.0
+        while link.connected and time.monotonic() < deadline:
+            link.read()
+        assert not link.connected
+        device.plug()
+        assert read_until_connected(link)
+        device.write(b'ab')
+        assert link.read() == b''
+        device.write(b'c\n')
+        assert read_lines(link, 1) == [b'abc\n']
+        link.close()
+
+
+def test_line_ends_are_checked():
+    for bad in (b'\xb3', b'\n\x01\x02\x03', b'\n\0'):
+        try:
+            SerialLink('/dev/null', 4800, line_ends=bad)
+        except ValueError as error:
+            assert 'line_ends' in str(error)
+        else:
+            raise AssertionError('accepted %r' % bad)

@@ -14,6 +14,8 @@ from collections import OrderedDict
 
 import numpy as np
 
+from wheelchair_localization.calibration.calibration_file import CalibrationError
+
 MIN_POINTS_3D = 20
 MIN_POINTS_2D = 10
 # Directions from the centre fall in 4 equal-area latitude bands x 8 longitudes; by default a fit needs
@@ -34,10 +36,6 @@ MAX_RESIDUAL_SPREAD_BELOW_COVERAGE = 0.02
 # residuals of 0.7% and halves agreeing to 1.3%: test_magcal.py). Half a turn still fits (planar).
 FLOOR_SPHERE_COVERAGE = 0.375
 FLOOR_CIRCLE_COVERAGE = 0.5
-
-
-class CalibrationError(ValueError):
-    pass
 
 
 def _finite_rows(samples, columns):

@@ -13,11 +13,10 @@ import time
 import numpy as np
 import yaml
 
-from wheelchair_localization.calibration.magcal import CalibrationError, apply, calibrate
+from wheelchair_localization.calibration.calibration_file import TESLA_PER_UNIT, CalibrationError
+from wheelchair_localization.calibration.magcal import apply, calibrate
 from wheelchair_localization.protocols import anpp
 
-# Multiply a value in the unit by this to get tesla.
-TESLA_PER_UNIT = {'tesla': 1.0, 'microtesla': 1e-6, 'nanotesla': 1e-9, 'gauss': 1e-4, 'milligauss': 1e-7}
 FLU_TO_FRD = np.diag([1.0, -1.0, -1.0])
 
 
@@ -55,22 +54,6 @@ def write_yaml(path, result):
                   '# orientus_driver applies it to imu/mag (~magnetic_calibration_file); unit is the samples\' unit,\n'
                   '# frame the samples\' frame (imu/mag: FLU).\n')
         yaml.safe_dump(dict(result), out, default_flow_style=None, sort_keys=False)
-
-
-def load_calibration(path):
-    """A magcal YAML, checked, with hard_iron converted to tesla (for the driver)."""
-    with open(path) as handle:
-        calibration = yaml.safe_load(handle) or {}
-    unit = calibration.get('unit', 'tesla')
-    if unit not in TESLA_PER_UNIT:
-        raise CalibrationError('%s: unit %r is not one of %s' % (path, unit, ', '.join(TESLA_PER_UNIT)))
-    hard = np.asarray(calibration.get('hard_iron', []), dtype=float)
-    soft = np.asarray(calibration.get('soft_iron', []), dtype=float)
-    if hard.shape not in ((2,), (3,)) or soft.shape != (len(hard), len(hard)) or not (
-            np.all(np.isfinite(hard)) and np.all(np.isfinite(soft))):
-        raise CalibrationError('%s: needs hard_iron (2 or 3 numbers) and a matching square soft_iron' % path)
-    # W is dimensionless when the corrected field keeps the field's radius; only the offset has a unit.
-    return {'hard_iron': list(hard * TESLA_PER_UNIT[unit]), 'soft_iron': soft.tolist()}
 
 
 def device_values(result, unit):

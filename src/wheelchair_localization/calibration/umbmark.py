@@ -86,7 +86,7 @@ def predicted_square_covariance(side_m, wheel_base_m, direction, step_m=0.02):
         steps = 20
         for _ in range(steps):
             odometry.update(-turn_m / steps, turn_m / steps, 0.0)
-    return odometry.covariance
+    return np.array(odometry.covariance)
 
 
 def analyse(runs, side_m=4.0, wheel_base_m=0.56):

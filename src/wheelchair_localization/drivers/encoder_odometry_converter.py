@@ -64,7 +64,7 @@ class EncoderOdometryConverter(object):
         planar = (0, 1, 5)  # x, y, yaw in the 6x6 (x y z roll pitch yaw)
         for row, i in enumerate(planar):
             for column, j in enumerate(planar):
-                pose_covariance[6 * i + j] = float(odometry.covariance[row, column])
+                pose_covariance[6 * i + j] = odometry.covariance[row][column]
         for i in (2, 3, 4):
             pose_covariance[7 * i] = UNOBSERVED_VARIANCE
         message.pose.covariance = pose_covariance
@@ -74,7 +74,7 @@ class EncoderOdometryConverter(object):
         velocity = (0, 5)  # vx, vyaw
         for row, i in enumerate(velocity):
             for column, j in enumerate(velocity):
-                twist_covariance[6 * i + j] = float(odometry.velocity_covariance[row, column])
+                twist_covariance[6 * i + j] = odometry.velocity_covariance[row][column]
         for i in (1, 2, 3, 4):
             twist_covariance[7 * i] = CONSTRAINED_VARIANCE
         message.twist.covariance = twist_covariance

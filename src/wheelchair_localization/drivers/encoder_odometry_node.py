@@ -3,7 +3,6 @@ on `wheel/odom` (and odom -> base_link when ~publish_tf)."""
 from collections import namedtuple
 
 import rospy
-import tf2_ros
 import yaml
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
@@ -76,7 +75,10 @@ class EncoderOdometryDriver(object):
         # stall, a replug), and rospy drops the oldest beyond the queue while its sending thread is held up
         # (with 50, a loaded machine lost 1 to 6 of a burst of 100 in the pty rostest).
         self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=1000)
-        self.tf_broadcaster = tf2_ros.TransformBroadcaster() if parameters.publish_tf else None
+        self.tf_broadcaster = None
+        if parameters.publish_tf:
+            import tf2_ros  # only then: it costs every driver 5 MB (issue 17)
+            self.tf_broadcaster = tf2_ros.TransformBroadcaster()
         self.updater = node_support.diagnostics_updater('galileo_encoders@%s' % parameters.port, 'encoder board', self._diagnose)
         self.published = 0
         self.clock = node_support.ClockGate('encoder_odometry')

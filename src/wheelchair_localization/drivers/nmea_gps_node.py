@@ -18,6 +18,8 @@ GpsParameters = namedtuple('GpsParameters', [
     'port', 'fallback_port', 'baud', 'frame_id', 'time_ref_source', 'uere_gps_m', 'uere_sbas_m',
     'uere_rtk_float_m', 'uere_rtk_fixed_m', 'velocity_std_dev_mps', 'min_speed_for_course_mps', 'switch_sirf_to_nmea'])
 
+# The last byte of every SiRF binary message (its end sequence is 0xB0 0xB3); never in NMEA's 7-bit ASCII.
+SIRF_END = b'\xb3'
 # A receiver in SiRF binary mode is told at most this often to switch back.
 SIRF_SWITCH_INTERVAL_S = 5.0
 
@@ -49,8 +51,9 @@ class NmeaGpsDriver(object):
         self.fix_publisher = rospy.Publisher('fix', NavSatFix, queue_size=10)
         self.velocity_publisher = rospy.Publisher('vel', TwistWithCovarianceStamped, queue_size=10)
         self.time_publisher = rospy.Publisher('time_reference', TimeReference, queue_size=10)
+        # A line at a time: NMEA sentences end in '\n', SiRF binary messages in 0xB0 0xB3 (serial_link.py).
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
-                                           fallback_port=parameters.fallback_port)
+                                           fallback_port=parameters.fallback_port, line_ends=b'\n' + SIRF_END)
         self.last_status = None
         self.published_fixes = 0
         self.sirf_switch_commands = 0

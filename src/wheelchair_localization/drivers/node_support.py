@@ -10,6 +10,11 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
 from wheelchair_localization.drivers.serial_link import SerialLink
 
+# How often (wall s) the read loop runs its idle work. diagnostic_updater's update() asks the parameter
+# server's cache for its period on every call: run on every read, it took a quarter to a third of each
+# driver's CPU (py-spy, the simulated outdoor chair), for diagnostics published once a second.
+IDLE_PERIOD_S = 0.1
+
 
 def run_driver(node_name, load_parameters, driver_class):
     """init_node, load and validate the parameters (a bad one stops the node with
@@ -24,9 +29,10 @@ def run_driver(node_name, load_parameters, driver_class):
     driver.spin()
 
 
-def open_link(port, baud, on_connect=None, read_timeout_s=0.05, fallback_port=''):
-    return SerialLink(port, baud, read_timeout_s=read_timeout_s, on_connect=on_connect,
-                      log_info=rospy.loginfo, log_warn=rospy.logwarn, fallback_port=fallback_port)
+def open_link(port, baud, on_connect=None, fallback_port='', line_ends=b''):
+    # A quiet device wakes the loop once per idle period (diagnostics), not more often.
+    return SerialLink(port, baud, read_timeout_s=IDLE_PERIOD_S, on_connect=on_connect, log_info=rospy.loginfo,
+                      log_warn=rospy.logwarn, fallback_port=fallback_port, line_ends=line_ends)
 
 
 class ClockJumpSafeUpdater(diagnostic_updater.Updater):
@@ -63,7 +69,15 @@ class ClockGate(object):
         return None
 
 
+# diagnostic_updater's default period (s), set where the node has none: it looks the parameter up in
+# rospy's parameter cache four times a second, and the cache keeps nothing for an unset name, so each look
+# was a subscribeParam call to the master (XML-RPC over TCP: 4 a second from every driver).
+DEFAULT_DIAGNOSTIC_PERIOD_S = 1.0
+
+
 def diagnostics_updater(hardware_id, task_name, task):
+    if not rospy.has_param('~diagnostic_period'):
+        rospy.set_param('~diagnostic_period', DEFAULT_DIAGNOSTIC_PERIOD_S)
     updater = ClockJumpSafeUpdater()
     updater.setHardwareID(hardware_id)
     updater.add(task_name, task)
@@ -95,11 +109,6 @@ def report_link(stat, link, clock=None):
         return False
     return True
 
-
-# How often (wall s) the read loop runs its idle work. diagnostic_updater's update() asks the parameter
-# server's cache for its period on every call: run on every read, it took a quarter to a third of each
-# driver's CPU (py-spy, the simulated outdoor chair), for diagnostics published once a second.
-IDLE_PERIOD_S = 0.1
 
 
 def read_loop(link, on_bytes, on_idle, clock=time.monotonic):

@@ -5,7 +5,7 @@ import math
 
 from sensor_msgs.msg import Imu, MagneticField
 
-from wheelchair_localization.calibration import magcal
+from wheelchair_localization.calibration.calibration_file import apply_to_sample
 from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
 from wheelchair_localization.protocols import anpp
 
@@ -79,7 +79,7 @@ class OrientusConverter(object):
         message.header.frame_id = self.parameters.frame_id
         field = magnetic.field_flu_tesla
         if self.parameters.magnetic_calibration is not None:
-            field = tuple(float(v) for v in magcal.apply(self.parameters.magnetic_calibration, field))
+            field = apply_to_sample(self.parameters.magnetic_calibration, field)
         message.magnetic_field.x, message.magnetic_field.y, message.magnetic_field.z = field
         message.magnetic_field_covariance = _diagonal((magnetic.variance_tesla2,) * 3)
         return message

@@ -8,7 +8,7 @@ import yaml
 from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import Imu, MagneticField
 
-from wheelchair_localization.calibration import magcal_tool
+from wheelchair_localization.calibration import calibration_file
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.parameters import ParameterError
@@ -28,7 +28,7 @@ def load_magnetic_calibration(path):
     if not path:
         return None
     try:
-        return magcal_tool.load_calibration(path)
+        return calibration_file.load_calibration(path)
     except (OSError, ValueError, yaml.YAMLError) as error:
         raise ParameterError('parameter ~magnetic_calibration_file: %s' % error)
 

@@ -16,16 +16,55 @@ A port may have a fallback: the launch files name each device by its stable udev
 stable names' directory is absent altogether: where it exists the rules are installed and this device
 is merely unplugged, and the kernel name may then be another device's. Once the stable name has been
 seen the link never falls back.
+
+A line-oriented device (NMEA) can be read a line at a time (`line_ends`): the kernel's canonical mode
+holds the bytes until a line end arrives, so the driver wakes once a sentence rather than once per
+few bytes (a 4800 baud line delivers two or three bytes per wake-up otherwise), and a line's time of
+arrival is unchanged. Every byte still passes unchanged: echo, signals and line editing are off.
 """
 import os
+import select
+import termios
 import time
 
 import serial
 
 
+# Canonical mode's line-editing and signal characters, all disabled (_POSIX_VDISABLE is NUL on Linux,
+# and the line discipline then treats NUL as an ordinary byte).
+_EDITING_CHARACTERS = tuple(getattr(termios, name) for name in (
+    'VEOF', 'VERASE', 'VKILL', 'VWERASE', 'VREPRINT', 'VLNEXT', 'VINTR', 'VQUIT', 'VSUSP', 'VSTART', 'VSTOP',
+    'VDISCARD') if hasattr(termios, name))
+
+
+def _check_line_ends(line_ends):
+    """b'' (raw) or b'\\n' and at most two more line-ending bytes (the terminal's EOL and EOL2)."""
+    line_ends = bytes(line_ends)
+    if line_ends and (b'\n' not in line_ends or len(line_ends) > 3 or b'\0' in line_ends):
+        raise ValueError('line_ends must hold b"\\n" and at most two other non-NUL bytes, got %r' % line_ends)
+    return line_ends
+
+
+def _set_line_mode(fd, line_ends):
+    """Canonical input ending lines at each of line_ends, every other byte passed as it is."""
+    iflag, oflag, cflag, lflag, ispeed, ospeed, cc = termios.tcgetattr(fd)
+    iflag &= ~(termios.ICRNL | termios.INLCR | termios.IGNCR | termios.ISTRIP | termios.IXON | termios.IXOFF |
+               getattr(termios, 'IUCLC', 0))
+    lflag |= termios.ICANON
+    lflag &= ~(termios.ECHO | termios.ECHOE | termios.ECHOK | termios.ECHONL | termios.ISIG | termios.IEXTEN)
+    cc = list(cc)
+    for index in _EDITING_CHARACTERS:
+        cc[index] = b'\0'
+    extra = [bytes([b]) for b in line_ends if b != ord('\n')] + [b'\0', b'\0']
+    cc[termios.VEOL], cc[termios.VEOL2] = extra[0], extra[1]
+    termios.tcsetattr(fd, termios.TCSANOW, [iflag, oflag, cflag, lflag, ispeed, ospeed, cc])
+
+
 class SerialLink(object):
     def __init__(self, port, baud, read_timeout_s=0.1, backoff_initial_s=0.1, backoff_max_s=5.0,
-                 on_connect=None, log_info=None, log_warn=None, clock=time.monotonic, fallback_port=''):
+                 on_connect=None, log_info=None, log_warn=None, clock=time.monotonic, fallback_port='',
+                 line_ends=b''):
+        self.line_ends = _check_line_ends(line_ends)
         self.requested_port = port
         self.fallback_port = fallback_port
         self.port = port  # the one in use: the requested port or its fallback
@@ -39,6 +78,7 @@ class SerialLink(object):
         self._log_warn = log_warn or (lambda message: None)
         self._clock = clock
         self._serial = None
+        self._fd = -1
         self._backoff_s = backoff_initial_s
         self._next_attempt_s = 0.0
         self._present = None  # whether the device node was there at the last look
@@ -103,6 +143,9 @@ class SerialLink(object):
             self._next_attempt_s = self._clock() + self._backoff_s
             self._backoff_s = min(self.backoff_max_s, 2.0 * self._backoff_s)
             return False
+        self._fd = self._serial.fileno()
+        if self.line_ends:
+            _set_line_mode(self._fd, self.line_ends)
         self.connects += 1
         self._backoff_s = self.backoff_initial_s
         self._log_info('%s: open at %d baud' % (self.port, self.baud))
@@ -118,14 +161,22 @@ class SerialLink(object):
         self._next_attempt_s = self._clock() + self._backoff_s
 
     def read(self, max_bytes=4096):
-        """Bytes available now (waiting up to read_timeout_s); b'' when none or disconnected."""
+        """Bytes available now (waiting up to read_timeout_s); b'' when none or disconnected.
+
+        One select and one read of whatever has arrived: pyserial's read(n) would return after its first
+        byte when nothing was waiting (a second call for the rest of the burst) or poll until n arrive."""
         if self._serial is None and not self._try_open():
             return b''
         try:
-            waiting = self._serial.in_waiting
-            data = self._serial.read(min(max_bytes, max(1, waiting)))
-        except (serial.SerialException, OSError) as error:
+            ready, _, _ = select.select((self._fd,), (), (), self.read_timeout_s)
+            if not ready:
+                return b''
+            data = os.read(self._fd, max_bytes)
+        except OSError as error:  # EIO: the device went away (a pty's other end closed, a USB unplug)
             self._lost(error)
+            return b''
+        if not data:
+            self._lost('device reports readiness to read but returned no data')
             return b''
         self.bytes_read += len(data)
         return data

@@ -4,7 +4,11 @@ time reads each process's CPU time and RSS from /proc; prints each node's CPU in
 its RSS, the onboard total (what runs on the chair: drivers, filters, navsat, robot_state_publisher; not
 the simulator, which stands in for the world, nor the visualisation), once at the thesis' rates (Orientus
 at 100 Hz) and once with the Orientus at 1 kHz (on a 921600 baud line, the simulator stepping at 1 ms).
-The targets (issue 17) are printed beside the figures."""
+The targets (issue 17) are printed beside the figures.
+
+The simulation runs on the wall clock (`sim_clock:=false`), as the chair does: on simulated time the
+simulator's /clock, 100 messages a second into every node, costs each of them what a chair never pays
+(`--sim-clock` measures that way too)."""
 import argparse
 import os
 import sys
@@ -24,9 +28,10 @@ CONFIGURATIONS = (('thesis rates (IMU 100 Hz)', 100, 115200, 0.005), ('IMU 1 kHz
 TARGETS = {'onboard_percent': 6.0, 'orientus_1khz_percent': 10.0, 'nmea_percent': 0.3, 'driver_rss_mb': 40.0}
 
 
-def measure(route, imu_rate_hz, imu_baud, step_s, warm_up_s, span_s, directory):
+def measure(route, imu_rate_hz, imu_baud, step_s, warm_up_s, span_s, directory, sim_clock=False):
     """Each node's (CPU % of one core, RSS MB) over span_s simulated seconds after warm_up_s."""
-    extra = ['imu_rate_hz:=%d' % imu_rate_hz, 'imu_baud:=%d' % imu_baud, 'sim_step_s:=%g' % step_s]
+    extra = ['imu_rate_hz:=%d' % imu_rate_hz, 'imu_baud:=%d' % imu_baud, 'sim_step_s:=%g' % step_s,
+             'sim_clock:=%s' % str(sim_clock).lower()]
     launch = Launch(route, 1.0, os.path.join(directory, 'stack_%d.log' % imu_rate_hz), extra_arguments=extra)
     start = end = None
     try:
@@ -59,15 +64,17 @@ def main(argv=None):
     parser.add_argument('--route', default='outdoor_long')
     parser.add_argument('--span', type=float, default=90.0, help='simulated seconds measured (default 90)')
     parser.add_argument('--warm-up', type=float, default=20.0, help='simulated seconds before (default 20)')
+    parser.add_argument('--sim-clock', action='store_true', help='on simulated time (/clock), not the wall clock')
     arguments = parser.parse_args(argv)
     directory = tempfile.mkdtemp(prefix='stack_bench_')
     print(provenance.line('make bench-stack'), flush=True)
     results = OrderedDict()
     for label, rate_hz, baud, step_s in CONFIGURATIONS:
-        print('== %s: %s at rate 1 for %.0f simulated s after %.0f' % (label, arguments.route, arguments.span,
-                                                                    arguments.warm_up), flush=True)
+        print('== %s: %s at rate 1 for %.0f simulated s after %.0f, on the %s' % (
+            label, arguments.route, arguments.span, arguments.warm_up,
+            'simulated clock' if arguments.sim_clock else 'wall clock'), flush=True)
         results[label] = measure(arguments.route, rate_hz, baud, step_s, arguments.warm_up, arguments.span,
-                                 directory)
+                                 directory, sim_clock=arguments.sim_clock)
     labels = list(results)
     print('\n| node | ' + ' | '.join('CPU %% of a core, %s | RSS MB' % l for l in labels) + ' |')
     print('|---|' + '---|---|' * len(labels))

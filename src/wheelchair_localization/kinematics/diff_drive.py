@@ -10,17 +10,34 @@ the midpoint rule when the heading change is too small to divide by. The pose
 covariance grows with the distance each wheel rolled: a wheel that rolled |ds|
 metres adds variance k * |ds| to its own travel (Chong & Kleeman's model), plus the
 quantisation of the two count readings that bound the step. ROS-free.
+
+The 3x3 and 2x2 algebra is plain Python on nested lists (rows): numpy costs a
+driver some 15 MB of memory and, on matrices this small, more time per step than
+it saves.
 """
 import math
 from collections import namedtuple
-
-import numpy as np
 
 # Below this heading change (rad) the exact-arc formula loses precision; the
 # midpoint rule is then exact to well below a micrometre per step.
 _SMALL_TURN_RAD = 1e-6
 
 MotionStep = namedtuple('MotionStep', 'left_m right_m distance_m heading_change_rad')
+
+
+def _congruence(jacobian, covariance):
+    """J C J^T for small matrices as lists of rows."""
+    jc = [[sum(row[k] * covariance[k][j] for k in range(len(covariance))) for j in range(len(covariance))]
+          for row in jacobian]
+    return [[sum(a[k] * b[k] for k in range(len(b))) for b in jacobian] for a in jc]
+
+
+def _add(a, b):
+    return [[x + y for x, y in zip(row_a, row_b)] for row_a, row_b in zip(a, b)]
+
+
+def _diagonal(values):
+    return [[v if i == j else 0.0 for j in range(len(values))] for i, v in enumerate(values)]
 
 
 class DiffDriveGeometry(object):
@@ -85,11 +102,11 @@ class DiffDriveOdometry(object):
         self.x_m = x_m
         self.y_m = y_m
         self.heading_rad = heading_rad
-        self.covariance = np.zeros((3, 3))
+        self.covariance = _diagonal([0.0, 0.0, 0.0])
         self.distance_m = 0.0
         self.linear_velocity_mps = 0.0
         self.angular_velocity_radps = 0.0
-        self.velocity_covariance = np.diag([self.quantisation_variance_m2(), self.quantisation_variance_m2()])
+        self.velocity_covariance = _diagonal([self.quantisation_variance_m2(), self.quantisation_variance_m2()])
 
     def quantisation_variance_m2(self):
         # Each step is the difference of two readings, each uniform within one count.
@@ -97,7 +114,7 @@ class DiffDriveOdometry(object):
 
     def wheel_step_covariance(self, step):
         quantisation = self.quantisation_variance_m2()
-        return np.diag([self.left_variance_per_m * abs(step.left_m) + quantisation,
+        return _diagonal([self.left_variance_per_m * abs(step.left_m) + quantisation,
                         self.right_variance_per_m * abs(step.right_m) + quantisation])
 
     def update(self, left_counts, right_counts, dt_s):
@@ -115,17 +132,17 @@ class DiffDriveOdometry(object):
             dy = -radius_m * (math.cos(heading + dtheta) - math.cos(heading))
         # Jacobians of the midpoint form, accurate to first order for either branch.
         cos_mid, sin_mid = math.cos(mid), math.sin(mid)
-        pose_jacobian = np.array([[1.0, 0.0, -ds * sin_mid],
-                                  [0.0, 1.0, ds * cos_mid],
-                                  [0.0, 0.0, 1.0]])
-        d_ds = np.array([0.5, 0.5])
-        d_dtheta = np.array([-1.0 / base_m, 1.0 / base_m])
-        wheel_jacobian = np.vstack([cos_mid * d_ds - 0.5 * ds * sin_mid * d_dtheta,
-                                    sin_mid * d_ds + 0.5 * ds * cos_mid * d_dtheta,
-                                    d_dtheta])
+        pose_jacobian = [[1.0, 0.0, -ds * sin_mid],
+                         [0.0, 1.0, ds * cos_mid],
+                         [0.0, 0.0, 1.0]]
+        d_ds = (0.5, 0.5)  # of (left, right)
+        d_dtheta = (-1.0 / base_m, 1.0 / base_m)
+        wheel_jacobian = [[cos_mid * a - 0.5 * ds * sin_mid * b for a, b in zip(d_ds, d_dtheta)],
+                          [sin_mid * a + 0.5 * ds * cos_mid * b for a, b in zip(d_ds, d_dtheta)],
+                          list(d_dtheta)]
         wheel_covariance = self.wheel_step_covariance(step)
-        self.covariance = (pose_jacobian.dot(self.covariance).dot(pose_jacobian.T)
-                           + wheel_jacobian.dot(wheel_covariance).dot(wheel_jacobian.T))
+        self.covariance = _add(_congruence(pose_jacobian, self.covariance),
+                               _congruence(wheel_jacobian, wheel_covariance))
         self.x_m += dx
         self.y_m += dy
         self.heading_rad = math.atan2(math.sin(heading + dtheta), math.cos(heading + dtheta))
@@ -133,6 +150,6 @@ class DiffDriveOdometry(object):
         if dt_s > 0:
             self.linear_velocity_mps = ds / dt_s
             self.angular_velocity_radps = dtheta / dt_s
-            velocity_jacobian = np.vstack([d_ds, d_dtheta]) / dt_s
-            self.velocity_covariance = velocity_jacobian.dot(wheel_covariance).dot(velocity_jacobian.T)
+            velocity_jacobian = [[v / dt_s for v in d_ds], [v / dt_s for v in d_dtheta]]
+            self.velocity_covariance = _congruence(velocity_jacobian, wheel_covariance)
         return step

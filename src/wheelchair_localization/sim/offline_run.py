@@ -119,7 +119,7 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
     with open(URDF_PATH) as urdf_file:
         urdf_xml = urdf_file.read()
     simulator_values = {'~route': route, '~seed': seed, '~world': world, '~with_gps': with_gps, '~step_s': step_s,
-                        '~settle_s': settle_s, 'robot_description': urdf_xml}
+                        '~settle_s': settle_s, 'robot_description': urdf_xml, '/use_sim_time': True}
     simulator_values.update(('~' + k, v) for k, v in (simulator_overrides or {}).items())
     get = dictionary_get_param(simulator_values)
     p = simulator_node.load_parameters(ParameterReader(get), get)

@@ -3,6 +3,11 @@ with the bytes a simulated C300's devices would send, on simulated time (it
 publishes /clock, faster than real time when ~rate > 1), and publishes the
 ground truth (`ground_truth/odom` in the `world` frame) for scoring.
 
+With /use_sim_time false it runs on the wall clock instead (~rate must then be
+1): no /clock, the route's time 0 at the wall time it starts. That is how the
+chair itself runs, and what `bench/stack` measures: /clock at 100 Hz into every
+node is a cost only the simulation has.
+
 It waits until every driver has opened its port (and the topics in
 ~wait_for_topics have subscribers, so a recorder misses nothing), runs the
 route, lets the filter settle for ~settle_s, and exits. ~faults (sim/faults.py)
@@ -43,7 +48,7 @@ SimulatorParameters = namedtuple('SimulatorParameters', [
     'route', 'seed', 'rate', 'step_s', 'clock_period_s', 'truth_rate_hz', 'settle_s', 'start_time_s',
     'encoder_port', 'imu_port', 'gps_port', 'encoder_baud', 'imu_baud', 'gps_baud', 'with_gps', 'geometry',
     'wheel_errors', 'imu_errors', 'gps_errors', 'world_frame', 'estimate_frame', 'wait_for_topics',
-    'wait_timeout_s', 'faults'])
+    'wait_timeout_s', 'faults', 'wall_clock'])
 
 
 def antenna_offset_from_urdf(urdf_xml, link):
@@ -160,9 +165,13 @@ def load_parameters(reader, get_param=rospy.get_param):
     else:
         error_defaults = (error_models.DEFAULT_WHEEL_ERRORS, error_models.DEFAULT_IMU_ERRORS,
                           error_models.DEFAULT_GPS_ERRORS)
+    wall_clock = not get_param('/use_sim_time', False)
+    rate = reader.number('rate', 1.0, minimum=0.01, maximum=100.0)
+    if wall_clock and rate != 1.0:
+        raise ParameterError('parameter ~rate: %g, but /use_sim_time is false: on the wall clock the route runs '
+                             'in real time (~rate 1); set /use_sim_time true for another rate' % rate)
     return SimulatorParameters(
-        route=route, seed=seed,
-        rate=reader.number('rate', 1.0, minimum=0.01, maximum=100.0),
+        route=route, seed=seed, rate=rate, wall_clock=wall_clock,
         step_s=reader.number('step_s', 0.005, minimum=1e-4, maximum=0.02),
         clock_period_s=reader.number('clock_period_s', 0.01, minimum=1e-4, maximum=0.1),
         truth_rate_hz=reader.number('truth_rate_hz', 50.0, minimum=1.0, maximum=1000.0),
@@ -273,13 +282,14 @@ class SimulatorNode(object):
         self.encoders = PacedPort(PtyDevice(p.encoder_port), p.encoder_baud)
         self.imu = PacedPort(PtyDevice(p.imu_port), p.imu_baud)
         self.gps = PacedPort(PtyDevice(p.gps_port), p.gps_baud) if self.simulator.with_gps else None
-        self.clock_publisher = rospy.Publisher('/clock', Clock, queue_size=10)
+        self.clock_publisher = None if p.wall_clock else rospy.Publisher('/clock', Clock, queue_size=10)
         self.truth_publisher = rospy.Publisher('ground_truth/odom', Odometry, queue_size=50)
         self.fault_publisher = rospy.Publisher('sim/fault_events', DiagnosticArray, queue_size=50)
         self.static_broadcaster = tf2_ros.StaticTransformBroadcaster()
         self.faults = FaultTimeline(p.faults)
         self.ports = {'encoders': self.encoders, 'imu': self.imu, 'gps': self.gps}
         self.jumped_back_s = 0.0  # how far every stamp lies behind the route's time (clock jumps)
+        self.start_time_s = p.start_time_s  # the stamp of the route's time 0 (on the wall clock: set by run())
 
     def close(self):
         """Unplugs every device: a name left behind would lead a driver still running to whichever
@@ -294,7 +304,7 @@ class SimulatorNode(object):
                 pass  # not empty: someone else's files
 
     def stamp(self):
-        return rospy.Time.from_sec(self.parameters.start_time_s + self.simulator.t_s - self.jumped_back_s)
+        return rospy.Time.from_sec(self.start_time_s + self.simulator.t_s - self.jumped_back_s)
 
     def apply_fault(self, phase, fault):
         simulator, port = self.simulator, self.ports.get(fault.device)
@@ -331,7 +341,8 @@ class SimulatorNode(object):
             self.publish_clock()
 
     def publish_clock(self):
-        self.clock_publisher.publish(Clock(clock=self.stamp()))
+        if self.clock_publisher is not None:
+            self.clock_publisher.publish(Clock(clock=self.stamp()))
 
     def wait_for_drivers(self):
         ports = [self.encoders, self.imu] + ([self.gps] if self.gps else [])
@@ -351,7 +362,8 @@ class SimulatorNode(object):
         with the master connects to the publishers afterwards, and what is published before that is lost
         (on a loaded machine the filter once missed the wheels' first 15 simulated seconds that way)."""
         # /clock too: a driver not yet connected to it reads time 0 and holds its data back.
-        topics = ['/clock'] + [rospy.resolve_name(t) for t in self.parameters.wait_for_topics]
+        topics = ([] if self.parameters.wall_clock else ['/clock']) + \
+            [rospy.resolve_name(t) for t in self.parameters.wait_for_topics]
         try:
             return topics_connected(rosgraph.Master(rospy.get_name()), topics)
         except Exception:  # master busy, a node restarting or going: ask again next time
@@ -366,8 +378,11 @@ class SimulatorNode(object):
     def run(self):
         p, simulator = self.parameters, self.simulator
         self.wait_for_drivers()
+        if p.wall_clock:
+            self.start_time_s = time.time()
         self.publish_world_frame()
-        rospy.loginfo('wheelchair_simulator: route %s, seed %d, %.1fx real time', p.route.name, p.seed, p.rate)
+        rospy.loginfo('wheelchair_simulator: route %s, seed %d, %.1fx real time%s', p.route.name, p.seed, p.rate,
+                      ' on the wall clock' if p.wall_clock else '')
         wall_start = time.monotonic()
         next_clock_s = next_truth_s = 0.0
         next_progress_s = 10.0
