@@ -10,6 +10,7 @@ from nav_msgs.msg import Odometry
 
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.parameters import ParameterError
+from wheelchair_localization.drivers.publishers import synchronous_publisher
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 
 EncoderOdometryParameters = namedtuple('EncoderOdometryParameters', [
@@ -71,10 +72,9 @@ class EncoderOdometryDriver(object):
         self.converter = EncoderOdometryConverter(parameters, on_boot=self._check_boot)
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
                                            fallback_port=parameters.fallback_port)
-        # Ten seconds of frames at the board's fastest 100 Hz: one read can carry a burst of them (after a
-        # stall, a replug), and rospy drops the oldest beyond the queue while its sending thread is held up
-        # (with 50, a loaded machine lost 1 to 6 of a burst of 100 in the pty rostest).
-        self.publisher = rospy.Publisher('wheel/odom', Odometry, queue_size=1000)
+        # Synchronous, in the read loop (publishers.py): a burst of frames (after a stall, a replug) cannot
+        # overflow a queue (rospy's queue of 50 lost 1 to 6 of a burst of 100 on a loaded machine).
+        self.publisher = synchronous_publisher('wheel/odom', Odometry)
         self.tf_broadcaster = None
         if parameters.publish_tf:
             import tf2_ros  # only then: it costs every driver 5 MB (issue 17)

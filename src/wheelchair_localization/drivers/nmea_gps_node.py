@@ -10,6 +10,7 @@ from geometry_msgs.msg import TwistWithCovarianceStamped
 from sensor_msgs.msg import NavSatFix, TimeReference
 
 from wheelchair_localization.drivers import node_support
+from wheelchair_localization.drivers.publishers import synchronous_publisher
 from wheelchair_localization.drivers.nmea_gps_converter import NmeaGpsConverter
 from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX
 from wheelchair_localization.protocols.nmea import sirf_switch_to_nmea_command
@@ -48,9 +49,9 @@ class NmeaGpsDriver(object):
     def __init__(self, parameters):
         self.parameters = parameters
         self.converter = NmeaGpsConverter(parameters)
-        self.fix_publisher = rospy.Publisher('fix', NavSatFix, queue_size=10)
-        self.velocity_publisher = rospy.Publisher('vel', TwistWithCovarianceStamped, queue_size=10)
-        self.time_publisher = rospy.Publisher('time_reference', TimeReference, queue_size=10)
+        self.fix_publisher = synchronous_publisher('fix', NavSatFix)
+        self.velocity_publisher = synchronous_publisher('vel', TwistWithCovarianceStamped)
+        self.time_publisher = synchronous_publisher('time_reference', TimeReference)
         # A line at a time: NMEA sentences end in '\n', SiRF binary messages in 0xB0 0xB3 (serial_link.py).
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
                                            fallback_port=parameters.fallback_port, line_ends=b'\n' + SIRF_END)

@@ -12,6 +12,7 @@ from wheelchair_localization.calibration import calibration_file
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.parameters import ParameterError
+from wheelchair_localization.drivers.publishers import synchronous_publisher
 from wheelchair_localization.protocols import anpp
 
 OrientusParameters = namedtuple('OrientusParameters', [
@@ -91,11 +92,9 @@ class OrientusDriver(object):
     def __init__(self, parameters):
         self.parameters = parameters
         self.converter = OrientusConverter(parameters, on_refused=self._on_refused)
-        # A second of samples at the device's 1 kHz: one serial read can carry a burst of them, and rospy
-        # drops the oldest beyond the queue while its sending thread is held up (a loaded machine lost 6 of
-        # 282 with 100).
-        self.imu_publisher = rospy.Publisher('imu/data', Imu, queue_size=1000)
-        self.mag_publisher = rospy.Publisher('imu/mag', MagneticField, queue_size=1000)
+        # Synchronous, in the read loop (publishers.py): no queue to overflow when a read carries a burst.
+        self.imu_publisher = synchronous_publisher('imu/data', Imu)
+        self.mag_publisher = synchronous_publisher('imu/mag', MagneticField)
         self.link = node_support.open_link(parameters.port, parameters.baud, on_connect=self._on_connect,
                                            fallback_port=parameters.fallback_port)
         self.published = 0
