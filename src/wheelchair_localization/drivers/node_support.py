@@ -10,10 +10,10 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
 from wheelchair_localization.drivers.serial_link import SerialLink
 
-# How often (wall s) the read loop runs its idle work. diagnostic_updater's update() asks the parameter
-# server's cache for its period on every call: run on every read, it took a quarter to a third of each
-# driver's CPU (py-spy, the simulated outdoor chair), for diagnostics published once a second.
-IDLE_PERIOD_S = 0.1
+# How often (wall s) the read loop runs its idle work: the diagnostics, published once a diagnostic_period
+# (1 s by default), so late by at most a quarter of it. A quiet device wakes the loop this often and no more
+# (a 10 Hz idle loop alone costs a rospy node 0.16% of a core here, against 0.07% asleep).
+IDLE_PERIOD_S = 0.25
 
 
 def run_driver(node_name, load_parameters, driver_class):

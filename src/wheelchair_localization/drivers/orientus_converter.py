@@ -35,9 +35,10 @@ class OrientusConverter(object):
     def discard_partial(self):
         self.decoder.discard_partial()
 
-    def feed(self, data, stamp):
+    def feed(self, data, stamp, magnetic_wanted=True):
         """(imu messages, magnetic field messages) the bytes complete, stamped `stamp`; with stamp None (no
-        clock yet) the packets still update the device's state but no message is made."""
+        clock yet) the packets still update the device's state but no message is made. magnetic_wanted False
+        (nobody subscribes imu/mag): no magnetic field message is made."""
         imu_messages, magnetic_messages = [], []
         for packet in self.decoder.feed(data):
             record = self.interpreter.interpret(packet)
@@ -54,7 +55,7 @@ class OrientusConverter(object):
                 continue
             if sample is not None:
                 imu_messages.append(self.imu_message(sample, stamp))
-            if magnetic is not None:
+            if magnetic is not None and magnetic_wanted:
                 magnetic_messages.append(self.magnetic_message(magnetic, stamp))
         return imu_messages, magnetic_messages
 

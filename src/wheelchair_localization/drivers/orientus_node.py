@@ -112,7 +112,8 @@ class OrientusDriver(object):
         rospy.logwarn('orientus refused packet %d (result %d)', packet_id, result)
 
     def on_bytes(self, data):
-        imu_messages, magnetic_messages = self.converter.feed(data, self.clock.stamp())
+        imu_messages, magnetic_messages = self.converter.feed(
+            data, self.clock.stamp(), magnetic_wanted=self.mag_publisher.get_num_connections() > 0)
         for message in imu_messages:
             self.imu_publisher.publish(message)
         self.published += len(imu_messages)
