@@ -81,8 +81,11 @@ def main(argv=None):
         runs = [{label: run.filters[label].ate_m for label in run.filters} for run in results]
         checks = accuracy_targets.chair_against_baseline(family, runs)
         if 'chair + GPS' in results[0].filters:
-            print('  chair + GPS / chair without, per run: ' + ' '.join(
-                '%.2f' % (run['chair + GPS'] / run['chair']) for run in runs))
+            # Per run with its seed, so that a world where GPS or the model hurts can be named and rerun.
+            print('  per run (seed: chair + GPS / chair without, chair + GPS / baseline + GPS): ' + ' '.join(
+                '%d: %.2f %.2f' % (result.seed, run['chair + GPS'] / run['chair'],
+                                   run['chair + GPS'] / run['baseline + GPS'])
+                for result, run in zip(results, runs)))
             checks += accuracy_targets.chair_against_baseline(family, runs, 'chair + GPS', 'baseline + GPS')
             checks += accuracy_targets.gps_against_no_gps(family, runs, family in LONG_FAMILIES)
         for check in checks:
