@@ -3,7 +3,6 @@ degenerate inputs refused with a reason, the CLI's YAML loaded by the driver,
 and the calibration written into an (emulated) Orientus over a real pty and
 read back."""
 import math
-import os
 import threading
 
 import numpy as np

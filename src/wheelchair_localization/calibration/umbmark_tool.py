@@ -8,7 +8,6 @@ import math
 import os
 import shutil
 import sys
-from collections import OrderedDict
 
 import yaml
 

@@ -5,7 +5,6 @@ sends sensor_msgs/Imu at a fixed rate for a fixed count; its CPU time (all its t
 in percent of a core is printed, at 100 Hz and 1 kHz, both ways in turns, each figure the median of the
 runs. The queued way is the baseline measured in the same run."""
 import argparse
-import os
 import statistics
 import subprocess
 import sys

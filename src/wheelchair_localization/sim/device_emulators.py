@@ -11,7 +11,7 @@ from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.protocols import anpp, anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors, SystemState
 from wheelchair_localization.sim import terrain
-from wheelchair_localization.sim.error_models import EventProcess, GaussMarkov, MagneticDisturbance
+from wheelchair_localization.sim.error_models import EventProcess, MagneticDisturbance
 
 GRAVITY_MPS2 = 9.80665
 
