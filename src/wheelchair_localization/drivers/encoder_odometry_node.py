@@ -124,7 +124,7 @@ class EncoderOdometryDriver(object):
         return stat
 
     def spin(self):
-        node_support.read_loop(self.link, self.on_bytes, self.updater.update)
+        node_support.read_loop(self.link, self.on_bytes, self.updater)
 
 
 def main():

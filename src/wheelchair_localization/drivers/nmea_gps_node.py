@@ -115,7 +115,7 @@ class NmeaGpsDriver(object):
         return stat
 
     def spin(self):
-        node_support.read_loop(self.link, self.on_bytes, self.updater.update)
+        node_support.read_loop(self.link, self.on_bytes, self.updater)
 
 
 def main():

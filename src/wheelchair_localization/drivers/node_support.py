@@ -29,10 +29,15 @@ def run_driver(node_name, load_parameters, driver_class):
     driver.spin()
 
 
+# How often a driver looks for its absent device: it is opened within this of its return.
+ABSENT_CHECK_S = 0.05
+
+
 def open_link(port, baud, on_connect=None, fallback_port='', line_ends=b''):
     # A quiet device wakes the loop once per idle period (diagnostics), not more often.
     return SerialLink(port, baud, read_timeout_s=IDLE_PERIOD_S, on_connect=on_connect, log_info=rospy.loginfo,
-                      log_warn=rospy.logwarn, fallback_port=fallback_port, line_ends=line_ends)
+                      log_warn=rospy.logwarn, fallback_port=fallback_port, line_ends=line_ends,
+                      absent_check_s=ABSENT_CHECK_S)
 
 
 class ClockJumpSafeUpdater(diagnostic_updater.Updater):
@@ -111,16 +116,21 @@ def report_link(stat, link, clock=None):
 
 
 
-def read_loop(link, on_bytes, on_idle, clock=time.monotonic):
-    """Feeds the link's bytes to on_bytes until shutdown; on_idle (diagnostics, timeouts) runs at most every
-    IDLE_PERIOD_S. The link waits up to its read timeout, so this loop never spins when the device is quiet."""
+def read_loop(link, on_bytes, updater, clock=time.monotonic):
+    """Feeds the link's bytes to on_bytes until shutdown. The diagnostics (`updater`) are updated at most every
+    IDLE_PERIOD_S, and published at once when the device is lost or found again (not a diagnostic period
+    later). The link waits up to its read timeout, so this loop never spins when the device is quiet."""
     next_idle_s = clock()
+    link_state = (link.connects, link.disconnects)
     while not rospy.is_shutdown():
         data = link.read()
         if data:
             on_bytes(data)
+        if (link.connects, link.disconnects) != link_state:
+            link_state = (link.connects, link.disconnects)
+            updater.force_update()
         now_s = clock()
         if now_s >= next_idle_s:
-            on_idle()
+            updater.update()
             next_idle_s = now_s + IDLE_PERIOD_S
     link.close()

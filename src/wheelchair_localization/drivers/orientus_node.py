@@ -151,7 +151,7 @@ class OrientusDriver(object):
         return stat
 
     def spin(self):
-        node_support.read_loop(self.link, self.on_bytes, self.updater.update)
+        node_support.read_loop(self.link, self.on_bytes, self.updater)
 
 
 def main():

@@ -63,7 +63,7 @@ def _set_line_mode(fd, line_ends):
 class SerialLink(object):
     def __init__(self, port, baud, read_timeout_s=0.1, backoff_initial_s=0.1, backoff_max_s=5.0,
                  on_connect=None, log_info=None, log_warn=None, clock=time.monotonic, fallback_port='',
-                 line_ends=b''):
+                 line_ends=b'', absent_check_s=None):
         self.line_ends = _check_line_ends(line_ends)
         self.requested_port = port
         self.fallback_port = fallback_port
@@ -71,6 +71,8 @@ class SerialLink(object):
         self._stable_name_seen = False
         self.baud = baud
         self.read_timeout_s = read_timeout_s
+        # How often an absent or unopenable device is looked for (a stat; only while it is away).
+        self.absent_check_s = read_timeout_s if absent_check_s is None else absent_check_s
         self.backoff_initial_s = backoff_initial_s
         self.backoff_max_s = backoff_max_s
         self.on_connect = on_connect
@@ -119,7 +121,7 @@ class SerialLink(object):
             self._present = False
             self.absent_checks += 1
             self.last_error = 'no such device: %s' % self.port
-            time.sleep(self.read_timeout_s)
+            time.sleep(self.absent_check_s)
             return False
         if self._present is False:
             # It has just come back: open it now, not when a backoff begun while it was away ends.
@@ -128,7 +130,7 @@ class SerialLink(object):
         self._present = True
         now = self._clock()
         if now < self._next_attempt_s:
-            time.sleep(min(self.read_timeout_s, self._next_attempt_s - now))
+            time.sleep(min(self.absent_check_s, self._next_attempt_s - now))
             return False
         try:
             # Exclusive (an flock): a second driver, or a process left over on a name that now leads to
