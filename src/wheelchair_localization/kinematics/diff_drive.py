@@ -25,11 +25,20 @@ _SMALL_TURN_RAD = 1e-6
 MotionStep = namedtuple('MotionStep', 'left_m right_m distance_m heading_change_rad')
 
 
-def _congruence(jacobian, covariance):
-    """J C J^T for small matrices as lists of rows."""
-    jc = [[sum(row[k] * covariance[k][j] for k in range(len(covariance))) for j in range(len(covariance))]
-          for row in jacobian]
-    return [[sum(a[k] * b[k] for k in range(len(b))) for b in jacobian] for a in jc]
+def _pose_step_propagated(covariance, a, b):
+    """F P F^T for a pose step's Jacobian F = [[1, 0, a], [0, 1, b], [0, 0, 1]] (P symmetric, as rows)."""
+    (p00, p01, p02), (_, p11, p12), (_, _, p22) = covariance
+    q02 = p02 + a * p22
+    q12 = p12 + b * p22
+    return [[p00 + a * (p02 + q02), p01 + a * p12 + b * q02, q02],
+            [p01 + a * p12 + b * q02, p11 + b * (p12 + q12), q12],
+            [q02, q12, p22]]
+
+
+def _spread(columns, variances):
+    """J diag(variances) J^T from J's columns, one per independent source (here the two wheels)."""
+    size = len(columns[0])
+    return [[sum(v * c[i] * c[j] for c, v in zip(columns, variances)) for j in range(size)] for i in range(size)]
 
 
 def _add(a, b):
@@ -112,10 +121,11 @@ class DiffDriveOdometry(object):
         # Each step is the difference of two readings, each uniform within one count.
         return self.geometry.metres_per_count ** 2 / 6.0
 
-    def wheel_step_covariance(self, step):
+    def wheel_step_variances(self, step):
+        """The (left, right) travel variances (m^2) of one step: independent, so the covariance is diagonal."""
         quantisation = self.quantisation_variance_m2()
-        return _diagonal([self.left_variance_per_m * abs(step.left_m) + quantisation,
-                        self.right_variance_per_m * abs(step.right_m) + quantisation])
+        return (self.left_variance_per_m * abs(step.left_m) + quantisation,
+                self.right_variance_per_m * abs(step.right_m) + quantisation)
 
     def update(self, left_counts, right_counts, dt_s):
         """Integrates one step of counts over dt_s seconds; returns the MotionStep."""
@@ -132,17 +142,12 @@ class DiffDriveOdometry(object):
             dy = -radius_m * (math.cos(heading + dtheta) - math.cos(heading))
         # Jacobians of the midpoint form, accurate to first order for either branch.
         cos_mid, sin_mid = math.cos(mid), math.sin(mid)
-        pose_jacobian = [[1.0, 0.0, -ds * sin_mid],
-                         [0.0, 1.0, ds * cos_mid],
-                         [0.0, 0.0, 1.0]]
-        d_ds = (0.5, 0.5)  # of (left, right)
-        d_dtheta = (-1.0 / base_m, 1.0 / base_m)
-        wheel_jacobian = [[cos_mid * a - 0.5 * ds * sin_mid * b for a, b in zip(d_ds, d_dtheta)],
-                          [sin_mid * a + 0.5 * ds * cos_mid * b for a, b in zip(d_ds, d_dtheta)],
-                          list(d_dtheta)]
-        wheel_covariance = self.wheel_step_covariance(step)
-        self.covariance = _add(_congruence(pose_jacobian, self.covariance),
-                               _congruence(wheel_jacobian, wheel_covariance))
+        wheel_variances = self.wheel_step_variances(step)
+        # Each wheel's travel moves distance by 1/2 and heading by -+1/base: its column of the Jacobian.
+        wheel_columns = [(cos_mid * 0.5 - 0.5 * ds * sin_mid * turn, sin_mid * 0.5 + 0.5 * ds * cos_mid * turn, turn)
+                         for turn in (-1.0 / base_m, 1.0 / base_m)]
+        self.covariance = _add(_pose_step_propagated(self.covariance, -ds * sin_mid, ds * cos_mid),
+                               _spread(wheel_columns, wheel_variances))
         self.x_m += dx
         self.y_m += dy
         self.heading_rad = math.atan2(math.sin(heading + dtheta), math.cos(heading + dtheta))
@@ -150,6 +155,6 @@ class DiffDriveOdometry(object):
         if dt_s > 0:
             self.linear_velocity_mps = ds / dt_s
             self.angular_velocity_radps = dtheta / dt_s
-            velocity_jacobian = [[v / dt_s for v in d_ds], [v / dt_s for v in d_dtheta]]
-            self.velocity_covariance = _congruence(velocity_jacobian, wheel_covariance)
+            velocity_columns = [(0.5 / dt_s, turn / dt_s) for turn in (-1.0 / base_m, 1.0 / base_m)]
+            self.velocity_covariance = _spread(velocity_columns, wheel_variances)
         return step
