@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""The drivers' synchronous publishers over a real master: a subscriber that connects and then never
-reads (a raw TCPROS client with a small receive buffer) is dropped once its socket is full and a write
-has waited the send timeout; a healthy subscriber keeps receiving throughout, and no publish() is held
-up for long. Without the timeout the publishing loop would block for good (the test's deadline)."""
+"""The drivers' synchronous publishers over a real master: a subscriber that connects and then stops
+reading (a raw TCPROS client with a small receive buffer) holds nothing up: once its socket is full it
+misses messages (counted) while a healthy subscriber keeps receiving, no publish() waits, and its
+connection stays; when it reads again its stream is intact (whole TCPROS frames) and fresh messages
+arrive (rospy subscribers never reconnect to a publisher that closed on them, so closing would blind them).
+Without the guard the publishing loop would block for good (the test's deadline)."""
 import socket
+import threading
 import time
 import unittest
 import xmlrpc.client
@@ -13,7 +16,7 @@ import rospy
 from std_msgs.msg import String
 
 import junit_runner
-from wheelchair_localization.drivers.publishers import SEND_TIMEOUT_S, synchronous_publisher
+from wheelchair_localization.drivers.publishers import synchronous_publisher
 
 TOPIC = '/driver_publishers_test'
 PAYLOAD = 'x' * 20000  # big messages fill the stalled socket's buffers within a second
@@ -38,8 +41,32 @@ def stalled_subscriber(topic):
     return sock
 
 
-class StalledSubscriberIsDropped(unittest.TestCase):
-    def test_stalled_subscriber_is_dropped_and_the_healthy_one_served(self):
+def read_frames(sock, payload_bytes, timeout_s):
+    """Reads the stalled client's stream for timeout_s: (the arrival time of each whole frame, how many frames
+    were not a String of payload_bytes) - a frame cut by a skipped or partial write would show as the latter."""
+    sock.settimeout(0.2)
+    buffer, arrivals, bad = b'', [], 0
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            chunk = sock.recv(65536)
+        except socket.timeout:
+            continue
+        if not chunk:
+            break
+        buffer += chunk
+        while len(buffer) >= 4:
+            length = int.from_bytes(buffer[:4], 'little')
+            if len(buffer) < 4 + length:
+                break
+            frame, buffer = buffer[4:4 + length], buffer[4 + length:]
+            arrivals.append(time.monotonic())
+            bad += int(length != 4 + payload_bytes or int.from_bytes(frame[:4], 'little') != payload_bytes)
+    return arrivals, bad
+
+
+class StalledSubscriberIsSkipped(unittest.TestCase):
+    def test_stalled_subscriber_is_skipped_not_waited_for_and_served_again_when_it_reads(self):
         publisher = synchronous_publisher(TOPIC, String)
         received = []
         rospy.Subscriber(TOPIC, String, lambda message: received.append(time.monotonic()), queue_size=100)
@@ -51,28 +78,46 @@ class StalledSubscriberIsDropped(unittest.TestCase):
         while publisher.get_num_connections() < 2 and time.monotonic() < deadline:
             time.sleep(0.05)
         self.assertEqual(publisher.get_num_connections(), 2, 'the stalled subscriber never connected')
-        self.assertEqual(publisher.send_timeout_listener.sockets_timed, 2)
+        guard = publisher.subscriber_guard
+        self.assertEqual(guard.guarded, 2)
 
-        longest_publish_s, dropped_at = 0.0, None
+        longest_publish_s = 0.0
         deadline = time.monotonic() + 30.0
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and guard.messages_skipped < 200:
             start = time.monotonic()
             publisher.publish(String(data=PAYLOAD))
             longest_publish_s = max(longest_publish_s, time.monotonic() - start)
-            if dropped_at is None and publisher.get_num_connections() == 1:
-                dropped_at = time.monotonic()
-            if dropped_at is not None and time.monotonic() > dropped_at + 1.0:
-                break
             time.sleep(0.002)
-        stalled.close()
-        self.assertIsNotNone(dropped_at, 'the stalled subscriber was never dropped')
-        # One write waited the timeout; the bound is loose on purpose (a loaded machine), but far below
-        # "for good".
-        self.assertLess(longest_publish_s, SEND_TIMEOUT_S + 5.0)
-        served_after = [t for t in received if t > dropped_at + 0.2]
-        self.assertGreater(len(served_after), 10, 'the healthy subscriber was not served after the drop')
+        self.assertGreaterEqual(guard.messages_skipped, 200, 'the stalled subscriber\'s socket never filled')
+        self.assertEqual(publisher.get_num_connections(), 2, 'the stalled subscriber was dropped')
+        # No write waited for the stalled one (the bound is loose on purpose: a loaded machine).
+        self.assertLess(longest_publish_s, 2.0)
+        stalled_since = time.monotonic() - 1.0
+        self.assertGreater(len([t for t in received if t > stalled_since]), 10,
+                           'the healthy subscriber was not served while the other stalled')
+
+        # It reads again: what was queued drains, then new messages keep coming, every frame whole.
+        sending = [True]
+
+        def keep_publishing():
+            while sending[0]:
+                publisher.publish(String(data=PAYLOAD))
+                time.sleep(0.01)
+        sender = threading.Thread(target=keep_publishing)
+        sender.start()
+        reading_from = time.monotonic()
+        try:
+            arrivals, bad = read_frames(stalled, len(PAYLOAD), 5.0)
+        finally:
+            sending[0] = False
+            sender.join()
+            stalled.close()
+        self.assertEqual(bad, 0, 'a frame was cut')
+        # What was queued drains within the first seconds; after them, fresh messages (100 a second sent).
+        self.assertGreater(len([t for t in arrivals if t > reading_from + 3.0]), 50,
+                           'no fresh messages once it read again')
 
 
 if __name__ == '__main__':
     rospy.init_node('driver_publishers_test')
-    junit_runner.run(StalledSubscriberIsDropped, 'driver_publishers')
+    junit_runner.run(StalledSubscriberIsSkipped, 'driver_publishers')

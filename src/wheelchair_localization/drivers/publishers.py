@@ -1,35 +1,34 @@
-"""How the drivers publish: synchronously, in the read loop, with a send timeout on every subscriber.
+"""How the drivers publish: synchronously, in the read loop, never waiting for a subscriber that does not read.
 
 rospy's queued publishing (queue_size=N) hands each message to a sending thread per subscriber and then
 calls time.sleep(0) to let it run: per message and subscriber a thread switch and a system call. For a
-driver that publishes at 50 Hz to 1 kHz that was most of its CPU: 375 against 140-180 us per IMU message
-with two C++ subscribers at 100 Hz, 203 against 74-83 us at 1 kHz (bench figures in the README).
-Synchronous publishing (queue_size=None) writes to each subscriber's socket in the caller's thread.
+driver that publishes at 50 Hz to 1 kHz that was most of its CPU (bench/publish: 278 against 149 us per IMU
+message with two C++ subscribers at 100 Hz, 147 against 69 us at 1 kHz; README). Synchronous publishing
+(queue_size=None) writes to each subscriber's socket in the caller's thread.
 
 Its risk is a subscriber that stops reading (a process stopped in a debugger, a laptop's rviz on a
-wireless link that went away): once the socket's buffers are full (a few hundred kB at least: seconds
-of IMU data), a blocking write would hold up the read loop and with it every other subscriber. So each
-subscriber's socket gets a send timeout: a write that cannot complete within SEND_TIMEOUT_S raises, and
-rospy closes and drops that one connection (its subscriber reconnects by itself, as roscpp and rospy
-subscribers do); the read loop has been held up at most SEND_TIMEOUT_S, within what the kernel buffers
-of a serial port (a tty keeps some 64 kB: 0.8 s of the Orientus at 1 kHz), so no byte is lost.
+wireless link that went away): once its socket's buffers are full (hundreds of kB: seconds of IMU data),
+a blocking write would hold up the read loop and with it every other subscriber. So each subscriber's
+socket is written without waiting (MSG_DONTWAIT): a message that finds no room at all is skipped for that
+subscriber (counted: `messages_skipped`), as rospy's queue would have dropped its oldest; the rest of a
+message only partly taken is kept and sent first next time (the stream stays whole TCPROS frames), and
+while it waits, new messages are skipped. The connection stays: rospy subscribers never reconnect to a
+publisher that closed on them (roscpp's do), so closing it would leave a rospy subscriber blind for good.
+Once the subscriber reads again it gets every message from then on.
 
-This reaches into rospy's publisher internals (the connections' sockets) in one place, guarded: where
-they are not found, publishing stays synchronous without the timeout, and the node says so once."""
+This reaches into rospy's publisher internals (each connection's socket and write_data) in one place,
+guarded: where they are not found, publishing stays synchronous without the guard, and the node says so."""
+import socket
 import warnings
 
 import rospy
 
-# The longest a stalled subscriber may hold up a driver's read loop (see above).
-SEND_TIMEOUT_S = 0.2
+class _SubscriberGuard(rospy.SubscribeListener):
+    """Gives each new subscriber connection a write that never waits (see above)."""
 
-
-class _SendTimeoutListener(rospy.SubscribeListener):
-    """Gives each new subscriber connection's socket the send timeout."""
-
-    def __init__(self, timeout_s):
-        self.timeout_s = timeout_s
-        self.sockets_timed = 0
+    def __init__(self):
+        self.guarded = 0
+        self.messages_skipped = 0
         self._warned = False
 
     def peer_subscribe(self, topic_name, topic_publish, peer_publish):
@@ -45,28 +44,57 @@ class _SendTimeoutListener(rospy.SubscribeListener):
             self._warn(topic_name)
             return
         for connection in list(connections):
+            if getattr(connection, '_wheelchair_guarded', False):
+                continue
             sock = getattr(connection, 'socket', None)
-            if sock is None or not hasattr(sock, 'settimeout'):
+            if sock is None or not hasattr(sock, 'send') or not hasattr(connection, 'write_data'):
                 self._warn(topic_name)
                 continue
-            if sock.gettimeout() is None:
-                sock.settimeout(self.timeout_s)
-                self.sockets_timed += 1
+            connection.write_data = self._write_without_waiting(connection, sock)
+            connection._wheelchair_guarded = True
+            self.guarded += 1
+
+    def _write_without_waiting(self, connection, sock):
+        pending = [b'']  # the unsent rest of a message the socket took only part of
+
+        def send_what_fits(data):
+            try:
+                return sock.send(data, socket.MSG_DONTWAIT)
+            except (BlockingIOError, InterruptedError):
+                return 0
+
+        def write_data(data):
+            # Errors other than a full socket (the subscriber went: EPIPE, ECONNRESET) propagate, and
+            # rospy closes and removes this connection, as its own write would.
+            if pending[0]:
+                pending[0] = pending[0][send_what_fits(pending[0]):]
+                if pending[0]:
+                    self.messages_skipped += 1
+                    return True
+            sent = send_what_fits(data)
+            if sent == 0:
+                self.messages_skipped += 1
+                return True
+            pending[0] = data[sent:]
+            connection.stat_bytes = getattr(connection, 'stat_bytes', 0) + len(data)
+            connection.stat_num_msg = getattr(connection, 'stat_num_msg', 0) + 1
+            return True
+        return write_data
 
     def _warn(self, topic_name):
         if not self._warned:
             self._warned = True
-            rospy.logwarn('%s: cannot give subscriber connections a send timeout in this rospy; a subscriber '
-                          'that stops reading will hold up this driver once its socket is full', topic_name)
+            rospy.logwarn('%s: cannot guard subscriber connections in this rospy; a subscriber that stops '
+                          'reading will hold up this driver once its socket is full', topic_name)
 
 
-def synchronous_publisher(topic, message_class, send_timeout_s=SEND_TIMEOUT_S):
-    """A rospy Publisher that writes in the caller's thread, each subscriber's socket with a send timeout."""
-    listener = _SendTimeoutListener(send_timeout_s)
+def synchronous_publisher(topic, message_class):
+    """A rospy Publisher that writes in the caller's thread and skips subscribers that cannot take more."""
+    guard = _SubscriberGuard()
     with warnings.catch_warnings():
         # rospy warns about queue_size=None as if it had been forgotten; here it is chosen (see above).
         warnings.simplefilter('ignore', SyntaxWarning)
-        publisher = rospy.Publisher(topic, message_class, queue_size=None, subscriber_listener=listener)
-    listener.apply(publisher.impl, publisher.resolved_name)  # any that connected before the listener was added
-    publisher.send_timeout_listener = listener
+        publisher = rospy.Publisher(topic, message_class, queue_size=None, subscriber_listener=guard)
+    guard.apply(publisher.impl, publisher.resolved_name)  # any that connected before the listener was added
+    publisher.subscriber_guard = guard
     return publisher
