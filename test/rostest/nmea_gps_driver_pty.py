@@ -77,6 +77,9 @@ class NmeaGpsOverPty(unittest.TestCase):
                         self.times.wait_for_count(time_count + 1))
         self.assertAlmostEqual(self.velocities.last().twist.twist.linear.x, 5.0 * 1852 / 3600, places=6)
         self.assertAlmostEqual(self.times.last().time_ref.to_sec(), 1797249600.0, places=3)  # 2026-12-14 12:00 UTC
+        # Every subscriber here reads: nothing skipped, and the count is reported.
+        self.assertTrue(self.diagnostics.wait_for_value(
+            'gps', 'messages skipped for a subscriber not reading (/fix)', lambda v: v == '0', 5.0))
 
     def test_3_sirf_binary_is_answered_with_switch_to_nmea(self):
         # A receiver left in SiRF binary mode: the driver tells it to speak NMEA again.

@@ -10,7 +10,7 @@ from nav_msgs.msg import Odometry
 
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.parameters import ParameterError
-from wheelchair_localization.drivers.publishers import synchronous_publisher
+from wheelchair_localization.drivers.publishers import skipped_counts, synchronous_publisher
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 
 EncoderOdometryParameters = namedtuple('EncoderOdometryParameters', [
@@ -121,6 +121,7 @@ class EncoderOdometryDriver(object):
                             ('implausible deltas', tracker.implausible), ('long gaps', tracker.long_gaps),
                             ('odometry published', self.published),
                             ('distance travelled (m)', '%.3f' % self.converter.odometry.distance_m)))
+        node_support.add_counts(stat, skipped_counts((self.publisher,)))
         return stat
 
     def spin(self):

@@ -10,7 +10,7 @@ from geometry_msgs.msg import TwistWithCovarianceStamped
 from sensor_msgs.msg import NavSatFix, TimeReference
 
 from wheelchair_localization.drivers import node_support
-from wheelchair_localization.drivers.publishers import synchronous_publisher
+from wheelchair_localization.drivers.publishers import skipped_counts, synchronous_publisher
 from wheelchair_localization.drivers.nmea_gps_converter import NmeaGpsConverter
 from wheelchair_localization.gps.fix_assembly import STATUS_NO_FIX
 from wheelchair_localization.protocols.nmea import sirf_switch_to_nmea_command
@@ -112,6 +112,8 @@ class NmeaGpsDriver(object):
                             ('invalid fixes', assembler.invalid_fixes),
                             ('fixes from RMC/GLL (epoch without a good GGA)', assembler.fixes_without_gga),
                             ('fix messages', self.published_fixes)))
+        node_support.add_counts(stat, skipped_counts((self.fix_publisher, self.velocity_publisher,
+                                                      self.time_publisher)))
         return stat
 
     def spin(self):

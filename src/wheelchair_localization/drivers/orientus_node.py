@@ -12,7 +12,7 @@ from wheelchair_localization.calibration import calibration_file
 from wheelchair_localization.drivers import node_support
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.parameters import ParameterError
-from wheelchair_localization.drivers.publishers import synchronous_publisher
+from wheelchair_localization.drivers.publishers import skipped_counts, synchronous_publisher
 from wheelchair_localization.protocols import anpp
 
 OrientusParameters = namedtuple('OrientusParameters', [
@@ -148,6 +148,7 @@ class OrientusDriver(object):
                             ('dropped: orientation not initialised', assembler.dropped_not_initialised),
                             ('dropped: not finite', assembler.dropped_not_finite),
                             ('magnetometer samples dropped', assembler.magnetic_dropped)))
+        node_support.add_counts(stat, skipped_counts((self.imu_publisher, self.mag_publisher)))
         return stat
 
     def spin(self):

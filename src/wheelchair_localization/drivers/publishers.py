@@ -26,7 +26,8 @@ import rospy
 class _SubscriberGuard(rospy.SubscribeListener):
     """Gives each new subscriber connection a write that never waits (see above)."""
 
-    def __init__(self):
+    def __init__(self, topic):
+        self.topic = topic
         self.guarded = 0
         self.messages_skipped = 0
         self._warned = False
@@ -69,17 +70,22 @@ class _SubscriberGuard(rospy.SubscribeListener):
             if pending[0]:
                 pending[0] = pending[0][send_what_fits(pending[0]):]
                 if pending[0]:
-                    self.messages_skipped += 1
+                    self._skipped()
                     return True
             sent = send_what_fits(data)
             if sent == 0:
-                self.messages_skipped += 1
+                self._skipped()
                 return True
             pending[0] = data[sent:]
             connection.stat_bytes = getattr(connection, 'stat_bytes', 0) + len(data)
             connection.stat_num_msg = getattr(connection, 'stat_num_msg', 0) + 1
             return True
         return write_data
+
+    def _skipped(self):
+        self.messages_skipped += 1
+        rospy.logwarn_throttle(10.0, '%s: a subscriber is not reading; %d messages skipped for it so far' % (
+            self.topic, self.messages_skipped))
 
     def _warn(self, topic_name):
         if not self._warned:
@@ -90,7 +96,7 @@ class _SubscriberGuard(rospy.SubscribeListener):
 
 def synchronous_publisher(topic, message_class):
     """A rospy Publisher that writes in the caller's thread and skips subscribers that cannot take more."""
-    guard = _SubscriberGuard()
+    guard = _SubscriberGuard(topic)
     with warnings.catch_warnings():
         # rospy warns about queue_size=None as if it had been forgotten; here it is chosen (see above).
         warnings.simplefilter('ignore', SyntaxWarning)
@@ -98,3 +104,9 @@ def synchronous_publisher(topic, message_class):
     guard.apply(publisher.impl, publisher.resolved_name)  # any that connected before the listener was added
     publisher.subscriber_guard = guard
     return publisher
+
+
+def skipped_counts(publishers):
+    """(name, count) for the diagnostics: the messages each publisher skipped for subscribers not reading."""
+    return [('messages skipped for a subscriber not reading (%s)' % p.resolved_name,
+             getattr(getattr(p, 'subscriber_guard', None), 'messages_skipped', 0)) for p in publishers]
