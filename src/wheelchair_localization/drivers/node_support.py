@@ -115,7 +115,6 @@ def report_link(stat, link, clock=None):
     return True
 
 
-
 def read_loop(link, on_bytes, updater, clock=time.monotonic):
     """Feeds the link's bytes to on_bytes until shutdown. The diagnostics (`updater`) are updated at most every
     IDLE_PERIOD_S, and published at once when the device is lost or found again (not a diagnostic period

@@ -109,4 +109,4 @@ def synchronous_publisher(topic, message_class):
 def skipped_counts(publishers):
     """(name, count) for the diagnostics: the messages each publisher skipped for subscribers not reading."""
     return [('messages skipped for a subscriber not reading (%s)' % p.resolved_name,
-             getattr(getattr(p, 'subscriber_guard', None), 'messages_skipped', 0)) for p in publishers]
+             p.subscriber_guard.messages_skipped) for p in publishers]
