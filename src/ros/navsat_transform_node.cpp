@@ -9,26 +9,35 @@ namespace ros_interface
 
 NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
                                          const NavSatParameters& parameters)
-  : engine_(parameters)
+  : engine_(parameters), cycles_(nh, parameters.frequency_hz, [this](const ros::Time&, const ros::Time&) { cycle(); })
 {
-  imu_subscriber_ = nh.subscribe("imu/data", 10, &NavSatTransformNode::onImu, this);
-  fix_subscriber_ = nh.subscribe("gps/fix", 10, &NavSatTransformNode::onFix, this);
-  odometry_subscriber_ = nh.subscribe("odometry/filtered", 10, &NavSatTransformNode::onOdometry, this);
+  // Every callback of ours runs in the network thread, between its reads.
+  ros::NodeHandle node_nh(nh);
+  node_nh.setCallbackQueue(&cycles_.queue());
+  ros::NodeHandle node_private_nh(private_nh);
+  node_private_nh.setCallbackQueue(&cycles_.queue());
+  imu_subscriber_ = node_nh.subscribe("imu/data", 10, &NavSatTransformNode::onImu, this);
+  fix_subscriber_ = node_nh.subscribe("gps/fix", 10, &NavSatTransformNode::onFix, this);
+  odometry_subscriber_ = node_nh.subscribe("odometry/filtered", 10, &NavSatTransformNode::onOdometry, this);
   gps_odometry_publisher_ = nh.advertise<nav_msgs::Odometry>("odometry/gps", 10);
   if (parameters.publish_filtered_gps)
   {
     filtered_gps_publisher_ = nh.advertise<sensor_msgs::NavSatFix>("gps/filtered", 10);
   }
-  datum_service_ = private_nh.advertiseService("datum", &NavSatTransformNode::onSetDatum, this);
-  from_ll_service_ = private_nh.advertiseService("fromLL", &NavSatTransformNode::onFromLL, this);
-  to_ll_service_ = private_nh.advertiseService("toLL", &NavSatTransformNode::onToLL, this);
-  timer_ = nh.createTimer(ros::Duration(1.0 / parameters.frequency_hz), &NavSatTransformNode::onTimer, this);
+  datum_service_ = node_private_nh.advertiseService("datum", &NavSatTransformNode::onSetDatum, this);
+  from_ll_service_ = node_private_nh.advertiseService("fromLL", &NavSatTransformNode::onFromLL, this);
+  to_ll_service_ = node_private_nh.advertiseService("toLL", &NavSatTransformNode::onToLL, this);
   updater_.setHardwareID("navsat_transform");
   updater_.add("navsat_transform", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     engine_.diagnose(status);
   });
-  engine_.transforms().listen();
+  engine_.transforms().listen(&cycles_.queue());
   broadcastUtmTransform();
+}
+
+void NavSatTransformNode::spin()
+{
+  cycles_.spin();
 }
 
 void NavSatTransformNode::onImu(const sensor_msgs::Imu::ConstPtr& imu)
@@ -46,7 +55,7 @@ void NavSatTransformNode::onOdometry(const nav_msgs::Odometry::ConstPtr& odometr
   engine_.onOdometry(*odometry);
 }
 
-void NavSatTransformNode::onTimer(const ros::TimerEvent&)
+void NavSatTransformNode::cycle()
 {
   engine_.cycle(output_);
   if (!engine_.needsImu() && imu_subscriber_)
@@ -123,7 +132,7 @@ namespace ros_interface
 
 int runNavSatTransformNode(int argc, char** argv)
 {
-  ros::init(argc, argv, "navsat_transform_node");
+  initRosWithNetworkThreadClock(argc, argv, "navsat_transform_node");
   ros::NodeHandle nh;
   ros::NodeHandle private_nh("~");
   NavSatParameters parameters;
@@ -141,7 +150,7 @@ int runNavSatTransformNode(int argc, char** argv)
     ROS_WARN_STREAM("navsat_transform_node: " << kTransformTimeoutNotice);
   }
   NavSatTransformNode node(nh, private_nh, parameters);
-  ros::spin();
+  node.spin();
   return 0;
 }
 

@@ -1,5 +1,9 @@
 // navsat_transform_node: GPS fixes into map-frame odometry (robot_localization's
 // node, parameters and topics), over the ROS-free navsat::NavSatTransform.
+// Like ekf_node it runs in roscpp's network thread (network_thread_cycles.h):
+// its inputs (odometry at the filter's rate, /tf) matter only at its cycles, so
+// one wake-up per cycle reads them all, where a spinner woken per message and a
+// timer thread cost more than the map filter the node feeds.
 #ifndef WHEELCHAIR_LOCALIZATION_ROS_NAVSAT_TRANSFORM_NODE_H
 #define WHEELCHAIR_LOCALIZATION_ROS_NAVSAT_TRANSFORM_NODE_H
 
@@ -14,6 +18,7 @@
 #include "wheelchair_localization/SetDatum.h"
 #include "wheelchair_localization/ToLL.h"
 #include "wheelchair_localization/ros/navsat_engine.h"
+#include "wheelchair_localization/ros/network_thread_cycles.h"
 
 namespace wheelchair_localization
 {
@@ -25,22 +30,25 @@ class NavSatTransformNode
 public:
   NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const NavSatParameters& parameters);
 
+  // Until shutdown.
+  void spin();
+
 private:
   void onImu(const sensor_msgs::Imu::ConstPtr& imu);
   void onFix(const sensor_msgs::NavSatFix::ConstPtr& fix);
   void onOdometry(const nav_msgs::Odometry::ConstPtr& odometry);
-  void onTimer(const ros::TimerEvent&);
+  void cycle();
   void broadcastUtmTransform();
   bool onSetDatum(SetDatum::Request& request, SetDatum::Response&);
   bool onFromLL(FromLL::Request& request, FromLL::Response& response);
   bool onToLL(ToLL::Request& request, ToLL::Response& response);
 
   NavSatEngine engine_;
+  NetworkThreadCycles cycles_;
   NavSatOutput output_;
   ros::Subscriber imu_subscriber_, fix_subscriber_, odometry_subscriber_;
   ros::Publisher gps_odometry_publisher_, filtered_gps_publisher_;
   ros::ServiceServer datum_service_, from_ll_service_, to_ll_service_;
-  ros::Timer timer_;
   tf2_ros::StaticTransformBroadcaster static_broadcaster_;
   diagnostic_updater::Updater updater_;
 };
