@@ -13,6 +13,8 @@
   <!-- The Orientus' output rate and the baud rate that carries it (1 kHz: 921600). -->
   <arg name="imu_rate_hz" default="100"/>
   <arg name="imu_baud" default="115200"/>
+  <!-- How long a sample may wait in its port for the next ones, read with them (s; 0: each at once). -->
+  <arg name="batch_delay_s" default="0.02"/>
   <!-- sim:=true only: the simulator's step (an IMU rate above 200 Hz needs 1 / rate). -->
   <arg name="sim_step_s" default="0.005"/>
   <arg name="route" default="corridor_loop"/>
@@ -43,6 +45,7 @@
     <arg name="imu_fallback_port" value="$(arg imu_fallback_port)"/>
     <arg name="imu_rate_hz" value="$(arg imu_rate_hz)"/>
     <arg name="imu_baud" value="$(arg imu_baud)"/>
+    <arg name="batch_delay_s" value="$(arg batch_delay_s)"/>
     <arg name="sim_step_s" value="$(arg sim_step_s)"/>
     <arg name="route" value="$(arg route)"/>
     <arg name="seed" value="$(arg seed)"/>

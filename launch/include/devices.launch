@@ -17,6 +17,9 @@
        1 kHz needs 921600, on the device as on the driver). -->
   <arg name="imu_rate_hz" default="100"/>
   <arg name="imu_baud" default="115200"/>
+  <!-- How long a sample may wait in its port for the next ones, read with them in one wake-up (s; 0: each
+       at once). The drivers' default: under one filter cycle (30 Hz). -->
+  <arg name="batch_delay_s" default="0.02"/>
   <!-- sim:=true only: the simulator's step (s); the Orientus emulator sends at most once a step, so a
        rate above 200 Hz needs a shorter one (1 kHz: 0.001). -->
   <arg name="sim_step_s" default="0.005"/>
@@ -71,11 +74,13 @@
     <param name="fallback_port" value="$(arg encoder_fallback_port)" unless="$(arg sim)"/>
     <param name="fallback_port" value="" if="$(arg sim)"/>
     <param name="calibration_file" value="$(arg calibration_file)"/>
+    <param name="batch_delay_s" value="$(arg batch_delay_s)"/>
   </node>
   <node pkg="wheelchair_localization" type="orientus_driver" name="orientus_driver" respawn="true">
     <param name="port" value="$(arg imu_device)"/>
     <param name="rate_hz" value="$(arg imu_rate_hz)"/>
     <param name="baud" value="$(arg imu_baud)"/>
+    <param name="batch_delay_s" value="$(arg batch_delay_s)"/>
     <param name="fallback_port" value="$(arg imu_fallback_port)" unless="$(arg sim)"/>
     <param name="fallback_port" value="" if="$(arg sim)"/>
   </node>

@@ -14,6 +14,17 @@ def read_until_connected(link, timeout_s=5.0):
     return link.connected
 
 
+def unplug_and_replug(link, device):
+    """The device goes away until the link has noticed, then comes back and the link reopens it."""
+    device.unplug()
+    deadline = time.monotonic() + 5.0
+    while link.connected and time.monotonic() < deadline:
+        link.read()
+    assert not link.connected
+    device.plug()
+    assert read_until_connected(link)
+
+
 def read_until(link, expected, timeout_s=3.0):
     received = b''
     deadline = time.monotonic() + timeout_s
@@ -157,13 +168,7 @@ def test_line_mode_wakes_once_a_line_and_passes_every_byte(tmp_path):
         device.write(b'TG*00\r\n')
         assert read_lines(link, 1) == [b'$GPVTG*00\r\n']
         # Still line mode after the device comes back.
-        device.unplug()
-        deadline = time.monotonic() + 5.0
-        while link.connected and time.monotonic() < deadline:
-            link.read()
-        assert not link.connected
-        device.plug()
-        assert read_until_connected(link)
+        unplug_and_replug(link, device)
         device.write(b'ab')
         assert link.read() == b''
         device.write(b'c\n')
@@ -179,3 +184,47 @@ def test_line_ends_are_checked():
             assert 'line_ends' in str(error)
         else:
             raise AssertionError('accepted %r' % bad)
+
+
+def test_wake_after_waits_for_a_batch_and_reads_it_whole(tmp_path):
+    with PtyDevice(str(tmp_path / 'ttyTEST')) as device:
+        link = SerialLink(device.link_path, 115200, read_timeout_s=0.05)
+        link.read()
+        assert link.connected
+        # Below the count nothing is read until the timeout; then what came is read, not lost.
+        link.wake_after(100, 0.5)
+        device.write(b'a' * 60)
+        start = time.monotonic()
+        assert link.read() == b'a' * 60
+        assert time.monotonic() - start >= 0.45
+        # At the count the read returns at once (the timeout is far longer) with every byte, more than the
+        # 64 bytes the line discipline hands out per read once VMIN is above 1.
+        link.wake_after(100, 30.0)
+        device.write(bytes(range(150)))
+        start = time.monotonic()
+        assert link.read() == bytes(range(150))
+        assert time.monotonic() - start < 10.0
+        # Found idle, the link waits for anything again.
+        link.wake_after(100, 0.1)
+        assert link.read() == b''
+        device.write(b'z')
+        start = time.monotonic()
+        assert link.read() == b'z'
+        assert time.monotonic() - start < 10.0
+        link.close()
+
+
+def test_a_reopened_port_reads_at_the_first_byte_again(tmp_path):
+    device = PtyDevice(str(tmp_path / 'ttyTEST'))
+    try:
+        link = SerialLink(device.link_path, 115200, read_timeout_s=0.05, absent_check_s=0.01)
+        link.read()
+        link.wake_after(200, 30.0)
+        unplug_and_replug(link, device)
+        device.write(b'q')
+        start = time.monotonic()
+        assert read_until(link, b'q') == b'q'
+        assert time.monotonic() - start < 10.0
+        link.close()
+    finally:
+        device.close()

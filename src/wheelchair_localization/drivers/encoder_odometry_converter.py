@@ -4,6 +4,7 @@ encoder_odometry publishes, and what an in-process simulated run records
 odometry integrated, each delta's message built."""
 import math
 
+from genpy import Duration
 from nav_msgs.msg import Odometry
 
 from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
@@ -31,23 +32,37 @@ class EncoderOdometryConverter(object):
         self.decoder = GalileoDecoder()
         self.on_boot = on_boot or (lambda boot: None)
         self.converted = 0
+        self.frame_period_s = 0.0  # board time between the last two counts frames; 0 until known
 
     def discard_partial(self):
         """Bytes of a frame cut by a disconnection must not join the next frame."""
         self.decoder.discard_partial()
 
+    @property
+    def bytes_into_next_frame(self):
+        return self.decoder.pending_bytes
+
     def feed(self, data, stamp):
-        """The odometry messages the bytes complete, stamped `stamp`; with stamp None (no clock yet) the
-        odometry still integrates but no message is made."""
+        """The odometry messages the bytes complete; the last is stamped `stamp` (when the bytes were read),
+        each earlier one by the board's clock before the next. With stamp None (no clock yet) the odometry
+        still integrates but no message is made."""
         messages = []
+        frame_periods_s = []  # board time from each message's frame to the next's
         for frame in self.decoder.feed(data):
             if isinstance(frame, BootFrame):
                 self.on_boot(frame)
             delta = self.tracker.update(frame)
             if delta is not None:
                 self.odometry.update(delta.left_counts, delta.right_counts, delta.dt_s)
+                self.frame_period_s = delta.dt_s
                 if stamp is not None:
+                    if messages:
+                        frame_periods_s.append(delta.dt_s)
                     messages.append(self.message(stamp))
+        age_s = 0.0
+        for message, period_s in zip(reversed(messages[:-1]), reversed(frame_periods_s)):
+            age_s += period_s
+            message.header.stamp = stamp - Duration.from_sec(age_s)
         return messages
 
     def message(self, stamp):

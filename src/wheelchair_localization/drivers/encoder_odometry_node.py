@@ -8,16 +8,17 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 
-from wheelchair_localization.drivers import node_support
+from wheelchair_localization.drivers import node_support, read_batching
 from wheelchair_localization.drivers.parameters import ParameterError
-from wheelchair_localization.drivers.publishers import skipped_counts, synchronous_publisher
+from wheelchair_localization.drivers.publishers import publish_together, skipped_counts, synchronous_publisher
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
+from wheelchair_localization.protocols import galileo
 
 EncoderOdometryParameters = namedtuple('EncoderOdometryParameters', [
     'port', 'fallback_port', 'baud', 'frame_id', 'child_frame_id', 'publish_tf', 'counts_per_revolution',
     'encoder_wheel_diameter_m', 'wheel_base_m', 'left_diameter_factor', 'right_diameter_factor',
     'wheel_base_factor', 'left_variance_per_m', 'right_variance_per_m', 'max_wheel_speed_mps',
-    'max_frame_gap_s'])
+    'max_frame_gap_s', 'batch_delay_s'])
 
 
 def load_calibration(path):
@@ -63,7 +64,8 @@ def load_parameters(reader):
         right_variance_per_m=variance('right_variance_per_m'),
         max_wheel_speed_mps=reader.number('max_wheel_speed_mps', 4.0, minimum=0.0, exclusive_minimum=True,
                                           maximum=50.0),
-        max_frame_gap_s=reader.number('max_frame_gap_s', 1.0, minimum=0.0, exclusive_minimum=True, maximum=60.0))
+        max_frame_gap_s=reader.number('max_frame_gap_s', 1.0, minimum=0.0, exclusive_minimum=True, maximum=60.0),
+        batch_delay_s=read_batching.read_batch_delay(reader))
 
 
 class EncoderOdometryDriver(object):
@@ -87,8 +89,15 @@ class EncoderOdometryDriver(object):
         self.converter.discard_partial()
 
     def on_bytes(self, data):
-        for message in self.converter.feed(data, self.clock.stamp()):
-            self.publish(message)
+        converter = self.converter
+        messages = converter.feed(data, self.clock.stamp())
+        publish_together(self.publisher, messages)
+        self.published += len(messages)
+        if self.tf_broadcaster is not None:
+            for message in messages:
+                self._broadcast(message)
+        self.link.wake_after(*read_batching.wake_bytes(self.parameters.batch_delay_s, converter.frame_period_s,
+                                                      galileo.COUNTS_FRAME_SIZE, converter.bytes_into_next_frame))
 
     def _check_boot(self, boot):
         rospy.loginfo('encoder board booted: protocol %d, %d counts/rev, %d us period', boot.protocol_version,
@@ -97,17 +106,14 @@ class EncoderOdometryDriver(object):
             rospy.logwarn('encoder board counts %d per revolution but ~counts_per_revolution is %d',
                           boot.counts_per_revolution, self.parameters.counts_per_revolution)
 
-    def publish(self, message):
-        self.publisher.publish(message)
-        self.published += 1
-        if self.tf_broadcaster is not None:
-            transform = TransformStamped()
-            transform.header = message.header
-            transform.child_frame_id = message.child_frame_id
-            transform.transform.translation.x = message.pose.pose.position.x
-            transform.transform.translation.y = message.pose.pose.position.y
-            transform.transform.rotation = message.pose.pose.orientation
-            self.tf_broadcaster.sendTransform(transform)
+    def _broadcast(self, message):
+        transform = TransformStamped()
+        transform.header = message.header
+        transform.child_frame_id = message.child_frame_id
+        transform.transform.translation.x = message.pose.pose.position.x
+        transform.transform.translation.y = message.pose.pose.position.y
+        transform.transform.rotation = message.pose.pose.orientation
+        self.tf_broadcaster.sendTransform(transform)
 
     def _diagnose(self, stat):
         stat.summary(DiagnosticStatus.OK, 'counting')

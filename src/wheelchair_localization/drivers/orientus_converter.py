@@ -1,8 +1,10 @@
 """The Orientus' ANPP bytes to sensor_msgs/Imu and MagneticField in ENU/FLU,
 without ROS I/O: what orientus_driver publishes, and what an in-process
 simulated run records (sim/offline_run.py)."""
+import collections
 import math
 
+from genpy import Duration
 from sensor_msgs.msg import Imu, MagneticField
 
 from wheelchair_localization.calibration.calibration_file import apply_to_sample
@@ -31,16 +33,35 @@ class OrientusConverter(object):
             parameters.magnetic_field_std_dev_tesla, parameters.use_device_std_dev)
         self.device_information = None
         self.on_refused = on_refused or (lambda packet_id, result: None)
+        self.sample_period_s = 1.0 / parameters.rate_hz
+        self._bytes_since_sample = 0  # of the packets decoded since the last sample
+        self._sample_count_seen = 0
+        self._sample_sizes = collections.deque(maxlen=4)  # bytes from one sample to the next, recently
 
     def discard_partial(self):
         self.decoder.discard_partial()
+        self._bytes_since_sample = 0
+
+    @property
+    def bytes_into_next_sample(self):
+        """Bytes of the sample in progress received so far."""
+        return self._bytes_since_sample + self.decoder.pending_bytes
+
+    @property
+    def bytes_per_sample(self):
+        """Bytes from one sample to the next (the smallest of the last few: the device adds other packets
+        now and then); 0 until two samples have been seen."""
+        return min(self._sample_sizes) if self._sample_sizes else 0
 
     def feed(self, data, stamp, magnetic_wanted=True):
-        """(imu messages, magnetic field messages) the bytes complete, stamped `stamp`; with stamp None (no
-        clock yet) the packets still update the device's state but no message is made. magnetic_wanted False
-        (nobody subscribes imu/mag): no magnetic field message is made."""
+        """(imu messages, magnetic field messages) the bytes complete; the last sample is stamped `stamp`
+        (when the bytes were read), each earlier one a sample period (1/~rate_hz) before the next. With
+        stamp None (no clock yet) the packets still update the device's state but no message is made.
+        magnetic_wanted False (nobody subscribes imu/mag): no magnetic field message is made."""
         imu_messages, magnetic_messages = [], []
+        magnetic_sample_index = []  # of each magnetic message: the sample it belongs to
         for packet in self.decoder.feed(data):
+            self._bytes_since_sample += anpp.HEADER_SIZE + len(packet.data)
             record = self.interpreter.interpret(packet)
             if record is None:
                 continue
@@ -51,13 +72,29 @@ class OrientusConverter(object):
                 self.on_refused(record.packet_id, record.result)
                 continue
             sample, magnetic = self.assembler.feed(record)
+            if sample is not None:
+                if self._sample_count_seen:
+                    self._sample_sizes.append(self._bytes_since_sample)
+                self._sample_count_seen += 1
+                self._bytes_since_sample = 0
             if stamp is None:
                 continue
-            if sample is not None:
-                imu_messages.append(self.imu_message(sample, stamp))
             if magnetic is not None and magnetic_wanted:
                 magnetic_messages.append(self.magnetic_message(magnetic, stamp))
+                magnetic_sample_index.append(len(imu_messages))
+            if sample is not None:
+                imu_messages.append(self.imu_message(sample, stamp))
+        if len(imu_messages) > 1 or len(magnetic_messages) > 1:
+            self._date_back(imu_messages, range(len(imu_messages)), stamp, len(imu_messages))
+            self._date_back(magnetic_messages, magnetic_sample_index, stamp, len(imu_messages))
         return imu_messages, magnetic_messages
+
+    def _date_back(self, messages, sample_indices, stamp, sample_count):
+        """Samples read together left the device a sample period apart, the last one just before the read."""
+        for message, index in zip(messages, sample_indices):
+            samples_after = sample_count - 1 - index
+            if samples_after > 0:
+                message.header.stamp = stamp - Duration.from_sec(samples_after * self.sample_period_s)
 
     def imu_message(self, sample, stamp):
         message = Imu()

@@ -9,16 +9,17 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import Imu, MagneticField
 
 from wheelchair_localization.calibration import calibration_file
-from wheelchair_localization.drivers import node_support
+from wheelchair_localization.drivers import node_support, read_batching
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.parameters import ParameterError
-from wheelchair_localization.drivers.publishers import skipped_counts, synchronous_publisher
+from wheelchair_localization.drivers.publishers import publish_together, skipped_counts, synchronous_publisher
 from wheelchair_localization.protocols import anpp
 
 OrientusParameters = namedtuple('OrientusParameters', [
     'port', 'fallback_port', 'baud', 'frame_id', 'rate_hz', 'packet_timer_period_us', 'configure_device',
     'roll_pitch_std_dev_deg', 'heading_std_dev_deg', 'angular_velocity_std_dev_radps',
-    'linear_acceleration_std_dev_mps2', 'magnetic_field_std_dev_tesla', 'use_device_std_dev', 'magnetic_calibration'])
+    'linear_acceleration_std_dev_mps2', 'magnetic_field_std_dev_tesla', 'use_device_std_dev', 'magnetic_calibration',
+    'batch_delay_s'])
 
 # The orientation standard deviations change slowly: a tenth of the IMU rate is plenty.
 STD_DEV_RATE_DIVISOR = 10
@@ -55,7 +56,8 @@ def load_parameters(reader):
         magnetic_field_std_dev_tesla=reader.number('magnetic_field_std_dev_tesla', 5e-7, minimum=0.0,
                                                    exclusive_minimum=True, maximum=1e-3),
         use_device_std_dev=reader.boolean('use_device_std_dev', True),
-        magnetic_calibration=load_magnetic_calibration(reader.text('magnetic_calibration_file', '', allow_empty=True)))
+        magnetic_calibration=load_magnetic_calibration(reader.text('magnetic_calibration_file', '', allow_empty=True)),
+        batch_delay_s=read_batching.read_batch_delay(reader))
     if parameters.configure_device and line_load_fraction(parameters.rate_hz, parameters.baud) > 0.9:
         raise ParameterError('parameter ~rate_hz: %g Hz needs %.0f%% of a %d baud line; lower ~rate_hz or raise '
                              '~baud (and the device\'s baud rate) so it stays below 90%%' % (
@@ -114,11 +116,12 @@ class OrientusDriver(object):
     def on_bytes(self, data):
         imu_messages, magnetic_messages = self.converter.feed(
             data, self.clock.stamp(), magnetic_wanted=self.mag_publisher.get_num_connections() > 0)
-        for message in imu_messages:
-            self.imu_publisher.publish(message)
+        publish_together(self.imu_publisher, imu_messages)
         self.published += len(imu_messages)
-        for message in magnetic_messages:
-            self.mag_publisher.publish(message)
+        publish_together(self.mag_publisher, magnetic_messages)
+        converter = self.converter
+        self.link.wake_after(*read_batching.wake_bytes(self.parameters.batch_delay_s, converter.sample_period_s,
+                                                      converter.bytes_per_sample, converter.bytes_into_next_sample))
 
     def _diagnose(self, stat):
         converter = self.converter

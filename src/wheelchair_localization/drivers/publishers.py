@@ -16,12 +16,18 @@ while it waits, new messages are skipped. The connection stays: rospy subscriber
 publisher that closed on them (roscpp's do), so closing it would leave a rospy subscriber blind for good.
 Once the subscriber reads again it gets every message from then on.
 
+Messages decoded from one read (several samples, SerialLink.wake_after) are published together
+(`publish_together`): one write per subscriber for all of them, so a subscriber's socket is written and
+woken once per read, not once per message.
+
 This reaches into rospy's publisher internals (each connection's socket and write_data) in one place,
 guarded: where they are not found, publishing stays synchronous without the guard, and the node says so."""
 import socket
 import warnings
 
+import genpy
 import rospy
+from rospy.msg import serialize_message
 
 class _SubscriberGuard(rospy.SubscribeListener):
     """Gives each new subscriber connection a write that never waits (see above)."""
@@ -30,6 +36,7 @@ class _SubscriberGuard(rospy.SubscribeListener):
         self.topic = topic
         self.guarded = 0
         self.messages_skipped = 0
+        self.messages_per_write = 1  # publish_together() sends several in one write
         self._warned = False
 
     def peer_subscribe(self, topic_name, topic_publish, peer_publish):
@@ -78,12 +85,12 @@ class _SubscriberGuard(rospy.SubscribeListener):
                 return True
             pending[0] = data[sent:]
             connection.stat_bytes = getattr(connection, 'stat_bytes', 0) + len(data)
-            connection.stat_num_msg = getattr(connection, 'stat_num_msg', 0) + 1
+            connection.stat_num_msg = getattr(connection, 'stat_num_msg', 0) + self.messages_per_write
             return True
         return write_data
 
     def _skipped(self):
-        self.messages_skipped += 1
+        self.messages_skipped += self.messages_per_write
         rospy.logwarn_throttle(10.0, '%s: a subscriber is not reading; %d messages skipped for it so far' % (
             self.topic, self.messages_skipped))
 
@@ -104,6 +111,61 @@ def synchronous_publisher(topic, message_class):
     guard.apply(publisher.impl, publisher.resolved_name)  # any that connected before the listener was added
     publisher.subscriber_guard = guard
     return publisher
+
+
+def _can_publish_together(impl):
+    return all(hasattr(impl, name) for name in ('buff', 'seq', 'connections', 'closed', 'is_latch', 'acquire',
+                                                'release', 'message_data_sent'))
+
+
+def publish_together(publisher, messages):
+    """Publishes `messages` in order, all of them in one write to each subscriber: what rospy's publish()
+    does for one message (its _PublisherImpl.publish), for a batch. One message, a latched topic, or a
+    rospy without those internals: publish() for each."""
+    impl = publisher.impl
+    if len(messages) < 2 or not _can_publish_together(impl) or impl.is_latch:
+        for message in messages:
+            publisher.publish(message)
+        return
+    guard = publisher.subscriber_guard
+    failed = []
+    impl.acquire()
+    try:
+        if impl.closed:
+            if not rospy.is_shutdown():
+                raise rospy.ROSException('publish() to a closed topic')
+            return
+        if not impl.connections:
+            return
+        buffer = impl.buff
+        try:
+            for message in messages:
+                impl.seq += 1
+                serialize_message(buffer, impl.seq, message)
+            data = buffer.getvalue()
+        except genpy.SerializationError as error:
+            raise rospy.ROSSerializationException(str(error))
+        finally:
+            buffer.seek(0)
+            buffer.truncate(0)
+        impl.message_data_sent += len(data)
+        guard.messages_per_write = len(messages)
+        try:
+            for connection in list(impl.connections):
+                try:
+                    if not rospy.is_shutdown():
+                        connection.write_data(data)
+                except Exception:  # as rospy: the subscriber went; its connection is closed below
+                    failed.append(connection)
+        finally:
+            guard.messages_per_write = 1
+    finally:
+        impl.release()
+    for connection in failed:
+        try:
+            connection.close()  # rospy's connection then removes itself from the topic
+        except Exception:
+            pass
 
 
 def skipped_counts(publishers):

@@ -21,6 +21,11 @@ A line-oriented device (NMEA) can be read a line at a time (`line_ends`): the ke
 holds the bytes until a line end arrives, so the driver wakes once a sentence rather than once per
 few bytes (a 4800 baud line delivers two or three bytes per wake-up otherwise), and a line's time of
 arrival is unchanged. Every byte still passes unchanged: echo, signals and line editing are off.
+
+A binary stream can be read a batch at a time (`wake_after`): the port reports itself readable only once a
+given number of bytes wait in it (termios VMIN with VTIME 0, which the line discipline's poll honours), so
+a sample that arrives in several pieces, or several samples, cost one wake-up, the driver's largest cost
+per message on a small computer. Bytes that stay below the count are read after a timeout the driver sets.
 """
 import os
 import select
@@ -90,6 +95,9 @@ class SerialLink(object):
         self.absent_checks = 0
         self.bytes_read = 0
         self.last_error = ''
+        self._wake_bytes = 1  # the VMIN in force (1: readable at the first byte)
+        self._attributes = None  # the port's termios attributes, as wake_after last set them
+        self._wake_timeout_s = read_timeout_s
 
     @property
     def connected(self):
@@ -146,6 +154,9 @@ class SerialLink(object):
             self._backoff_s = min(self.backoff_max_s, 2.0 * self._backoff_s)
             return False
         self._fd = self._serial.fileno()
+        os.set_blocking(self._fd, False)  # select decides when to read; a read never waits
+        self._wake_bytes, self._wake_timeout_s = 1, self.read_timeout_s  # pyserial leaves VMIN 0: as 1 with select
+        self._attributes = None
         if self.line_ends:
             _set_line_mode(self._fd, self.line_ends)
         self.connects += 1
@@ -162,26 +173,65 @@ class SerialLink(object):
         self.close()
         self._next_attempt_s = self._clock() + self._backoff_s
 
+    # termios' VMIN is one byte.
+    MAX_WAKE_BYTES = 255
+
+    def wake_after(self, byte_count, timeout_s=None):
+        """Until the port is found idle or reopened: read() returns once byte_count bytes (1 to 255) have
+        arrived, or after timeout_s with what has (a stream that stopped, a message shorter than
+        expected). byte_count 1: as soon as anything arrives, waiting up to read_timeout_s."""
+        byte_count = max(1, min(self.MAX_WAKE_BYTES, int(byte_count)))
+        self._wake_timeout_s = timeout_s if byte_count > 1 and timeout_s is not None else self.read_timeout_s
+        if byte_count == self._wake_bytes or self._serial is None or self.line_ends:
+            return
+        if self._attributes is None:
+            self._attributes = termios.tcgetattr(self._fd)  # once per open: the count changes every few reads
+            self._attributes[6][termios.VTIME] = 0
+        self._attributes[6][termios.VMIN] = byte_count
+        termios.tcsetattr(self._fd, termios.TCSANOW, self._attributes)
+        self._wake_bytes = byte_count
+
     def read(self, max_bytes=4096):
-        """Bytes available now (waiting up to read_timeout_s); b'' when none or disconnected.
+        """Bytes available now (waiting up to read_timeout_s, or as wake_after says); b'' when none or
+        disconnected.
 
         One select and one read of whatever has arrived: pyserial's read(n) would return after its first
         byte when nothing was waiting (a second call for the rest of the burst) or poll until n arrive."""
         if self._serial is None and not self._try_open():
             return b''
+        batching = self._wake_bytes > 1
         try:
-            ready, _, _ = select.select((self._fd,), (), (), self.read_timeout_s)
-            if not ready:
+            ready, _, _ = select.select((self._fd,), (), (), self._wake_timeout_s)
+            if not ready and not batching:
                 return b''
-            data = os.read(self._fd, max_bytes)
+            data = self._read_batch(max_bytes) if batching else os.read(self._fd, max_bytes)
         except OSError as error:  # EIO: the device went away (a pty's other end closed, a USB unplug)
             self._lost(error)
             return b''
         if not data:
+            if batching and not ready:
+                self.wake_after(1)  # idle: wait for anything, as without batching
+                return b''
             self._lost('device reports readiness to read but returned no data')
             return b''
         self.bytes_read += len(data)
         return data
+
+    # With VMIN above 1, Linux's line discipline hands a read at most this many bytes.
+    _TTY_READ_PIECE = 64
+
+    def _read_batch(self, max_bytes):
+        """All that waits, read in the pieces the line discipline hands out (a shorter one is the last)."""
+        pieces = []
+        while True:
+            try:
+                piece = os.read(self._fd, max_bytes)
+            except BlockingIOError:
+                break
+            pieces.append(piece)
+            if len(piece) < self._TTY_READ_PIECE:
+                break
+        return b''.join(pieces)
 
     def write(self, data):
         """Sends data; returns False (and schedules a reconnect) when the port is gone."""

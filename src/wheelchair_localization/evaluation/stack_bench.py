@@ -6,6 +6,10 @@ the simulator, which stands in for the world, nor the visualisation), once at th
 at 100 Hz) and once with the Orientus at 1 kHz (on a 921600 baud line, the simulator stepping at 1 ms).
 The targets (issue 17) are printed beside the figures.
 
+Beside the stack a probe runs (host_probe.py: a Python process waking 100 times a second to build and
+serialise one sensor_msgs/Imu): on a VM the same code costs up to twice as much in one hour as in another,
+and the onboard total in probes compares across runs and hosts where the percentages do not.
+
 The simulation runs on the wall clock (`sim_clock:=false`), as the chair does: on simulated time the
 simulator's /clock, 100 messages a second into every node, costs each of them what a chair never pays
 (`--sim-clock` measures that way too)."""
@@ -17,6 +21,7 @@ import time
 from collections import OrderedDict
 
 from wheelchair_localization.evaluation import provenance
+from wheelchair_localization.evaluation.host_probe import HostProbe
 from wheelchair_localization.evaluation.soak import Launch, PROGRESS, read_cpu_s, read_rss_mb_and_wakes
 
 ONBOARD = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', '/ekf_odom', '/ekf_map', '/navsat_transform',
@@ -28,11 +33,17 @@ CONFIGURATIONS = (('thesis rates (IMU 100 Hz)', 100, 115200, 0.005), ('IMU 1 kHz
 TARGETS = {'onboard_percent': 6.0, 'orientus_1khz_percent': 10.0, 'nmea_percent': 0.3, 'driver_rss_mb': 40.0}
 
 
+PROBE = '(host probe)'
+
+
 def measure(route, imu_rate_hz, imu_baud, step_s, warm_up_s, span_s, directory, sim_clock=False):
-    """Each node's (CPU % of one core, RSS MB) over span_s simulated seconds after warm_up_s."""
+    """Each node's (CPU % of one core, RSS MB) over span_s simulated seconds after warm_up_s, and the host
+    probe's CPU over the same span (PROBE)."""
     extra = ['imu_rate_hz:=%d' % imu_rate_hz, 'imu_baud:=%d' % imu_baud, 'sim_step_s:=%g' % step_s,
              'sim_clock:=%s' % str(sim_clock).lower()]
     launch = Launch(route, 1.0, os.path.join(directory, 'stack_%d.log' % imu_rate_hz), extra_arguments=extra)
+    probe = HostProbe()
+    probe_percent = float('nan')
     start = end = None
     try:
         deadline = time.monotonic() + 120.0 + 3.0 * (warm_up_s + span_s)
@@ -45,18 +56,23 @@ def measure(route, imu_rate_hz, imu_baud, step_s, warm_up_s, span_s, directory, 
                 if start is None and sim_s >= warm_up_s:
                     pids = launch.pids()
                     start = (time.monotonic(), {n: read_cpu_s(p) for n, p in pids.items()}, pids)
+                    probe.start()
                 elif start is not None and sim_s >= warm_up_s + span_s:
                     wall = time.monotonic()
                     end = (wall, {n: (read_cpu_s(p), read_rss_mb_and_wakes(p)[0]) for n, p in start[2].items()})
+                    probe_percent = probe.stop()
                     break
             time.sleep(0.2)
     finally:
+        probe.close()
         launch.stop()
     if end is None:
         raise RuntimeError('the run did not reach %.0f simulated s (log: %s)' % (warm_up_s + span_s, launch.log_path))
     wall_s = end[0] - start[0]
-    return OrderedDict((name, (100.0 * (end[1][name][0] - start[1][name]) / wall_s, end[1][name][1]))
-                       for name in SHOWN if name in end[1])
+    results = OrderedDict((name, (100.0 * (end[1][name][0] - start[1][name]) / wall_s, end[1][name][1]))
+                          for name in SHOWN if name in end[1])
+    results[PROBE] = (probe_percent, float('nan'))
+    return results
 
 
 def main(argv=None):
@@ -86,6 +102,9 @@ def main(argv=None):
         print('| `%s` | %s |' % (name.lstrip('/'), ' | '.join(cells)))
     totals = [sum(results[l][n][0] for n in ONBOARD if n in results[l]) for l in labels]
     print('| onboard total | %s |' % ' | '.join('**%.2f** | ' % t for t in totals))
+    probes = [results[l][PROBE][0] for l in labels]
+    print('| host probe (the yardstick) | %s |' % ' | '.join('%.2f | ' % p for p in probes))
+    print('| onboard total in probes | %s |' % ' | '.join('%.2f | ' % (t / p) for t, p in zip(totals, probes)))
     thesis, fast = results[labels[0]], results[labels[1]]
     checks = [
         ('onboard total at the thesis\' rates', totals[0], TARGETS['onboard_percent'], '%'),

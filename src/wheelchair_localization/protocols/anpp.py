@@ -153,6 +153,11 @@ class AnppDecoder(object):
     def discard_partial(self):
         del self._buffer[:]
 
+    @property
+    def pending_bytes(self):
+        """Bytes held for a packet not yet complete."""
+        return len(self._buffer)
+
     def feed(self, data):
         buffer = self._buffer
         buffer += data

@@ -33,6 +33,7 @@ CRC_SIZE = 2
 _COUNTS = struct.Struct('<IIii')
 _BOOT = struct.Struct('<5sBHI')
 _PAYLOAD_SIZES = {TYPE_COUNTS: _COUNTS.size, TYPE_BOOT: _BOOT.size}
+COUNTS_FRAME_SIZE = HEADER_SIZE + _COUNTS.size + CRC_SIZE
 
 CountsFrame = namedtuple('CountsFrame', 'sequence board_time_us left_count right_count')
 BootFrame = namedtuple('BootFrame', 'protocol_version counts_per_revolution period_us')
@@ -72,6 +73,11 @@ class GalileoDecoder(object):
     def discard_partial(self):
         """Forgets buffered bytes (after a reconnect: they belong to a cut frame)."""
         del self._buffer[:]
+
+    @property
+    def pending_bytes(self):
+        """Bytes held for a frame not yet complete."""
+        return len(self._buffer)
 
     def feed(self, data):
         self._buffer += data
