@@ -201,9 +201,10 @@ def test_wake_after_waits_for_a_batch_and_reads_it_whole(tmp_path):
         # 64 bytes the line discipline hands out per read once VMIN is above 1.
         link.wake_after(100, 30.0)
         device.write(bytes(range(150)))
-        start = time.monotonic()
+        start, reads = time.monotonic(), link.reads
         assert link.read() == bytes(range(150))
         assert time.monotonic() - start < 10.0
+        assert link.reads == reads + 1 and link.bytes_read == 60 + 150
         # Found idle, the link waits for anything again.
         link.wake_after(100, 0.1)
         assert link.read() == b''

@@ -107,6 +107,7 @@ def report_link(stat, link, clock=None):
     stat.add('open failures', link.open_failures)
     stat.add('looks for an absent device', link.absent_checks)
     stat.add('bytes read', link.bytes_read)
+    stat.add('reads', link.reads)
     if link.last_error:
         stat.add('last error', link.last_error)
     if not link.connected:

@@ -94,6 +94,7 @@ class SerialLink(object):
         self.open_failures = 0
         self.absent_checks = 0
         self.bytes_read = 0
+        self.reads = 0  # that returned bytes: bytes_read / reads is what a wake-up reads
         self.last_error = ''
         self._wake_bytes = 1  # the VMIN in force (1: readable at the first byte)
         self._attributes = None  # the port's termios attributes, as wake_after last set them
@@ -215,6 +216,7 @@ class SerialLink(object):
             self._lost('device reports readiness to read but returned no data')
             return b''
         self.bytes_read += len(data)
+        self.reads += 1
         return data
 
     # With VMIN above 1, Linux's line discipline hands a read at most this many bytes.
