@@ -150,3 +150,27 @@ def test_pooled_nis_is_the_summed_nis_over_the_summed_degrees_of_freedom():
     pooled = offline_experiments.pooled_nis([run({'odom0': (6.0, 3), 'imu0': (0.0, 0)}),
                                              run({'odom0': (3.0, 6)})])
     assert pooled == {'odom0': 1.0}  # 9 over 9; a sensor with no degrees of freedom is left out
+
+
+def test_bag_indexes_appended_in_order_stay_those_rosbag_builds(tmp_path):
+    # The writer's shortcut (an entry at or after the last goes last) must leave the index rosbag's own
+    # insort gives, back-dated messages included.
+    import contextlib
+
+    import rosbag
+    import rospy
+    from std_msgs.msg import String
+    from wheelchair_localization.sim.offline_run import _appending_bag_indexes
+    times_s = [1.0, 2.0, 2.0, 3.0, 1.5, 3.0, 0.5, 4.0]
+
+    def write(path, appending):
+        with (_appending_bag_indexes() if appending else contextlib.nullcontext()), rosbag.Bag(str(path), 'w') as bag:
+            for i, t_s in enumerate(times_s):
+                bag.write('/a', String(data=str(i)), rospy.Time.from_sec(t_s))
+        with rosbag.Bag(str(path)) as bag:
+            return [(m.data, t.to_sec()) for _, m, t in bag.read_messages()]
+
+    expected = write(tmp_path / 'insort.bag', appending=False)
+    assert write(tmp_path / 'appending.bag', appending=True) == expected
+    assert [t for _, t in expected] == sorted(times_s)
+    assert [d for d, t in expected if t == 3.0] == ['3', '5']  # equal times keep their order

@@ -10,6 +10,8 @@ What it leaves out is the transport: a live driver stamps bytes when it reads
 them (at the next /clock tick of 10 ms and after its scheduling delay), this
 run stamps them when the simulated line delivers them.
 """
+import bisect
+import contextlib
 import os
 import xml.etree.ElementTree as ElementTree
 from collections import namedtuple
@@ -94,6 +96,31 @@ class _BagTime(rospy.Time):
     __hash__ = rospy.Time.__hash__
 
 
+class _AppendingBisect(object):
+    """rosbag's writer as `bisect` sees it: it inserts each message's index entry into its connection's whole
+    index with insort_right, some 17 comparisons a message; a run is written in time order per topic, so an
+    entry goes last but for a back-dated stamp: one comparison first, the binary search only when needed."""
+    bisect_right = staticmethod(bisect.bisect_right)
+
+    @staticmethod
+    def insort_right(entries, entry):
+        if not entries or entry >= entries[-1]:
+            entries.append(entry)  # where insort_right would put it: after every equal entry
+        else:
+            bisect.insort_right(entries, entry)
+
+
+@contextlib.contextmanager
+def _appending_bag_indexes():
+    import rosbag.bag
+    original = rosbag.bag.bisect
+    rosbag.bag.bisect = _AppendingBisect
+    try:
+        yield
+    finally:
+        rosbag.bag.bisect = original
+
+
 class _Line(object):
     """A PacedPort's device: collects what the simulated line delivers."""
     plugged = True
@@ -145,7 +172,7 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
         return _BagTime(stamp.secs, stamp.nsecs)
 
     messages = 0
-    with rosbag.Bag(bag_path, 'w') as bag:
+    with _appending_bag_indexes(), rosbag.Bag(bag_path, 'w') as bag:
         start = stamp_of(0.0)
         frames = static_transforms(urdf_xml, start)
         frames.transforms.append(simulator_node.world_frame_transform(p, start))
@@ -156,15 +183,17 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
             stamp = stamp_of(simulator.t_s)
             ports['encoders'].send(output.encoders, p.step_s)
             ports['imu'].send(output.imu, p.step_s)
-            for message in encoders.feed(lines['encoders'].take(), stamp):
+            encoder_bytes, imu_bytes = lines['encoders'].take(), lines['imu'].take()
+            for message in encoders.feed(encoder_bytes, stamp) if encoder_bytes else ():
                 bag.write('/wheel/odom', message, stamp)
                 messages += 1
-            imu_messages, magnetic_messages = orientus.feed(lines['imu'].take(), stamp)
-            for message in imu_messages:
-                bag.write('/imu/data', message, stamp)
-            for message in magnetic_messages:
-                bag.write('/imu/mag', message, stamp)
-            messages += len(imu_messages) + len(magnetic_messages)
+            if imu_bytes:
+                imu_messages, magnetic_messages = orientus.feed(imu_bytes, stamp)
+                for message in imu_messages:
+                    bag.write('/imu/data', message, stamp)
+                for message in magnetic_messages:
+                    bag.write('/imu/mag', message, stamp)
+                messages += len(imu_messages) + len(magnetic_messages)
             if gps is not None:
                 ports['gps'].send(output.gps, p.step_s)
                 gps_messages = gps.feed(lines['gps'].take(), stamp)
