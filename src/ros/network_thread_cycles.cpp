@@ -33,7 +33,9 @@ void NetworkThreadCycles::spin()
       ros::PollManager::instance()->addPollThreadListener([this]() { runBetweenReads(); });
   while (ros::ok())
   {
-    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.1));
+    // A callback or roscpp's shutdown (which disables the queue) ends the wait at once: the timeout only
+    // bounds a wake-up nobody needs, so it is long (a 0.1 s one woke the node ten times a second).
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(1.0));
   }
   ros::PollManager::instance()->removePollThreadListener(network_thread);
 }
