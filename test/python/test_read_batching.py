@@ -82,3 +82,14 @@ def test_encoder_frames_read_together_are_stamped_by_the_board_clock():
     assert converter.bytes_into_next_frame == 5
     assert galileo.COUNTS_FRAME_SIZE == len(galileo.encode_counts(0, 0, 0, 0))
     assert messages[-1].pose.pose.position.x > 0.0  # both wheels forward
+
+
+def test_the_orientus_period_is_learnt_from_the_reads():
+    # A device left at 50 Hz by someone else while ~rate_hz says 100: the period follows the reads.
+    converter = OrientusConverter(load_orientus_parameters(reader({'rate_hz': 100.0, 'configure_device': False})))
+    sample = orientus_sample()
+    for i in range(200):
+        converter.feed(sample, genpy.Time.from_sec(100.0 + 0.02 * i))
+    assert converter.sample_period_s == pytest.approx(0.02, rel=0.01)
+    imu, _ = converter.feed(sample * 2, genpy.Time.from_sec(104.02))  # two periods after the last read
+    assert [m.header.stamp.to_sec() for m in imu] == pytest.approx([104.0, 104.02], abs=1e-4)

@@ -33,7 +33,10 @@ class OrientusConverter(object):
             parameters.magnetic_field_std_dev_tesla, parameters.use_device_std_dev)
         self.device_information = None
         self.on_refused = on_refused or (lambda packet_id, result: None)
+        # Learnt from the reads (a device left configured by someone else may send at another rate than
+        # ~rate_hz); ~rate_hz until then.
         self.sample_period_s = 1.0 / parameters.rate_hz
+        self._last_read_stamp = None
         self._bytes_since_sample = 0  # of the packets decoded since the last sample
         self._sample_count_seen = 0
         self._sample_sizes = collections.deque(maxlen=4)  # bytes from one sample to the next, recently
@@ -41,6 +44,8 @@ class OrientusConverter(object):
     def discard_partial(self):
         self.decoder.discard_partial()
         self._bytes_since_sample = 0
+        self._sample_count_seen = 0  # the first sample after a cut says nothing of a sample's size
+        self._last_read_stamp = None
 
     @property
     def bytes_into_next_sample(self):
@@ -84,10 +89,22 @@ class OrientusConverter(object):
                 magnetic_sample_index.append(len(imu_messages))
             if sample is not None:
                 imu_messages.append(self.imu_message(sample, stamp))
+        if imu_messages:
+            self._learn_period(stamp, len(imu_messages))
         if len(imu_messages) > 1 or len(magnetic_messages) > 1:
             self._date_back(imu_messages, range(len(imu_messages)), stamp, len(imu_messages))
             self._date_back(magnetic_messages, magnetic_sample_index, stamp, len(imu_messages))
         return imu_messages, magnetic_messages
+
+    # How fast the learnt period follows the reads: a read's interval is only as good as its wake-up's timing.
+    PERIOD_LEARNING_GAIN = 0.05
+
+    def _learn_period(self, stamp, samples):
+        if self._last_read_stamp is not None:
+            period_s = (stamp - self._last_read_stamp).to_sec() / samples
+            if 0.1 * self.sample_period_s < period_s < 10.0 * self.sample_period_s:  # not across a stall or a jump
+                self.sample_period_s += self.PERIOD_LEARNING_GAIN * (period_s - self.sample_period_s)
+        self._last_read_stamp = stamp
 
     def _date_back(self, messages, sample_indices, stamp, sample_count):
         """Samples read together left the device a sample period apart, the last one just before the read."""
