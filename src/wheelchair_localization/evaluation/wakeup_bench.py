@@ -1,0 +1,69 @@
+"""`bench/wakeup`: what a wake-up costs a Python driver here, against the work it wakes for. In one process:
+the CPU of a sleep of 20 ms and its wake-up, alone; the encoder driver's conversion of a frame (decode,
+odometry, message, serialisation) back to back; and the same conversion with a 20 ms sleep before each frame,
+as a driver meets it at 50 Hz. The conversion back to back is the baseline measured in the same run: the
+ratio says how much a wake-up's cold caches multiply it. Medians of 5 rounds."""
+import argparse
+import io
+import statistics
+import sys
+import time
+
+from wheelchair_localization.evaluation import provenance
+
+
+def _converter():
+    from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
+    from wheelchair_localization.drivers.encoder_odometry_node import load_parameters
+    from wheelchair_localization.drivers.parameters import ParameterReader
+    return EncoderOdometryConverter(load_parameters(ParameterReader(lambda name, default=None: default)))
+
+
+def _frames(count):
+    from wheelchair_localization.protocols import galileo
+    return [galileo.encode_counts(i, 20000 * i, 3 * i, 4 * i) for i in range(count + 1)]
+
+
+def cpu_us_per_frame(frames, sleep_s):
+    """CPU per frame converted and serialised (us), with sleep_s before each (0: back to back)."""
+    import genpy
+    converter, stamp, buffer = _converter(), genpy.Time(100, 0), io.BytesIO()
+    converter.feed(frames[0], stamp)  # the baseline frame: no message
+    start = time.process_time()
+    for frame in frames[1:]:
+        if sleep_s:
+            time.sleep(sleep_s)
+        for message in converter.feed(frame, stamp):
+            buffer.seek(0)
+            message.serialize(buffer)
+    return 1e6 * (time.process_time() - start) / (len(frames) - 1)
+
+
+def cpu_us_per_sleep(count, sleep_s):
+    start = time.process_time()
+    for _ in range(count):
+        time.sleep(sleep_s)
+    return 1e6 * (time.process_time() - start) / count
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog='bench/wakeup', description=__doc__.split('\n\n')[0])
+    parser.add_argument('--rounds', type=int, default=5)
+    parser.add_argument('--sleeps', type=int, default=150, help='wake-ups per round (20 ms each)')
+    arguments = parser.parse_args(argv)
+    print(provenance.line('bench/wakeup'), flush=True)
+    hot, cold, sleep = [], [], []
+    for _ in range(arguments.rounds):
+        hot.append(cpu_us_per_frame(_frames(3000), 0.0))
+        cold.append(cpu_us_per_frame(_frames(arguments.sleeps), 0.02))
+        sleep.append(cpu_us_per_sleep(arguments.sleeps, 0.02))
+    hot_us, cold_us, sleep_us = statistics.median(hot), statistics.median(cold), statistics.median(sleep)
+    print('  a 20 ms sleep and its wake-up, alone           %7.1f us of CPU' % sleep_us)
+    print('  an encoder frame converted, back to back       %7.1f us (the baseline)' % hot_us)
+    print('  an encoder frame after a 20 ms sleep           %7.1f us, of which the frame %.1f us: %.1fx the baseline'
+          % (cold_us, cold_us - sleep_us, (cold_us - sleep_us) / hot_us))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
