@@ -29,6 +29,7 @@ import genpy
 import rospy
 from rospy.msg import serialize_message
 
+
 class _SubscriberGuard(rospy.SubscribeListener):
     """Gives each new subscriber connection a write that never waits (see above)."""
 
@@ -110,20 +111,18 @@ def synchronous_publisher(topic, message_class):
         publisher = rospy.Publisher(topic, message_class, queue_size=None, subscriber_listener=guard)
     guard.apply(publisher.impl, publisher.resolved_name)  # any that connected before the listener was added
     publisher.subscriber_guard = guard
+    # The rospy internals publish_together() uses, looked for once.
+    publisher.can_publish_together = all(hasattr(publisher.impl, name) for name in (
+        'buff', 'seq', 'connections', 'closed', 'is_latch', 'acquire', 'release', 'message_data_sent'))
     return publisher
-
-
-def _can_publish_together(impl):
-    return all(hasattr(impl, name) for name in ('buff', 'seq', 'connections', 'closed', 'is_latch', 'acquire',
-                                                'release', 'message_data_sent'))
 
 
 def publish_together(publisher, messages):
     """Publishes `messages` in order, all of them in one write to each subscriber: what rospy's publish()
-    does for one message (its _PublisherImpl.publish), for a batch. One message, a latched topic, or a
-    rospy without those internals: publish() for each."""
+    does for one message (its _PublisherImpl.publish), for a batch. `publisher`: a synchronous_publisher. One
+    message, a latched topic, or a rospy without those internals: publish() for each."""
     impl = publisher.impl
-    if len(messages) < 2 or not _can_publish_together(impl) or impl.is_latch:
+    if len(messages) < 2 or not publisher.can_publish_together or impl.is_latch:
         for message in messages:
             publisher.publish(message)
         return

@@ -96,9 +96,7 @@ class SerialLink(object):
         self.bytes_read = 0
         self.reads = 0  # that returned bytes: bytes_read / reads is what a wake-up reads
         self.last_error = ''
-        self._wake_bytes = 1  # the VMIN in force (1: readable at the first byte)
-        self._attributes = None  # the port's termios attributes, as wake_after last set them
-        self._wake_timeout_s = read_timeout_s
+        self._read_at_first_byte()
 
     @property
     def connected(self):
@@ -156,8 +154,7 @@ class SerialLink(object):
             return False
         self._fd = self._serial.fileno()
         os.set_blocking(self._fd, False)  # select decides when to read; a read never waits
-        self._wake_bytes, self._wake_timeout_s = 1, self.read_timeout_s  # pyserial leaves VMIN 0: as 1 with select
-        self._attributes = None
+        self._read_at_first_byte()  # pyserial leaves VMIN 0, which select treats as 1
         if self.line_ends:
             _set_line_mode(self._fd, self.line_ends)
         self.connects += 1
@@ -176,6 +173,12 @@ class SerialLink(object):
 
     # termios' VMIN is one byte.
     MAX_WAKE_BYTES = 255
+
+    def _read_at_first_byte(self):
+        """No batch (a new port): readable at its first byte, within read_timeout_s."""
+        self._wake_bytes = 1  # the VMIN in force
+        self._wake_timeout_s = self.read_timeout_s
+        self._attributes = None  # the port's termios attributes, as wake_after last set them
 
     def wake_after(self, byte_count, timeout_s=None):
         """Until the port is found idle or reopened: read() returns once byte_count bytes (1 to 255) have

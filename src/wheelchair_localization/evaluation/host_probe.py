@@ -5,7 +5,6 @@ does every node's: the stack's figures divided by the probe's compare across run
 
 Run as a module it probes until killed; `start()`/`stop()` measure it."""
 import io
-import os
 import signal
 import subprocess
 import sys
@@ -41,8 +40,7 @@ def _probe_forever():
 
 class HostProbe(object):
     def __init__(self):
-        self._process = subprocess.Popen([sys.executable, '-m', 'wheelchair_localization.evaluation.host_probe'],
-                                         env=dict(os.environ))
+        self._process = subprocess.Popen([sys.executable, '-m', 'wheelchair_localization.evaluation.host_probe'])
         self._start = None
 
     def start(self):
