@@ -229,3 +229,23 @@ def test_a_reopened_port_reads_at_the_first_byte_again(tmp_path):
         link.close()
     finally:
         device.close()
+
+
+def test_a_device_gone_when_the_batch_count_changes_is_lost_not_raised(tmp_path):
+    # termios reports a vanished device as termios.error, not OSError: the idle fallback of a batching
+    # link (wake_after(1) after a quiet read) met it once at shutdown and ended the driver.
+    device = PtyDevice(str(tmp_path / 'ttyTEST'))
+    try:
+        link = SerialLink(device.link_path, 115200, read_timeout_s=0.05, absent_check_s=0.01)
+        link.read()
+        link.wake_after(100, 0.1)
+        device.unplug()
+        link.wake_after(1)
+        assert not link.connected and link.disconnects == 1
+        device.plug()
+        assert read_until_connected(link)
+        device.write(b'q')
+        assert read_until(link, b'q') == b'q'
+        link.close()
+    finally:
+        device.close()

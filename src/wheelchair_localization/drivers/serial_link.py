@@ -188,11 +188,15 @@ class SerialLink(object):
         self._wake_timeout_s = timeout_s if byte_count > 1 and timeout_s is not None else self.read_timeout_s
         if byte_count == self._wake_bytes or self._serial is None or self.line_ends:
             return
-        if self._attributes is None:
-            self._attributes = termios.tcgetattr(self._fd)  # once per open: the count changes every few reads
-            self._attributes[6][termios.VTIME] = 0
-        self._attributes[6][termios.VMIN] = byte_count
-        termios.tcsetattr(self._fd, termios.TCSANOW, self._attributes)
+        try:
+            if self._attributes is None:
+                self._attributes = termios.tcgetattr(self._fd)  # once per open: the count changes every few reads
+                self._attributes[6][termios.VTIME] = 0
+            self._attributes[6][termios.VMIN] = byte_count
+            termios.tcsetattr(self._fd, termios.TCSANOW, self._attributes)
+        except termios.error as error:  # not an OSError: a device gone between two reads (EIO)
+            self._lost(error)
+            return
         self._wake_bytes = byte_count
 
     def read(self, max_bytes=4096):
