@@ -90,6 +90,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ekf_engine.cpp
   src/ros/ekf_node.cpp
   src/ros/ekf_parameters.cpp
+  src/ros/filter_host_parameters.cpp
   src/ros/filter_output.cpp
   src/ros/measurement_conversion.cpp
   src/ros/network_thread_clock.cpp
@@ -111,18 +112,22 @@ target_link_libraries(ekf_node ${PROJECT_NAME}_ros)
 add_library(${PROJECT_NAME}_navsat src/navsat/geodetic_conversions.cpp src/navsat/navsat_transform.cpp)
 target_link_libraries(${PROJECT_NAME}_navsat ${GeographicLib_LIBRARIES})
 
-add_library(${PROJECT_NAME}_navsat_ros src/ros/navsat_engine.cpp src/ros/navsat_parameters.cpp)
+add_library(${PROJECT_NAME}_navsat_ros src/ros/navsat_engine.cpp src/ros/navsat_parameters.cpp
+            src/ros/navsat_transform_node.cpp)
 add_dependencies(${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_navsat ${PROJECT_NAME}_ros)
-add_executable(navsat_transform_node src/nodes/navsat_transform_node.cpp src/ros/navsat_transform_node.cpp)
+add_executable(navsat_transform_node src/nodes/navsat_transform_node.cpp)
 add_dependencies(navsat_transform_node ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 target_link_libraries(navsat_transform_node ${PROJECT_NAME}_navsat_ros)
+# ekf_node and navsat_transform_node instances in one process (filter_host.h).
+add_executable(filter_host src/nodes/filter_host.cpp src/ros/filter_host.cpp)
+target_link_libraries(filter_host ${PROJECT_NAME}_navsat_ros)
 add_library(${PROJECT_NAME}_offline src/ros/offline_runner.cpp)
 target_link_libraries(${PROJECT_NAME}_offline ${PROJECT_NAME}_navsat_ros)
 add_executable(ekf_offline src/nodes/ekf_offline.cpp)
 target_link_libraries(ekf_offline ${PROJECT_NAME}_offline)
 
-install(TARGETS ekf_node ekf_offline navsat_transform_node ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
+install(TARGETS ekf_node ekf_offline navsat_transform_node filter_host ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
   ${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -159,6 +164,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_parameter_source test/gtest/test_parameter_source.cpp)
   target_link_libraries(test_parameter_source ${PROJECT_NAME}_ros gtest_main)
   target_compile_definitions(test_parameter_source PRIVATE WHEELCHAIR_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  catkin_add_gtest(test_filter_host_parameters test/gtest/test_filter_host_parameters.cpp)
+  target_link_libraries(test_filter_host_parameters ${PROJECT_NAME}_ros gtest_main)
   catkin_add_gtest(test_cycle_sleep_policy test/gtest/test_cycle_sleep_policy.cpp)
   target_link_libraries(test_cycle_sleep_policy ${PROJECT_NAME}_ros gtest_main)
   catkin_add_gtest(test_network_thread_clock test/gtest/test_network_thread_clock.cpp)
@@ -188,6 +195,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/nmea_gps_driver_pty.test)
   add_rostest(test/rostest/driver_publishers.test)
   add_rostest(test/rostest/navsat_transform_node.test)
+  add_rostest(test/rostest/filter_host.test)
   add_rostest(test/rostest/simulated_indoor.test)
   add_rostest(test/rostest/simulated_outdoor.test)
   add_rostest(test/rostest/simulated_faults.test)

@@ -148,8 +148,8 @@ int main(int argc, char** argv)
   if (design == "network_thread")
   {
     std::unique_ptr<FloorNode> node;
-    NetworkThreadCycles cycles(nh, frequency_hz,
-                               [&node](const ros::Time& now, const ros::Time&) { node->cycle(now); });
+    NetworkThreadCycles cycles(nh);
+    cycles.add(frequency_hz, [&node](const ros::Time& now, const ros::Time&) { node->cycle(now); });
     node.reset(new FloorNode(nh, private_nh, &cycles.queue(), frequency_hz, tf));
     cycles.spin();
     return 0;

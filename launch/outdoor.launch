@@ -75,19 +75,48 @@
     <arg name="wait_for_topics" value="$(arg sim_wait_for_topics)" unless="$(eval record != '')"/>
     <arg name="wait_timeout" value="$(arg sim_wait_timeout)"/>
   </include>
-  <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
+  <!-- The two filters and navsat in one process (filter_host: each sensor message read once for all three,
+       their cycles in shared wake-ups, their outputs to each other inside the process); each reads its
+       parameters from its own name's namespace, as a separate node would. one_process:=false starts them
+       as three nodes, the layout of robot_localization's launch files. In one process ekf_map's services are
+       under its name (ekf_map/set_pose...): roscpp serves a name once per process, and as separate nodes
+       both filters claim /set_pose, the last one started winning. -->
+  <arg name="one_process" default="true"/>
+  <group ns="ekf_odom" clear_params="true" if="$(arg one_process)">
     <rosparam command="load" file="$(arg ekf_odom_config)"/>
-  </node>
-  <node pkg="wheelchair_localization" type="ekf_node" name="ekf_map" clear_params="true">
+  </group>
+  <group ns="ekf_map" clear_params="true" if="$(arg one_process)">
     <rosparam command="load" file="$(arg ekf_map_config)"/>
-    <remap from="odometry/filtered" to="odometry/filtered_map"/>
-    <remap from="gps/vel" to="vel"/>
-  </node>
-  <node pkg="wheelchair_localization" type="navsat_transform_node" name="navsat_transform" clear_params="true">
+  </group>
+  <group ns="navsat_transform" clear_params="true" if="$(arg one_process)">
     <rosparam command="load" file="$(find wheelchair_localization)/config/navsat_transform.yaml"/>
-    <remap from="gps/fix" to="fix"/>
-    <remap from="odometry/filtered" to="odometry/filtered_map"/>
+  </group>
+  <node if="$(arg one_process)" pkg="wheelchair_localization" type="filter_host" name="localization"
+        clear_params="true">
+    <rosparam param="nodes">
+      - {type: ekf_node, name: ekf_odom}
+      - {type: ekf_node, name: ekf_map,
+         remap: ["odometry/filtered:=odometry/filtered_map", "gps/vel:=vel",
+                 "set_pose:=ekf_map/set_pose", "toggle:=ekf_map/toggle", "enable:=ekf_map/enable"]}
+      - {type: navsat_transform_node, name: navsat_transform,
+         remap: ["gps/fix:=fix", "odometry/filtered:=odometry/filtered_map"]}
+    </rosparam>
   </node>
+  <group unless="$(arg one_process)">
+    <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
+      <rosparam command="load" file="$(arg ekf_odom_config)"/>
+    </node>
+    <node pkg="wheelchair_localization" type="ekf_node" name="ekf_map" clear_params="true">
+      <rosparam command="load" file="$(arg ekf_map_config)"/>
+      <remap from="odometry/filtered" to="odometry/filtered_map"/>
+      <remap from="gps/vel" to="vel"/>
+    </node>
+    <node pkg="wheelchair_localization" type="navsat_transform_node" name="navsat_transform" clear_params="true">
+      <rosparam command="load" file="$(find wheelchair_localization)/config/navsat_transform.yaml"/>
+      <remap from="gps/fix" to="fix"/>
+      <remap from="odometry/filtered" to="odometry/filtered_map"/>
+    </node>
+  </group>
   <include file="$(find wheelchair_localization)/launch/include/visualization.launch">
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="fixed_frame" value="map"/>

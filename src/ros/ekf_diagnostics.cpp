@@ -24,12 +24,13 @@ std::uint64_t totalRejected(const filter::SensorCounters& c)
 EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
                                const std::vector<std::unique_ptr<SensorSubscriber>>& sensors,
                                const TransformLookup& transforms, double sensor_timeout_s,
-                               const chair::ChairModel* chair_model)
+                               const chair::ChairModel* chair_model, const ros::NodeHandle& private_nh)
   : scheduler_(scheduler)
   , sensors_(sensors)
   , transforms_(transforms)
   , chair_model_(chair_model)
   , silence_warning_s_(std::max(kMinSilenceWarning_s, sensor_timeout_s))
+  , updater_(ros::NodeHandle(), private_nh, private_nh.getNamespace())
   , rejected_at_last_report_(sensors.size(), 0)
   , no_transform_at_last_report_(sensors.size(), 0)
 {

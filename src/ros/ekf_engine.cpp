@@ -1,5 +1,7 @@
 #include "wheelchair_localization/ros/ekf_engine.h"
 
+#include <utility>
+
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "wheelchair_localization/ros/filter_output.h"
@@ -9,8 +11,10 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
-EkfEngine::EkfEngine(const EkfNodeParameters& parameters)
-  : parameters_(parameters), scheduler_(parameters.ekfOptions(), parameters.schedulerOptions())
+EkfEngine::EkfEngine(const EkfNodeParameters& parameters, std::shared_ptr<TransformLookup> transforms)
+  : parameters_(parameters)
+  , scheduler_(parameters.ekfOptions(), parameters.schedulerOptions())
+  , transforms_(transforms ? std::move(transforms) : std::make_shared<TransformLookup>())
 {
   if (parameters_.chair_model.any())
   {
@@ -22,7 +26,7 @@ EkfEngine::EkfEngine(const EkfNodeParameters& parameters)
   {
     sensors_.emplace_back(new SensorSubscriber(parameters_.sensors[i], static_cast<int>(i), frames,
                                                parameters_.gravitational_acceleration_mps2,
-                                               parameters_.transform_timeout_s, transforms_, scheduler_.filter(),
+                                               parameters_.transform_timeout_s, *transforms_, scheduler_.filter(),
                                                [this](const filter::Measurement& m) { enqueue(m); }));
   }
 }
@@ -141,7 +145,7 @@ void EkfEngine::makeOutput(const ros::Time& now, CycleOutput& output)
   if (parameters_.publish_tf && stamp != last_transform_stamp_ && makeTransform(state, stamp, output.transform))
   {
     last_transform_stamp_ = stamp;
-    transforms_.addOwn(output.transform);
+    transforms_->addOwn(output.transform);
     output.has_transform = true;
   }
 }
@@ -159,7 +163,7 @@ bool EkfEngine::makeTransform(const filter::StateVector& state, const ros::Time&
   }
   // world is map: publish map -> odom so that map -> odom -> base_link equals our estimate.
   Eigen::Isometry3d odom_from_base;
-  if (!transforms_.lookup(parameters_.odom_frame, parameters_.base_link_frame, stamp, odom_from_base))
+  if (!transforms_->lookup(parameters_.odom_frame, parameters_.base_link_frame, stamp, odom_from_base))
   {
     ROS_WARN_STREAM_THROTTLE(5.0, "ekf_node: no transform " << parameters_.base_link_frame << " -> "
                                                            << parameters_.odom_frame << ": "
@@ -179,7 +183,7 @@ bool EkfEngine::applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose)
   Eigen::Isometry3d world_from_frame;
   const std::string frame = pose.header.frame_id.empty() ? parameters_.world_frame
                                                          : stripLeadingSlash(pose.header.frame_id);
-  if (!transforms_.lookup(parameters_.world_frame, frame, pose.header.stamp, world_from_frame))
+  if (!transforms_->lookup(parameters_.world_frame, frame, pose.header.stamp, world_from_frame))
   {
     ROS_ERROR_STREAM("ekf_node: set_pose in frame '" << frame << "' cannot be brought into '"
                                                       << parameters_.world_frame << "'; ignored");
@@ -204,7 +208,7 @@ bool EkfEngine::applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose)
 void EkfEngine::reset()
 {
   scheduler_.reset();
-  transforms_.clear();
+  transforms_->clear();
   for (auto& sensor : sensors_)
   {
     sensor->reset();
@@ -218,7 +222,7 @@ void EkfEngine::onMagneticField(const sensor_msgs::MagneticField& field)
     return;
   }
   Eigen::Isometry3d base_from_sensor;
-  if (!transforms_.lookup(parameters_.base_link_frame, field.header.frame_id, field.header.stamp, base_from_sensor))
+  if (!transforms_->lookup(parameters_.base_link_frame, field.header.frame_id, field.header.stamp, base_from_sensor))
   {
     ROS_WARN_STREAM_THROTTLE(5.0, "ekf_node: no transform " << parameters_.base_link_frame << " <- "
                                                             << field.header.frame_id << " for the magnetic field");

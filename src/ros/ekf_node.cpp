@@ -1,5 +1,9 @@
 #include "wheelchair_localization/ros/ekf_node.h"
 
+#include <stdexcept>
+#include <string>
+#include <utility>
+
 #include "wheelchair_localization/ros/parameter_reading.h"
 
 namespace wheelchair_localization
@@ -7,15 +11,30 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
-EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
-  : engine_(parameters)
-  , cycles_(nh, parameters.frequency_hz,
-            [this](const ros::Time& now, const ros::Time& previous_cycle) { cycle(now, previous_cycle); })
+namespace
+{
+ros::ServiceServer checked(ros::ServiceServer server, const ros::NodeHandle& nh, const std::string& name)
+{
+  if (!server)
+  {
+    // roscpp refuses a second server of one name in a process (it has logged why).
+    throw std::runtime_error("service " + nh.resolveName(name) +
+                             " is already served in this process: remap it for one of the nodes");
+  }
+  return server;
+}
+}  // namespace
+
+EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters,
+                 NetworkThreadCycles& cycles, std::shared_ptr<TransformLookup> transforms)
+  : engine_(parameters, std::move(transforms))
 {
   engine_.setEnabled(!parameters.disabled_at_startup);
-  // Every callback of ours runs in the network thread, between its reads (see spin()).
+  cycles.add(parameters.frequency_hz,
+             [this](const ros::Time& now, const ros::Time& previous_cycle) { cycle(now, previous_cycle); });
+  // Every callback of ours runs in the network thread, between its reads (NetworkThreadCycles).
   ros::NodeHandle node_nh(nh);
-  node_nh.setCallbackQueue(&cycles_.queue());
+  node_nh.setCallbackQueue(&cycles.queue());
   for (auto& sensor : engine_.sensors())
   {
     sensor_subscribers_.push_back(sensor->subscribe(node_nh));
@@ -24,7 +43,7 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
   if (parameters.print_diagnostics)
   {
     diagnostics_.reset(new EkfDiagnostics(engine_.scheduler(), engine_.sensors(), engine_.transforms(),
-                                          parameters.sensor_timeout_s, engine_.chairModel()));
+                                          parameters.sensor_timeout_s, engine_.chairModel(), private_nh));
   }
   odometry_publisher_ = nh.advertise<nav_msgs::Odometry>("odometry/filtered", 20);
   if (parameters.publish_acceleration)
@@ -38,17 +57,12 @@ EkfNode::EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters)
         node_nh.subscribe(parameters.chair_magnetic_field_topic, 50, &EkfNode::onMagneticField, this);
     ROS_INFO_STREAM("ekf_node: magnetic field <- " << nh.resolveName(parameters.chair_magnetic_field_topic));
   }
-  set_pose_service_ = node_nh.advertiseService("set_pose", &EkfNode::onSetPose, this);
-  toggle_service_ = node_nh.advertiseService("toggle", &EkfNode::onToggle, this);
-  enable_service_ = node_nh.advertiseService("enable", &EkfNode::onEnable, this);
+  set_pose_service_ = checked(node_nh.advertiseService("set_pose", &EkfNode::onSetPose, this), nh, "set_pose");
+  toggle_service_ = checked(node_nh.advertiseService("toggle", &EkfNode::onToggle, this), nh, "toggle");
+  enable_service_ = checked(node_nh.advertiseService("enable", &EkfNode::onEnable, this), nh, "enable");
   // From the start, as robot_localization's listener: a transform published once and not latched
   // (a bag's /tf_static) would be missed by a listener made at the first lookup.
-  engine_.transforms().listen(&cycles_.queue());
-}
-
-void EkfNode::spin()
-{
-  cycles_.spin();
+  engine_.transforms().listen(&cycles.queue());
 }
 
 void EkfNode::cycle(const ros::Time& now, const ros::Time& previous_cycle)
@@ -104,6 +118,22 @@ bool EkfNode::onEnable(std_srvs::Empty::Request&, std_srvs::Empty::Response&)
   return true;
 }
 
+EkfNodeParameters loadEkfNodeParametersReporting(const ros::NodeHandle& private_nh)
+{
+  std::vector<std::string> ignored;
+  EkfNodeParameters parameters = loadEkfNodeParameters(RosParameterSource(private_nh), ignored);
+  for (const std::string& message : ignored)
+  {
+    ROS_WARN_STREAM("ekf_node " << private_nh.getNamespace() << ": " << message);
+  }
+  if (parameters.sensors.empty())
+  {
+    ROS_WARN_STREAM("ekf_node " << private_nh.getNamespace()
+                                << ": no sensors configured (odom0, imu0, pose0, twist0, ...): nothing to fuse");
+  }
+  return parameters;
+}
+
 int runEkfNode(int argc, char** argv)
 {
   initRosWithNetworkThreadClock(argc, argv, "ekf_node");
@@ -112,24 +142,16 @@ int runEkfNode(int argc, char** argv)
   EkfNodeParameters parameters;
   try
   {
-    std::vector<std::string> ignored;
-    parameters = loadEkfNodeParameters(RosParameterSource(private_nh), ignored);
-    for (const std::string& message : ignored)
-    {
-      ROS_WARN_STREAM("ekf_node: " << message);
-    }
+    parameters = loadEkfNodeParametersReporting(private_nh);
   }
   catch (const ParameterError& error)
   {
     ROS_FATAL_STREAM("ekf_node: " << error.what());
     return 2;
   }
-  if (parameters.sensors.empty())
-  {
-    ROS_WARN("ekf_node: no sensors configured (odom0, imu0, pose0, twist0, ...): nothing to fuse");
-  }
-  EkfNode node(nh, parameters);
-  node.spin();
+  NetworkThreadCycles cycles(nh);  // outlives the node, whose callbacks are on its queue
+  EkfNode node(nh, private_nh, parameters, cycles);
+  cycles.spin();
   return 0;
 }
 

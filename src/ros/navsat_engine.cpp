@@ -1,6 +1,7 @@
 #include "wheelchair_localization/ros/navsat_engine.h"
 
 #include <cmath>
+#include <utility>
 
 #include <tf2_eigen/tf2_eigen.h>
 
@@ -38,7 +39,8 @@ Eigen::Isometry3d poseOf(const nav_msgs::Odometry& odometry)
 }
 }  // namespace
 
-NavSatEngine::NavSatEngine(const NavSatParameters& parameters) : parameters_(parameters)
+NavSatEngine::NavSatEngine(const NavSatParameters& parameters, std::shared_ptr<TransformLookup> transforms)
+  : parameters_(parameters), transforms_(transforms ? std::move(transforms) : std::make_shared<TransformLookup>())
 {
   start_time_ = ros::Time::now();
   if (parameters_.has_datum)
@@ -71,7 +73,7 @@ void NavSatEngine::onImu(const sensor_msgs::Imu& imu)
   // The IMU's orientation is of its own frame; the chair's heading is base_link's.
   Eigen::Isometry3d base_from_imu = Eigen::Isometry3d::Identity();
   const std::string imu_frame = stripLeadingSlash(imu.header.frame_id);
-  if (!imu_frame.empty() && !transforms_.lookup(base_frame_, imu_frame, imu.header.stamp, base_from_imu))
+  if (!imu_frame.empty() && !transforms_->lookup(base_frame_, imu_frame, imu.header.stamp, base_from_imu))
   {
     ROS_WARN_THROTTLE(10.0, "navsat_transform: no transform %s -> %s yet; IMU heading not used",
                       base_frame_.c_str(), imu_frame.c_str());
@@ -171,7 +173,7 @@ Eigen::Vector3d NavSatEngine::antennaOffset(const std::string& gps_frame, const 
   {
     return Eigen::Vector3d::Zero();
   }
-  if (!transforms_.lookup(base_frame_, frame, stamp, base_from_gps))
+  if (!transforms_->lookup(base_frame_, frame, stamp, base_from_gps))
   {
     ROS_WARN_THROTTLE(10.0, "navsat_transform: no transform %s -> %s; antenna taken to be at %s",
                       base_frame_.c_str(), frame.c_str(), base_frame_.c_str());

@@ -1,5 +1,7 @@
 #include "wheelchair_localization/ros/navsat_transform_node.h"
 
+#include <utility>
+
 #include "wheelchair_localization/ros/parameter_reading.h"
 
 namespace wheelchair_localization
@@ -8,14 +10,16 @@ namespace ros_interface
 {
 
 NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
-                                         const NavSatParameters& parameters)
-  : engine_(parameters), cycles_(nh, parameters.frequency_hz, [this](const ros::Time&, const ros::Time&) { cycle(); })
+                                         const NavSatParameters& parameters, NetworkThreadCycles& cycles,
+                                         std::shared_ptr<TransformLookup> transforms)
+  : engine_(parameters, std::move(transforms)), updater_(nh, private_nh, private_nh.getNamespace())
 {
+  cycles.add(parameters.frequency_hz, [this](const ros::Time&, const ros::Time&) { cycle(); });
   // Every callback of ours runs in the network thread, between its reads.
   ros::NodeHandle node_nh(nh);
-  node_nh.setCallbackQueue(&cycles_.queue());
+  node_nh.setCallbackQueue(&cycles.queue());
   ros::NodeHandle node_private_nh(private_nh);
-  node_private_nh.setCallbackQueue(&cycles_.queue());
+  node_private_nh.setCallbackQueue(&cycles.queue());
   imu_subscriber_ = node_nh.subscribe("imu/data", 10, &NavSatTransformNode::onImu, this);
   fix_subscriber_ = node_nh.subscribe("gps/fix", 10, &NavSatTransformNode::onFix, this);
   odometry_subscriber_ = node_nh.subscribe("odometry/filtered", 10, &NavSatTransformNode::onOdometry, this);
@@ -31,13 +35,8 @@ NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& p
   updater_.add("navsat_transform", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     engine_.diagnose(status);
   });
-  engine_.transforms().listen(&cycles_.queue());
+  engine_.transforms().listen(&cycles.queue());
   broadcastUtmTransform();
-}
-
-void NavSatTransformNode::spin()
-{
-  cycles_.spin();
 }
 
 void NavSatTransformNode::onImu(const sensor_msgs::Imu::ConstPtr& imu)
@@ -130,6 +129,16 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
+NavSatParameters loadNavSatParametersReporting(const ros::NodeHandle& private_nh)
+{
+  const NavSatParameters parameters = loadNavSatParameters(RosParameterSource(private_nh));
+  if (parameters.transform_timeout_s > 0.0)
+  {
+    ROS_WARN_STREAM("navsat_transform_node " << private_nh.getNamespace() << ": " << kTransformTimeoutNotice);
+  }
+  return parameters;
+}
+
 int runNavSatTransformNode(int argc, char** argv)
 {
   initRosWithNetworkThreadClock(argc, argv, "navsat_transform_node");
@@ -138,19 +147,16 @@ int runNavSatTransformNode(int argc, char** argv)
   NavSatParameters parameters;
   try
   {
-    parameters = loadNavSatParameters(RosParameterSource(private_nh));
+    parameters = loadNavSatParametersReporting(private_nh);
   }
   catch (const ParameterError& error)
   {
     ROS_FATAL_STREAM("navsat_transform_node: " << error.what());
     return 2;
   }
-  if (parameters.transform_timeout_s > 0.0)
-  {
-    ROS_WARN_STREAM("navsat_transform_node: " << kTransformTimeoutNotice);
-  }
-  NavSatTransformNode node(nh, private_nh, parameters);
-  node.spin();
+  NetworkThreadCycles cycles(nh);  // outlives the node, whose callbacks are on its queue
+  NavSatTransformNode node(nh, private_nh, parameters, cycles);
+  cycles.spin();
   return 0;
 }
 

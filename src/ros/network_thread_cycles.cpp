@@ -1,6 +1,7 @@
 #include "wheelchair_localization/ros/network_thread_cycles.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <utility>
 
 #include <ros/poll_manager.h>
@@ -17,8 +18,7 @@ namespace
 constexpr double kMaximumSleepS = 0.05;
 }  // namespace
 
-NetworkThreadCycles::NetworkThreadCycles(const ros::NodeHandle& nh, double frequency_hz, Cycle cycle)
-  : schedule_(ros::Duration(1.0 / frequency_hz)), cycle_(std::move(cycle)), sleep_policy_(1.0 / frequency_hz, kMaximumSleepS)
+NetworkThreadCycles::NetworkThreadCycles(const ros::NodeHandle& nh)
 {
   if (ros::Time::isSimTime())
   {
@@ -27,8 +27,27 @@ NetworkThreadCycles::NetworkThreadCycles(const ros::NodeHandle& nh, double frequ
   }
 }
 
+void NetworkThreadCycles::add(double frequency_hz, Cycle cycle)
+{
+  if (!(frequency_hz > 0.0))
+  {
+    throw std::invalid_argument("NetworkThreadCycles: frequency_hz must be > 0");
+  }
+  const double period_s = 1.0 / frequency_hz;
+  nodes_.push_back(NodeCycles{ CycleSchedule(ros::Duration(period_s)), std::move(cycle) });
+  if (!sleep_policy_ || period_s < sleep_policy_->periodS())
+  {
+    lead_ = nodes_.size() - 1;
+    sleep_policy_.reset(new CycleSleepPolicy(period_s, kMaximumSleepS));
+  }
+}
+
 void NetworkThreadCycles::spin()
 {
+  if (nodes_.empty())
+  {
+    throw std::logic_error("NetworkThreadCycles::spin: no node's cycles added");
+  }
   const boost::signals2::connection network_thread =
       ros::PollManager::instance()->addPollThreadListener([this]() { runBetweenReads(); });
   while (ros::ok())
@@ -49,23 +68,40 @@ void NetworkThreadCycles::runBetweenReads()
   queue_.callAvailable();
   // Where roscpp moves ros::Time on its own thread, our tick may be the newer: take the later of the two.
   const ros::Time now = clock_ ? std::max(ros::Time::now(), clock_->latest()) : ros::Time::now();
-  if (schedule_.due(now))
+  bool ran = false;
+  bool lead_ran = false;
+  ros::Time lead_due;
+  for (std::size_t i = 0; i < nodes_.size(); ++i)
   {
-    cycle_(now, schedule_.lastCycle());
-    const ros::Time due = schedule_.ran(now);
-    if (clock_)
+    NodeCycles& node = nodes_[i];
+    if (!node.schedule.due(now))
     {
-      const double wall_now_s = ros::WallTime::now().toSec();
-      sleep_policy_.recordSimulatedCycle(due.toSec(), now.toSec(), wall_now_s, tick_seen_);
-      sleep_until_.fromSec(sleep_policy_.wakeBeforeTick(schedule_.nextCycle().toSec(), wall_now_s));
-      tick_seen_ = TickSeen::kWithoutSleep;
+      continue;
     }
-    else
+    node.cycle(now, node.schedule.lastCycle());
+    const ros::Time due = node.schedule.ran(now);
+    ran = true;
+    if (i == lead_)
+    {
+      lead_ran = true;
+      lead_due = due;
+    }
+  }
+  if (ran)
+  {
+    if (!clock_)
     {
       // A cycle that published nothing would otherwise leave the read waiting for traffic, not for us.
       ros::PollManager::instance()->getPollSet().signal();
     }
-    return;  // no sleep yet: the network thread first sends what the cycle published
+    else if (lead_ran)
+    {
+      const double wall_now_s = ros::WallTime::now().toSec();
+      sleep_policy_->recordSimulatedCycle(lead_due.toSec(), now.toSec(), wall_now_s, tick_seen_);
+      sleep_until_.fromSec(sleep_policy_->wakeBeforeTick(nodes_[lead_].schedule.nextCycle().toSec(), wall_now_s));
+      tick_seen_ = TickSeen::kWithoutSleep;
+    }
+    return;  // no sleep yet: the network thread first sends what the cycles published
   }
   if (clock_)
   {
@@ -83,7 +119,12 @@ void NetworkThreadCycles::runBetweenReads()
     }
     return;
   }
-  ros::WallDuration(sleep_policy_.sleepUntilCycle(now.toSec(), schedule_.nextCycle().toSec())).sleep();
+  ros::Time next_cycle = nodes_.front().schedule.nextCycle();
+  for (const NodeCycles& node : nodes_)
+  {
+    next_cycle = std::min(next_cycle, node.schedule.nextCycle());
+  }
+  ros::WallDuration(sleep_policy_->sleepUntilCycle(now.toSec(), next_cycle.toSec())).sleep();
   // Without this the read that follows would wait for traffic (up to 0.1 s) instead of
   // taking what arrived during the sleep and handing the due cycle back to us at once.
   ros::PollManager::instance()->getPollSet().signal();

@@ -29,7 +29,7 @@ from wheelchair_localization.evaluation import metrics, trajectory
 from wheelchair_localization.evaluation.experiment_runner import run_launch
 
 # The chair's stack (the simulator is the world: it ends with the route).
-NODES = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', '/ekf_odom', '/ekf_map', '/navsat_transform',
+NODES = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', '/localization',  # the filters and navsat
          '/robot_state_publisher', '/trajectory_paths')
 DRIVER_STATUS = {'imu': 'orientus_driver: orientus', 'encoders': 'encoder_odometry: encoder board',
                  'gps': 'nmea_gps_driver: gps'}

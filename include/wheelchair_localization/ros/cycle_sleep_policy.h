@@ -50,6 +50,8 @@ public:
   // unknown (start, or just after a pause or a jump).
   double wakeBeforeTick(double next_due_s, double wall_now_s);
 
+  double periodS() const { return period_s_; }
+
   // Wall seconds per simulated second over the recent arrivals; 0 while unknown.
   double wallPerRosSecond() const;
 

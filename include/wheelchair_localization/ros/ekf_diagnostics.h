@@ -20,10 +20,11 @@ namespace ros_interface
 class EkfDiagnostics
 {
 public:
-  // chair_model: nullptr when the wheelchair options are off.
+  // chair_model: nullptr when the wheelchair options are off. private_nh: the node's private namespace,
+  // which names its statuses ("ekf_odom: filter"; in filter_host, the hosted node's name, not the process').
   EkfDiagnostics(const filter::FusionScheduler& scheduler,
                  const std::vector<std::unique_ptr<SensorSubscriber>>& sensors, const TransformLookup& transforms,
-                 double sensor_timeout_s, const chair::ChairModel* chair_model = nullptr);
+                 double sensor_timeout_s, const chair::ChairModel* chair_model, const ros::NodeHandle& private_nh);
   // Rate-limited by diagnostic_updater (about 1 Hz); cheap to call every cycle.
   void update() { updater_.update(); }
   // diagnostic_updater waits for the clock to pass its next due time, which after a jump back is

@@ -41,11 +41,12 @@ struct CycleOutput
 class EkfEngine
 {
 public:
-  explicit EkfEngine(const EkfNodeParameters& parameters);
+  // transforms: the tf buffer, where nodes of one process share one (null: the engine's own).
+  explicit EkfEngine(const EkfNodeParameters& parameters, std::shared_ptr<TransformLookup> transforms = nullptr);
 
   const EkfNodeParameters& parameters() const { return parameters_; }
   std::vector<std::unique_ptr<SensorSubscriber>>& sensors() { return sensors_; }
-  TransformLookup& transforms() { return transforms_; }
+  TransformLookup& transforms() { return *transforms_; }
   const filter::FusionScheduler& scheduler() const { return scheduler_; }
   chair::ChairModel* chairModel() { return chair_model_.get(); }
   const chair::ChairModel* chairModel() const { return chair_model_.get(); }
@@ -73,7 +74,7 @@ private:
   EkfNodeParameters parameters_;
   filter::FusionScheduler scheduler_;
   std::unique_ptr<chair::ChairModel> chair_model_;  // only when a wheelchair option is on
-  TransformLookup transforms_;
+  std::shared_ptr<TransformLookup> transforms_;  // shared by the nodes of one process (filter_host)
   std::vector<std::unique_ptr<SensorSubscriber>> sensors_;
   bool enabled_ = true;
   std::uint64_t last_published_revision_ = ~std::uint64_t(0);

@@ -27,10 +27,12 @@ namespace ros_interface
 class EkfNode
 {
 public:
-  EkfNode(ros::NodeHandle& nh, const EkfNodeParameters& parameters);
-
-  // Runs the filter until shutdown, in roscpp's network thread (NetworkThreadCycles).
-  void spin();
+  // nh: topics and services; private_nh: its private namespace (its diagnostics' name). Its callbacks
+  // and cycles run on `cycles` (spun by the caller, in roscpp's network thread), which must outlive it.
+  // transforms: the tf buffer shared with the process' other nodes (null: its own). Throws
+  // std::runtime_error when a service name is taken in this process (two filters in one filter_host).
+  EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters,
+          NetworkThreadCycles& cycles, std::shared_ptr<TransformLookup> transforms = nullptr);
 
 private:
   void cycle(const ros::Time& now, const ros::Time& previous_cycle);
@@ -42,7 +44,6 @@ private:
 
   EkfEngine engine_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  NetworkThreadCycles cycles_;  // before everything that registers callbacks on its queue
   std::vector<ros::Subscriber> sensor_subscribers_;
   std::unique_ptr<EkfDiagnostics> diagnostics_;
   ros::Publisher odometry_publisher_;
@@ -54,6 +55,9 @@ private:
   ros::ServiceServer enable_service_;
   CycleOutput output_;
 };
+
+// Its parameters from private_nh's namespace, the ignored ones reported (a ParameterError for a bad one).
+EkfNodeParameters loadEkfNodeParametersReporting(const ros::NodeHandle& private_nh);
 
 // Loads parameters, reports the ignored ones, runs the node; returns the exit code.
 int runEkfNode(int argc, char** argv);

@@ -6,6 +6,7 @@
 #define WHEELCHAIR_LOCALIZATION_ROS_NAVSAT_ENGINE_H
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <diagnostic_updater/DiagnosticStatusWrapper.h>
@@ -36,11 +37,12 @@ struct NavSatOutput
 class NavSatEngine
 {
 public:
-  // Its start time (for `delay`) is ROS time now.
-  explicit NavSatEngine(const NavSatParameters& parameters);
+  // Its start time (for `delay`) is ROS time now. transforms: the tf buffer, where nodes of one process
+  // share one (null: the engine's own).
+  explicit NavSatEngine(const NavSatParameters& parameters, std::shared_ptr<TransformLookup> transforms = nullptr);
 
   const NavSatParameters& parameters() const { return parameters_; }
-  TransformLookup& transforms() { return transforms_; }
+  TransformLookup& transforms() { return *transforms_; }
   const navsat::NavSatTransform& transform() const { return transform_; }
 
   void onImu(const sensor_msgs::Imu& imu);
@@ -69,7 +71,7 @@ private:
 
   NavSatParameters parameters_;
   navsat::NavSatTransform transform_;
-  TransformLookup transforms_;
+  std::shared_ptr<TransformLookup> transforms_;  // shared by the nodes of one process (filter_host)
   ros::Time start_time_;
   std::string world_frame_ = "map";
   std::string base_frame_ = "base_link";

@@ -7,6 +7,8 @@
 #ifndef WHEELCHAIR_LOCALIZATION_ROS_NAVSAT_TRANSFORM_NODE_H
 #define WHEELCHAIR_LOCALIZATION_ROS_NAVSAT_TRANSFORM_NODE_H
 
+#include <memory>
+
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -28,10 +30,10 @@ namespace ros_interface
 class NavSatTransformNode
 {
 public:
-  NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const NavSatParameters& parameters);
-
-  // Until shutdown.
-  void spin();
+  // Its callbacks and cycles run on `cycles` (spun by the caller), which must outlive it. transforms:
+  // the tf buffer shared with the process' other nodes (null: its own).
+  NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const NavSatParameters& parameters,
+                      NetworkThreadCycles& cycles, std::shared_ptr<TransformLookup> transforms = nullptr);
 
 private:
   void onImu(const sensor_msgs::Imu::ConstPtr& imu);
@@ -44,7 +46,6 @@ private:
   bool onToLL(ToLL::Request& request, ToLL::Response& response);
 
   NavSatEngine engine_;
-  NetworkThreadCycles cycles_;
   NavSatOutput output_;
   ros::Subscriber imu_subscriber_, fix_subscriber_, odometry_subscriber_;
   ros::Publisher gps_odometry_publisher_, filtered_gps_publisher_;
@@ -52,6 +53,9 @@ private:
   tf2_ros::StaticTransformBroadcaster static_broadcaster_;
   diagnostic_updater::Updater updater_;
 };
+
+// Its parameters from private_nh's namespace (a ParameterError for a bad one), the notices reported.
+NavSatParameters loadNavSatParametersReporting(const ros::NodeHandle& private_nh);
 
 // init, load and validate the parameters (a bad one ends the node with exit code 2), spin.
 int runNavSatTransformNode(int argc, char** argv);

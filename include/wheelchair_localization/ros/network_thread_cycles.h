@@ -16,11 +16,19 @@
 // Since everything runs in one thread, the node needs no locks; in exchange a
 // cycle must not block (tf lookups here never wait), and the node's other
 // traffic waits at most one sleep (0.05 s).
+//
+// Several nodes may share the loop (filter_host: the filters and navsat in one
+// process), each with its own cycles: one wake-up serves every node whose cycle
+// is due, so nodes started together at the same frequency (or at divisors of
+// it) cycle in the same wake-ups. Each node's cycle runs on its own schedule;
+// under simulated time the sleep follows the fastest node (the first added of
+// those), and a slower one runs at the first wake-up at or after its time.
 #ifndef WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H
 #define WHEELCHAIR_LOCALIZATION_ROS_NETWORK_THREAD_CYCLES_H
 
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -41,7 +49,9 @@ public:
   // than `now` after the clock jumped back.
   using Cycle = std::function<void(const ros::Time& now, const ros::Time& previous_cycle)>;
 
-  NetworkThreadCycles(const ros::NodeHandle& nh, double frequency_hz, Cycle cycle);
+  explicit NetworkThreadCycles(const ros::NodeHandle& nh);
+  // One node's cycles, every 1/frequency_hz seconds of ROS time; before spin().
+  void add(double frequency_hz, Cycle cycle);
 
   // The queue the node's callbacks go on (ros::NodeHandle::setCallbackQueue).
   ros::CallbackQueue& queue() { return queue_; }
@@ -53,10 +63,16 @@ public:
 private:
   void runBetweenReads();
 
+  struct NodeCycles
+  {
+    CycleSchedule schedule;
+    Cycle cycle;
+  };
+
   ros::CallbackQueue queue_;
-  CycleSchedule schedule_;
-  Cycle cycle_;
-  CycleSleepPolicy sleep_policy_;
+  std::vector<NodeCycles> nodes_;
+  std::size_t lead_ = 0;  // the node with the shortest period: the sleep under simulated time follows it
+  std::unique_ptr<CycleSleepPolicy> sleep_policy_;  // for the lead's period
   std::unique_ptr<NetworkThreadClock> clock_;  // under simulated time only
   ros::WallTime sleep_until_;  // under simulated time: the sleep after a cycle
   TickSeen tick_seen_ = TickSeen::kWithoutSleep;  // how the next due tick is being looked for

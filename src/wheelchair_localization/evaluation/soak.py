@@ -31,8 +31,11 @@ import yaml
 
 from wheelchair_localization.bag_replay import clock_ticks_per_s, free_port, parse_proc_stat_cpu_s
 
-# The stack outdoor.launch runs (the simulator is the world, measured beside it).
-NODES = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', '/ekf_odom', '/ekf_map', '/navsat_transform',
+# The stack outdoor.launch runs (the simulator is the world, measured beside it): the filters and navsat in
+# one process, filter_host, by default; as three nodes with one_process:=false.
+FILTER_HOST = '/localization'
+SEPARATE_FILTER_NODES = ('/ekf_odom', '/ekf_map', '/navsat_transform')
+NODES = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', FILTER_HOST,
          '/robot_state_publisher', '/trajectory_paths', '/wheelchair_simulator')
 PROGRESS = re.compile(r'wheelchair_simulator: (\d+) s simulated')
 DONE = re.compile(r'route done after ([0-9.]+) s simulated \(([0-9.]+) s wall\)')
@@ -137,7 +140,7 @@ class Launch(object):
         import rosgraph
         master = rosgraph.Master('/soak', master_uri=self.master_uri)
         found = {}
-        for name in NODES:
+        for name in NODES + SEPARATE_FILTER_NODES:
             try:
                 uri = master.lookupNode(name)
                 code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/soak')

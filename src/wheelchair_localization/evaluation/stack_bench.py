@@ -3,8 +3,10 @@
 time reads each process's CPU time and RSS from /proc; prints each node's CPU in percent of one core and
 its RSS, the onboard total (what runs on the chair: drivers, filters, navsat, robot_state_publisher; not
 the simulator, which stands in for the world, nor the visualisation), once at the thesis' rates (Orientus
-at 100 Hz) and once with the Orientus at 1 kHz (on a 921600 baud line, the simulator stepping at 1 ms).
-The targets (issue 17) are printed beside the figures.
+at 100 Hz) and once with the Orientus at 1 kHz (on a 921600 baud line, the simulator stepping at 1 ms),
+both with the filters and navsat in one process (filter_host, the launch file's default), and once more at
+the thesis' rates with them as three processes (`one_process:=false`). The targets (issue 17) are printed
+beside the figures.
 
 Beside the stack a probe runs (host_probe.py: a Python process waking 100 times a second to build and
 serialise one sensor_msgs/Imu): on a VM the same code costs up to twice as much in one hour as in another,
@@ -22,26 +24,31 @@ from collections import OrderedDict
 
 from wheelchair_localization.evaluation import provenance
 from wheelchair_localization.evaluation.host_probe import HostProbe
-from wheelchair_localization.evaluation.soak import Launch, PROGRESS, read_cpu_s, read_rss_mb_and_wakes
+from wheelchair_localization.evaluation.soak import (FILTER_HOST, Launch, PROGRESS, SEPARATE_FILTER_NODES, read_cpu_s,
+                                                     read_rss_mb_and_wakes)
 
-ONBOARD = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', '/ekf_odom', '/ekf_map', '/navsat_transform',
-           '/robot_state_publisher')
+ONBOARD = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver', FILTER_HOST) + SEPARATE_FILTER_NODES + (
+    '/robot_state_publisher',)
 SHOWN = ONBOARD + ('/trajectory_paths', '/wheelchair_simulator')
 PYTHON_DRIVERS = ('/encoder_odometry', '/orientus_driver', '/nmea_gps_driver')
-# (label, Orientus rate in Hz, its baud rate, the simulator's step in s)
-CONFIGURATIONS = (('thesis rates (IMU 100 Hz)', 100, 115200, 0.005), ('IMU 1 kHz', 1000, 921600, 0.001))
+# (label, Orientus rate in Hz, its baud rate, the simulator's step in s, filters and navsat in one process).
+# The last, outdoor.launch one_process:=false, measures each filter and navsat on its own (navsat's target is
+# the map filter's CPU) and what the one process saves.
+CONFIGURATIONS = (('thesis rates (IMU 100 Hz)', 100, 115200, 0.005, True), ('IMU 1 kHz', 1000, 921600, 0.001, True),
+                  ('IMU 100 Hz, three processes', 100, 115200, 0.005, False))
 TARGETS = {'onboard_percent': 6.0, 'orientus_1khz_percent': 10.0, 'nmea_percent': 0.3, 'driver_rss_mb': 40.0}
 
 
 PROBE = '(host probe)'
 
 
-def measure(route, imu_rate_hz, imu_baud, step_s, warm_up_s, span_s, directory, sim_clock=False):
+def measure(route, imu_rate_hz, imu_baud, step_s, warm_up_s, span_s, directory, sim_clock=False, one_process=True):
     """Each node's (CPU % of one core, RSS MB) over span_s simulated seconds after warm_up_s, and the host
     probe's CPU over the same span (PROBE)."""
     extra = ['imu_rate_hz:=%d' % imu_rate_hz, 'imu_baud:=%d' % imu_baud, 'sim_step_s:=%g' % step_s,
-             'sim_clock:=%s' % str(sim_clock).lower()]
-    launch = Launch(route, 1.0, os.path.join(directory, 'stack_%d.log' % imu_rate_hz), extra_arguments=extra)
+             'sim_clock:=%s' % str(sim_clock).lower(), 'one_process:=%s' % str(one_process).lower()]
+    log = os.path.join(directory, 'stack_%d%s.log' % (imu_rate_hz, '' if one_process else '_separate'))
+    launch = Launch(route, 1.0, log, extra_arguments=extra)
     probe = HostProbe()
     probe_percent = float('nan')
     start = end = None
@@ -85,12 +92,12 @@ def main(argv=None):
     directory = tempfile.mkdtemp(prefix='stack_bench_')
     print(provenance.line('make bench-stack'), flush=True)
     results = OrderedDict()
-    for label, rate_hz, baud, step_s in CONFIGURATIONS:
+    for label, rate_hz, baud, step_s, one_process in CONFIGURATIONS:
         print('== %s: %s at rate 1 for %.0f simulated s after %.0f, on the %s' % (
             label, arguments.route, arguments.span, arguments.warm_up,
             'simulated clock' if arguments.sim_clock else 'wall clock'), flush=True)
         results[label] = measure(arguments.route, rate_hz, baud, step_s, arguments.warm_up, arguments.span,
-                                 directory, sim_clock=arguments.sim_clock)
+                                 directory, sim_clock=arguments.sim_clock, one_process=one_process)
     labels = list(results)
     print('\n| node | ' + ' | '.join('CPU %% of a core, %s | RSS MB' % l for l in labels) + ' |')
     print('|---|' + '---|---|' * len(labels))
@@ -105,14 +112,14 @@ def main(argv=None):
     probes = [results[l][PROBE][0] for l in labels]
     print('| host probe (the yardstick) | %s |' % ' | '.join('%.2f | ' % p for p in probes))
     print('| onboard total in probes | %s |' % ' | '.join('%.2f | ' % (t / p) for t, p in zip(totals, probes)))
-    thesis, fast = results[labels[0]], results[labels[1]]
+    thesis, fast, separate = results[labels[0]], results[labels[1]], results[labels[2]]
     checks = [
         ('onboard total at the thesis\' rates', totals[0], TARGETS['onboard_percent'], '%'),
         ('orientus_driver at 1 kHz', fast.get('/orientus_driver', (float('nan'),))[0],
          TARGETS['orientus_1khz_percent'], '%'),
         ('nmea_gps_driver', thesis.get('/nmea_gps_driver', (float('nan'),))[0], TARGETS['nmea_percent'], '%'),
-        ('navsat_transform against ekf_map', thesis.get('/navsat_transform', (float('nan'),))[0],
-         thesis.get('/ekf_map', (float('nan'),))[0], '%'),
+        ('navsat_transform against ekf_map (3 processes)', separate.get('/navsat_transform', (float('nan'),))[0],
+         separate.get('/ekf_map', (float('nan'),))[0], '%'),
     ] + [('RSS of %s' % n.lstrip('/'), thesis.get(n, (0, float('nan')))[1], TARGETS['driver_rss_mb'], ' MB')
          for n in PYTHON_DRIVERS]
     print('')

@@ -1,0 +1,97 @@
+#include "wheelchair_localization/ros/filter_host.h"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+
+#include "wheelchair_localization/ros/ekf_node.h"
+#include "wheelchair_localization/ros/filter_host_parameters.h"
+#include "wheelchair_localization/ros/navsat_transform_node.h"
+#include "wheelchair_localization/ros/network_thread_clock.h"
+#include "wheelchair_localization/ros/network_thread_cycles.h"
+#include "wheelchair_localization/ros/parameter_reading.h"
+
+namespace wheelchair_localization
+{
+namespace ros_interface
+{
+
+namespace
+{
+// One hosted node's handles and parameters, read before anything runs.
+struct Hosted
+{
+  HostedNodeParameters host;
+  ros::NodeHandle nh;          // the host's namespace with the node's remappings
+  ros::NodeHandle private_nh;  // its name's namespace: its parameters, private services, diagnostics' name
+  EkfNodeParameters ekf;
+  NavSatParameters navsat;
+};
+}  // namespace
+
+int runFilterHost(int argc, char** argv)
+{
+  initRosWithNetworkThreadClock(argc, argv, "filter_host");
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
+  std::vector<Hosted> hosted;
+  std::string current = "filter_host";
+  try
+  {
+    for (const HostedNodeParameters& node : loadFilterHostParameters(RosParameterSource(private_nh)))
+    {
+      Hosted h;
+      h.host = node;
+      h.nh = ros::NodeHandle(nh, "", node.remappings);
+      h.private_nh = ros::NodeHandle(h.nh, node.name);
+      current = node.name;
+      if (node.type == HostedNodeParameters::Type::kEkfNode)
+      {
+        h.ekf = loadEkfNodeParametersReporting(h.private_nh);
+      }
+      else
+      {
+        h.navsat = loadNavSatParametersReporting(h.private_nh);
+      }
+      hosted.push_back(h);
+    }
+  }
+  catch (const ParameterError& error)
+  {
+    ROS_FATAL_STREAM("filter_host: " << current << ": " << error.what());
+    return 2;
+  }
+  NetworkThreadCycles cycles(nh);  // outlives the nodes, whose callbacks are on its queue
+  const std::shared_ptr<TransformLookup> transforms = std::make_shared<TransformLookup>();
+  std::vector<std::unique_ptr<EkfNode>> ekf_nodes;
+  std::vector<std::unique_ptr<NavSatTransformNode>> navsat_nodes;
+  try
+  {
+    for (Hosted& h : hosted)
+    {
+      current = h.host.name;
+      if (h.host.type == HostedNodeParameters::Type::kEkfNode)
+      {
+        ekf_nodes.emplace_back(new EkfNode(h.nh, h.private_nh, h.ekf, cycles, transforms));
+      }
+      else
+      {
+        navsat_nodes.emplace_back(new NavSatTransformNode(h.nh, h.private_nh, h.navsat, cycles, transforms));
+      }
+      ROS_INFO_STREAM("filter_host: running " << h.private_nh.getNamespace());
+    }
+  }
+  catch (const std::runtime_error& error)
+  {
+    ROS_FATAL_STREAM("filter_host: " << current << ": " << error.what());
+    return 2;
+  }
+  cycles.spin();
+  return 0;
+}
+
+}  // namespace ros_interface
+}  // namespace wheelchair_localization
