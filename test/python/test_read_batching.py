@@ -81,7 +81,7 @@ def test_encoder_frames_read_together_are_stamped_by_the_board_clock():
     assert converter.frame_period_s == pytest.approx(0.023)
     assert converter.bytes_into_next_frame == 5
     assert galileo.COUNTS_FRAME_SIZE == len(galileo.encode_counts(0, 0, 0, 0))
-    assert messages[-1].pose.pose.position.x > 0.0  # both wheels forward
+    assert messages[-1].to_message().pose.pose.position.x > 0.0  # both wheels forward
 
 
 def test_the_orientus_period_is_learnt_from_the_reads():

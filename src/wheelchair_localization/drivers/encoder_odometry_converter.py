@@ -1,12 +1,13 @@
 """The encoder board's bytes to nav_msgs/Odometry, without ROS I/O: what
 encoder_odometry publishes, and what an in-process simulated run records
 (sim/offline_run.py). Frames decoded, deltas checked, differential-drive
-odometry integrated, each delta's message built."""
+odometry integrated, each delta's message built (a WireMessage: nav_msgs/Odometry's bytes, its genpy
+form by to_message())."""
 import math
 
 from genpy import Duration
-from nav_msgs.msg import Odometry
 
+from wheelchair_localization.drivers.wire_messages import odometry_layout
 from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
 from wheelchair_localization.protocols.encoder_counts import EncoderCountTracker
 from wheelchair_localization.protocols.galileo import BootFrame, GalileoDecoder
@@ -33,6 +34,7 @@ class EncoderOdometryConverter(object):
         self.on_boot = on_boot or (lambda boot: None)
         self.converted = 0
         self.frame_period_s = 0.0  # board time between the last two counts frames; 0 until known
+        self.layout = odometry_layout(parameters.frame_id, parameters.child_frame_id)
 
     def discard_partial(self):
         """Bytes of a frame cut by a disconnection must not join the next frame."""
@@ -66,15 +68,8 @@ class EncoderOdometryConverter(object):
         return messages
 
     def message(self, stamp):
+        """The odometry now, as a WireMessage (wire_messages.py: its genpy form only where asked for)."""
         odometry = self.odometry
-        message = Odometry()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
-        message.child_frame_id = self.parameters.child_frame_id
-        message.pose.pose.position.x = odometry.x_m
-        message.pose.pose.position.y = odometry.y_m
-        message.pose.pose.orientation.z = math.sin(0.5 * odometry.heading_rad)
-        message.pose.pose.orientation.w = math.cos(0.5 * odometry.heading_rad)
         pose_covariance = [0.0] * 36
         planar = (0, 1, 5)  # x, y, yaw in the 6x6 (x y z roll pitch yaw)
         for row, i in enumerate(planar):
@@ -82,9 +77,6 @@ class EncoderOdometryConverter(object):
                 pose_covariance[6 * i + j] = odometry.covariance[row][column]
         for i in (2, 3, 4):
             pose_covariance[7 * i] = UNOBSERVED_VARIANCE
-        message.pose.covariance = pose_covariance
-        message.twist.twist.linear.x = odometry.linear_velocity_mps
-        message.twist.twist.angular.z = odometry.angular_velocity_radps
         twist_covariance = [0.0] * 36
         velocity = (0, 5)  # vx, vyaw
         for row, i in enumerate(velocity):
@@ -92,6 +84,10 @@ class EncoderOdometryConverter(object):
                 twist_covariance[6 * i + j] = odometry.velocity_covariance[row][column]
         for i in (1, 2, 3, 4):
             twist_covariance[7 * i] = CONSTRAINED_VARIANCE
-        message.twist.covariance = twist_covariance
+        half_heading_rad = 0.5 * odometry.heading_rad
         self.converted += 1
-        return message
+        return self.layout.message(stamp, (
+            odometry.x_m, odometry.y_m, 0.0, 0.0, 0.0, math.sin(half_heading_rad), math.cos(half_heading_rad),
+            *pose_covariance,
+            odometry.linear_velocity_mps, 0.0, 0.0, 0.0, 0.0, odometry.angular_velocity_radps,
+            *twist_covariance))

@@ -95,7 +95,7 @@ class EncoderOdometryDriver(object):
         self.published += len(messages)
         if self.tf_broadcaster is not None:
             for message in messages:
-                self._broadcast(message)
+                self._broadcast(message.to_message())
         self.link.wake_after(*read_batching.wake_bytes(self.parameters.batch_delay_s, converter.frame_period_s,
                                                       galileo.COUNTS_FRAME_SIZE, converter.bytes_into_next_frame))
 

@@ -1,13 +1,14 @@
 """The Orientus' ANPP bytes to sensor_msgs/Imu and MagneticField in ENU/FLU,
 without ROS I/O: what orientus_driver publishes, and what an in-process
-simulated run records (sim/offline_run.py)."""
+simulated run records (sim/offline_run.py). Messages are WireMessages (their
+bytes; the genpy form by to_message())."""
 import collections
 import math
 
 from genpy import Duration
-from sensor_msgs.msg import Imu, MagneticField
 
 from wheelchair_localization.calibration.calibration_file import apply_to_sample
+from wheelchair_localization.drivers.wire_messages import imu_layout, magnetic_field_layout
 from wheelchair_localization.imu.orientus_sample import OrientusSampleAssembler
 from wheelchair_localization.protocols import anpp
 
@@ -36,6 +37,8 @@ class OrientusConverter(object):
         # Learnt from the reads (a device left configured by someone else may send at another rate than
         # ~rate_hz); ~rate_hz until then.
         self.sample_period_s = 1.0 / parameters.rate_hz
+        self.imu_layout = imu_layout(parameters.frame_id)
+        self.magnetic_layout = magnetic_field_layout(parameters.frame_id)
         self._last_read_stamp = None
         self._bytes_since_sample = 0  # of the packets decoded since the last sample
         self._sample_count_seen = 0
@@ -114,27 +117,15 @@ class OrientusConverter(object):
                 message.header.stamp = stamp - Duration.from_sec(samples_after * self.sample_period_s)
 
     def imu_message(self, sample, stamp):
-        message = Imu()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
+        """A WireMessage (wire_messages.py: its genpy form only where asked for)."""
         w, x, y, z = sample.orientation_enu_flu
-        message.orientation.w, message.orientation.x, message.orientation.y, message.orientation.z = w, x, y, z
-        message.orientation_covariance = _diagonal(sample.orientation_variance_rad2)
-        (message.angular_velocity.x, message.angular_velocity.y,
-         message.angular_velocity.z) = sample.angular_velocity_flu_radps
-        message.angular_velocity_covariance = _diagonal((sample.angular_velocity_variance,) * 3)
-        (message.linear_acceleration.x, message.linear_acceleration.y,
-         message.linear_acceleration.z) = sample.linear_acceleration_flu_mps2
-        message.linear_acceleration_covariance = _diagonal((sample.linear_acceleration_variance,) * 3)
-        return message
+        return self.imu_layout.message(stamp, (
+            x, y, z, w, *_diagonal(sample.orientation_variance_rad2),
+            *sample.angular_velocity_flu_radps, *_diagonal((sample.angular_velocity_variance,) * 3),
+            *sample.linear_acceleration_flu_mps2, *_diagonal((sample.linear_acceleration_variance,) * 3)))
 
     def magnetic_message(self, magnetic, stamp):
-        message = MagneticField()
-        message.header.stamp = stamp
-        message.header.frame_id = self.parameters.frame_id
         field = magnetic.field_flu_tesla
         if self.parameters.magnetic_calibration is not None:
             field = apply_to_sample(self.parameters.magnetic_calibration, field)
-        message.magnetic_field.x, message.magnetic_field.y, message.magnetic_field.z = field
-        message.magnetic_field_covariance = _diagonal((magnetic.variance_tesla2,) * 3)
-        return message
+        return self.magnetic_layout.message(stamp, (*field, *_diagonal((magnetic.variance_tesla2,) * 3)))

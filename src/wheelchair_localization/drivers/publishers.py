@@ -29,6 +29,8 @@ import genpy
 import rospy
 from rospy.msg import serialize_message
 
+from wheelchair_localization.drivers.wire_messages import as_genpy
+
 
 class _SubscriberGuard(rospy.SubscribeListener):
     """Gives each new subscriber connection a write that never waits (see above)."""
@@ -118,13 +120,16 @@ def synchronous_publisher(topic, message_class):
 
 
 def publish_together(publisher, messages):
-    """Publishes `messages` in order, all of them in one write to each subscriber: what rospy's publish()
-    does for one message (its _PublisherImpl.publish), for a batch. `publisher`: a synchronous_publisher. One
-    message, a latched topic, or a rospy without those internals: publish() for each."""
+    """Publishes `messages` (genpy or wire_messages' messages) in order, all of them in one write to each
+    subscriber: what rospy's publish() does for one message (its _PublisherImpl.publish), for a batch.
+    `publisher`: a synchronous_publisher. A latched topic, or a rospy without those internals: publish() for
+    each (as genpy messages)."""
+    if not messages:
+        return
     impl = publisher.impl
-    if len(messages) < 2 or not publisher.can_publish_together or impl.is_latch:
+    if not publisher.can_publish_together or impl.is_latch:
         for message in messages:
-            publisher.publish(message)
+            publisher.publish(as_genpy(message))
         return
     guard = publisher.subscriber_guard
     failed = []

@@ -185,14 +185,14 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
             ports['imu'].send(output.imu, p.step_s)
             encoder_bytes, imu_bytes = lines['encoders'].take(), lines['imu'].take()
             for message in encoders.feed(encoder_bytes, stamp) if encoder_bytes else ():
-                bag.write('/wheel/odom', message, stamp)
+                bag.write('/wheel/odom', message.raw(), stamp, raw=True)
                 messages += 1
             if imu_bytes:
                 imu_messages, magnetic_messages = orientus.feed(imu_bytes, stamp)
                 for message in imu_messages:
-                    bag.write('/imu/data', message, stamp)
+                    bag.write('/imu/data', message.raw(), stamp, raw=True)
                 for message in magnetic_messages:
-                    bag.write('/imu/mag', message, stamp)
+                    bag.write('/imu/mag', message.raw(), stamp, raw=True)
                 messages += len(imu_messages) + len(magnetic_messages)
             if gps is not None:
                 ports['gps'].send(output.gps, p.step_s)
