@@ -52,6 +52,11 @@ class ClockJumpSafeUpdater(diagnostic_updater.Updater):
             diagnostic_updater.Updater.update(self)
 
 
+def _on_wall_clock():
+    is_wallclock = getattr(rospy.rostime, 'is_wallclock', None)
+    return is_wallclock is not None and is_wallclock()
+
+
 class ClockGate(object):
     """Stamps for what a driver decodes. Simulated time that has not started (/use_sim_time set, no /clock
     heard yet) reads 0, and a message stamped 0 lies decades before the next one: a filter takes it for a
@@ -64,6 +69,11 @@ class ClockGate(object):
 
     def stamp(self):
         """rospy.Time.now(), or None while simulated time has not started."""
+        if _on_wall_clock():
+            # Time.now()'s own value without its float round trip: a driver takes a stamp per read, from cold
+            # caches, where rospy's conversions were a tenth of the read's CPU (py-spy).
+            now_ns = time.time_ns()
+            return rospy.Time(now_ns // 1000000000, now_ns % 1000000000)
         now = rospy.Time.now()
         if not now.is_zero():
             return now
