@@ -47,7 +47,8 @@ void TransformLookup::addOwn(const geometry_msgs::TransformStamped& transform)
 void TransformLookup::onTransforms(const ros::MessageEvent<topic_tools::ShapeShifter const>& event, bool is_static)
 {
   // A message from this process comes through roscpp's intraprocess link, which has no connection header
-  // (TCPROS always has one, with a callerid); the node is alone in its process, so that message is its own.
+  // (TCPROS always has one, with a callerid). Every node of the process puts its own transforms into this
+  // buffer (addOwn; in filter_host the nodes share one), so such a message is in it already.
   const boost::shared_ptr<ros::M_string>& header = event.getConnectionHeaderPtr();
   const bool own = !header || header->find("callerid") == header->end() || event.getPublisherName() == own_name_;
   const std::string& publisher = own ? own_name_ : event.getPublisherName();

@@ -53,6 +53,11 @@ class WireMessage(object):
         message.deserialize(b''.join(buff.parts))
         return message
 
+    @property
+    def values(self):
+        """The values after the strings, in the layout's order."""
+        return self._values
+
     def raw(self):
         """What rosbag's write(..., raw=True) takes: the same bytes as to_message() would write."""
         buff = _Buffer()
