@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 #include "wheelchair_localization/ros/parameter_reading.h"
 
@@ -26,9 +25,13 @@ ros::ServiceServer checked(ros::ServiceServer server, const ros::NodeHandle& nh,
 }  // namespace
 
 EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters,
-                 NetworkThreadCycles& cycles, std::shared_ptr<TransformLookup> transforms)
-  : engine_(parameters, std::move(transforms))
+                 NetworkThreadCycles& cycles, const SharedByProcess& shared)
+  : engine_(parameters, shared.transforms), transform_batch_(shared.transform_batch)
 {
+  if (transform_batch_ == nullptr)
+  {
+    tf_broadcaster_.reset(new tf2_ros::TransformBroadcaster());
+  }
   engine_.setEnabled(!parameters.disabled_at_startup);
   cycles.add(parameters.frequency_hz,
              [this](const ros::Time& now, const ros::Time& previous_cycle) { cycle(now, previous_cycle); });
@@ -78,7 +81,14 @@ void EkfNode::cycle(const ros::Time& now, const ros::Time& previous_cycle)
   }
   if (output_.has_transform)
   {
-    tf_broadcaster_.sendTransform(output_.transform);
+    if (transform_batch_ != nullptr)
+    {
+      transform_batch_->add(output_.transform);
+    }
+    else
+    {
+      tf_broadcaster_->sendTransform(output_.transform);
+    }
   }
   if (diagnostics_)
   {

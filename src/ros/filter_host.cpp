@@ -13,6 +13,7 @@
 #include "wheelchair_localization/ros/network_thread_clock.h"
 #include "wheelchair_localization/ros/network_thread_cycles.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
+#include "wheelchair_localization/ros/shared_by_process.h"
 
 namespace wheelchair_localization
 {
@@ -65,7 +66,11 @@ int runFilterHost(int argc, char** argv)
     return 2;
   }
   NetworkThreadCycles cycles(nh);  // outlives the nodes, whose callbacks are on its queue
-  const std::shared_ptr<TransformLookup> transforms = std::make_shared<TransformLookup>();
+  TransformBatch transform_batch;
+  SharedByProcess shared;
+  shared.transforms = std::make_shared<TransformLookup>();
+  shared.transform_batch = &transform_batch;
+  cycles.setAfterCycles([&transform_batch]() { transform_batch.flush(); });
   std::vector<std::unique_ptr<EkfNode>> ekf_nodes;
   std::vector<std::unique_ptr<NavSatTransformNode>> navsat_nodes;
   try
@@ -75,11 +80,11 @@ int runFilterHost(int argc, char** argv)
       current = h.host.name;
       if (h.host.type == HostedNodeParameters::Type::kEkfNode)
       {
-        ekf_nodes.emplace_back(new EkfNode(h.nh, h.private_nh, h.ekf, cycles, transforms));
+        ekf_nodes.emplace_back(new EkfNode(h.nh, h.private_nh, h.ekf, cycles, shared));
       }
       else
       {
-        navsat_nodes.emplace_back(new NavSatTransformNode(h.nh, h.private_nh, h.navsat, cycles, transforms));
+        navsat_nodes.emplace_back(new NavSatTransformNode(h.nh, h.private_nh, h.navsat, cycles, shared));
       }
       ROS_INFO_STREAM("filter_host: running " << h.private_nh.getNamespace());
     }

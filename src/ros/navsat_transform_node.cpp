@@ -1,7 +1,5 @@
 #include "wheelchair_localization/ros/navsat_transform_node.h"
 
-#include <utility>
-
 #include "wheelchair_localization/ros/parameter_reading.h"
 
 namespace wheelchair_localization
@@ -11,8 +9,8 @@ namespace ros_interface
 
 NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
                                          const NavSatParameters& parameters, NetworkThreadCycles& cycles,
-                                         std::shared_ptr<TransformLookup> transforms)
-  : engine_(parameters, std::move(transforms)), updater_(nh, private_nh, private_nh.getNamespace())
+                                         const SharedByProcess& shared)
+  : engine_(parameters, shared.transforms), updater_(nh, private_nh, private_nh.getNamespace())
 {
   cycles.add(parameters.frequency_hz, [this](const ros::Time&, const ros::Time&) { cycle(); });
   // Every callback of ours runs in the network thread, between its reads.

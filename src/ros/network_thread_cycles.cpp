@@ -89,6 +89,10 @@ void NetworkThreadCycles::runBetweenReads()
   }
   if (ran)
   {
+    if (after_cycles_)
+    {
+      after_cycles_();
+    }
     if (!clock_)
     {
       // A cycle that published nothing would otherwise leave the read waiting for traffic, not for us.

@@ -13,6 +13,7 @@ import rospy
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
+from tf2_msgs.msg import TFMessage
 
 import junit_runner
 from wheelchair_localization.srv import SetPose, SetPoseRequest
@@ -70,6 +71,8 @@ class FilterHost(unittest.TestCase):
         for topic in ('odometry/filtered', 'odometry/filtered_map'):
             rospy.Subscriber(topic, Odometry, cls._on_odometry, callback_args=topic, queue_size=50)
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls._on_diagnostics, queue_size=50)
+        cls.tf_messages = []
+        rospy.Subscriber('/tf', TFMessage, lambda m: cls.tf_messages.append(m), queue_size=100)
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         cls.wheels = WheelOdometry()
@@ -114,6 +117,13 @@ class FilterHost(unittest.TestCase):
         # map -> odom needs odom -> base_link, which only the odom filter in the same process publishes.
         transform = self.tf_buffer.lookup_transform('map', 'odom', rospy.Time(0), rospy.Duration(10.0))
         self.assertLess(abs(transform.transform.translation.x), 0.5)
+
+    def test_2b_the_filters_transforms_of_a_cycle_go_out_in_one_message(self):
+        def pairs(message):
+            return sorted((t.header.frame_id, t.child_frame_id) for t in message.transforms)
+        self.assertTrue(self.wait_until(lambda: len(self.tf_messages) >= 30, 10.0))
+        both = [m for m in self.tf_messages if pairs(m) == [('map', 'odom'), ('odom', 'base_link')]]
+        self.assertGreater(len(both), 0.8 * len(self.tf_messages), [pairs(m) for m in self.tf_messages[:5]])
 
     def test_3_each_filters_services_act_on_that_filter(self):
         rospy.wait_for_service('set_pose', 10.0)  # the odom filter's, as on its own

@@ -18,6 +18,7 @@
 #include "wheelchair_localization/ros/ekf_engine.h"
 #include "wheelchair_localization/ros/ekf_parameters.h"
 #include "wheelchair_localization/ros/network_thread_cycles.h"
+#include "wheelchair_localization/ros/shared_by_process.h"
 
 namespace wheelchair_localization
 {
@@ -29,10 +30,10 @@ class EkfNode
 public:
   // nh: topics and services; private_nh: its private namespace (its diagnostics' name). Its callbacks
   // and cycles run on `cycles` (spun by the caller, in roscpp's network thread), which must outlive it.
-  // transforms: the tf buffer shared with the process' other nodes (null: its own). Throws
+  // shared: what it shares with the process' other nodes (filter_host; none alone). Throws
   // std::runtime_error when a service name is taken in this process (two filters in one filter_host).
   EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters,
-          NetworkThreadCycles& cycles, std::shared_ptr<TransformLookup> transforms = nullptr);
+          NetworkThreadCycles& cycles, const SharedByProcess& shared = SharedByProcess());
 
 private:
   void cycle(const ros::Time& now, const ros::Time& previous_cycle);
@@ -43,7 +44,8 @@ private:
   bool onEnable(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
 
   EkfEngine engine_;
-  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  TransformBatch* transform_batch_;  // the process' (filter_host), or null
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // without a batch
   std::vector<ros::Subscriber> sensor_subscribers_;
   std::unique_ptr<EkfDiagnostics> diagnostics_;
   ros::Publisher odometry_publisher_;

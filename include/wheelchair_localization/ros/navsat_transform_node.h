@@ -21,6 +21,7 @@
 #include "wheelchair_localization/ToLL.h"
 #include "wheelchair_localization/ros/navsat_engine.h"
 #include "wheelchair_localization/ros/network_thread_cycles.h"
+#include "wheelchair_localization/ros/shared_by_process.h"
 
 namespace wheelchair_localization
 {
@@ -30,10 +31,10 @@ namespace ros_interface
 class NavSatTransformNode
 {
 public:
-  // Its callbacks and cycles run on `cycles` (spun by the caller), which must outlive it. transforms:
-  // the tf buffer shared with the process' other nodes (null: its own).
+  // Its callbacks and cycles run on `cycles` (spun by the caller), which must outlive it. shared: the tf
+  // buffer it shares with the process' other nodes (filter_host; its own alone).
   NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const NavSatParameters& parameters,
-                      NetworkThreadCycles& cycles, std::shared_ptr<TransformLookup> transforms = nullptr);
+                      NetworkThreadCycles& cycles, const SharedByProcess& shared = SharedByProcess());
 
 private:
   void onImu(const sensor_msgs::Imu::ConstPtr& imu);

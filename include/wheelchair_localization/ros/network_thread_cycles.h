@@ -28,6 +28,7 @@
 
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <ros/callback_queue.h>
@@ -52,6 +53,8 @@ public:
   explicit NetworkThreadCycles(const ros::NodeHandle& nh);
   // One node's cycles, every 1/frequency_hz seconds of ROS time; before spin().
   void add(double frequency_hz, Cycle cycle);
+  // Called after the cycles that ran in one wake-up, before their publications are sent.
+  void setAfterCycles(std::function<void()> after_cycles) { after_cycles_ = std::move(after_cycles); }
 
   // The queue the node's callbacks go on (ros::NodeHandle::setCallbackQueue).
   ros::CallbackQueue& queue() { return queue_; }
@@ -73,6 +76,7 @@ private:
   std::vector<NodeCycles> nodes_;
   std::size_t lead_ = 0;  // the node with the shortest period: the sleep under simulated time follows it
   std::unique_ptr<CycleSleepPolicy> sleep_policy_;  // for the lead's period
+  std::function<void()> after_cycles_;
   std::unique_ptr<NetworkThreadClock> clock_;  // under simulated time only
   ros::WallTime sleep_until_;  // under simulated time: the sleep after a cycle
   TickSeen tick_seen_ = TickSeen::kWithoutSleep;  // how the next due tick is being looked for
