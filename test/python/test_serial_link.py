@@ -1,4 +1,5 @@
 """SerialLink over real pseudo-terminals: bytes through, unplug, replug."""
+import contextlib
 import os
 import time
 
@@ -215,30 +216,33 @@ def test_wake_after_waits_for_a_batch_and_reads_it_whole(tmp_path):
         link.close()
 
 
-def test_a_reopened_port_reads_at_the_first_byte_again(tmp_path):
+@contextlib.contextmanager
+def batching_link(tmp_path, byte_count, timeout_s):
+    """A pty device, and a link to it that waits for byte_count bytes (wake_after)."""
     device = PtyDevice(str(tmp_path / 'ttyTEST'))
     try:
         link = SerialLink(device.link_path, 115200, read_timeout_s=0.05, absent_check_s=0.01)
         link.read()
-        link.wake_after(200, 30.0)
-        unplug_and_replug(link, device)
-        device.write(b'q')
-        start = time.monotonic()
-        assert read_until(link, b'q') == b'q'
-        assert time.monotonic() - start < 10.0
+        link.wake_after(byte_count, timeout_s)
+        yield device, link
         link.close()
     finally:
         device.close()
 
 
+def test_a_reopened_port_reads_at_the_first_byte_again(tmp_path):
+    with batching_link(tmp_path, 200, 30.0) as (device, link):
+        unplug_and_replug(link, device)
+        device.write(b'q')
+        start = time.monotonic()
+        assert read_until(link, b'q') == b'q'
+        assert time.monotonic() - start < 10.0
+
+
 def test_a_device_gone_when_the_batch_count_changes_is_lost_not_raised(tmp_path):
     # termios reports a vanished device as termios.error, not OSError: the idle fallback of a batching
     # link (wake_after(1) after a quiet read) met it once at shutdown and ended the driver.
-    device = PtyDevice(str(tmp_path / 'ttyTEST'))
-    try:
-        link = SerialLink(device.link_path, 115200, read_timeout_s=0.05, absent_check_s=0.01)
-        link.read()
-        link.wake_after(100, 0.1)
+    with batching_link(tmp_path, 100, 0.1) as (device, link):
         device.unplug()
         link.wake_after(1)
         assert not link.connected and link.disconnects == 1
@@ -246,6 +250,3 @@ def test_a_device_gone_when_the_batch_count_changes_is_lost_not_raised(tmp_path)
         assert read_until_connected(link)
         device.write(b'q')
         assert read_until(link, b'q') == b'q'
-        link.close()
-    finally:
-        device.close()

@@ -5,17 +5,16 @@ its name; the map filter finds the odom filter's transform in the shared buffer.
 parameter or two servers of one service stop the process with a message naming what is wrong."""
 import subprocess
 import threading
-import time
 import unittest
 
 import rosgraph
 import rospy
 import tf2_ros
-from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from tf2_msgs.msg import TFMessage
 
 import junit_runner
+from driver_test_support import DiagnosticsWatcher, wait_for
 from wheelchair_localization.srv import SetPose, SetPoseRequest
 
 SPEED_MPS = 0.5
@@ -67,17 +66,16 @@ class FilterHost(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.latest = {}
-        cls.diagnostics = {}
+        cls.diagnostics = DiagnosticsWatcher()
         for topic in ('odometry/filtered', 'odometry/filtered_map'):
             rospy.Subscriber(topic, Odometry, cls._on_odometry, callback_args=topic, queue_size=50)
-        rospy.Subscriber('/diagnostics', DiagnosticArray, cls._on_diagnostics, queue_size=50)
         cls.tf_messages = []
         rospy.Subscriber('/tf', TFMessage, lambda m: cls.tf_messages.append(m), queue_size=100)
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         cls.wheels = WheelOdometry()
         rospy.wait_for_service('ekf_map/set_pose', 30.0)
-        assert cls.wait_until(lambda: len(cls.latest) == 2, 30.0), 'no filtered odometry'
+        assert wait_for(lambda: len(cls.latest) == 2, 30.0), 'no filtered odometry'
 
     @classmethod
     def tearDownClass(cls):
@@ -86,20 +84,6 @@ class FilterHost(unittest.TestCase):
     @classmethod
     def _on_odometry(cls, message, topic):
         cls.latest[topic] = message
-
-    @classmethod
-    def _on_diagnostics(cls, message):
-        for status in message.status:
-            cls.diagnostics[status.name] = status
-
-    @staticmethod
-    def wait_until(condition, timeout_s):
-        deadline = time.time() + timeout_s
-        while time.time() < deadline and not rospy.is_shutdown():
-            if condition():
-                return True
-            time.sleep(0.05)
-        return False
 
     def test_1_one_process_reads_each_sensor_topic_once(self):
         state = rosgraph.Master('/filter_host_test').getSystemState()
@@ -110,7 +94,7 @@ class FilterHost(unittest.TestCase):
             self.assertNotIn(name, subscribers)  # hosted nodes are not nodes of the graph
 
     def test_2_both_filters_integrate_and_the_map_filter_finds_the_odom_filters_transform(self):
-        self.assertTrue(self.wait_until(lambda: all(m.pose.pose.position.x > 0.3 for m in self.latest.values()), 20.0),
+        self.assertTrue(wait_for(lambda: all(m.pose.pose.position.x > 0.3 for m in self.latest.values()), 20.0),
                         {t: m.pose.pose.position.x for t, m in self.latest.items()})
         self.assertEqual(self.latest['odometry/filtered'].header.frame_id, 'odom')
         self.assertEqual(self.latest['odometry/filtered_map'].header.frame_id, 'map')
@@ -121,7 +105,7 @@ class FilterHost(unittest.TestCase):
     def test_2b_the_filters_transforms_of_a_cycle_go_out_in_one_message(self):
         def pairs(message):
             return sorted((t.header.frame_id, t.child_frame_id) for t in message.transforms)
-        self.assertTrue(self.wait_until(lambda: len(self.tf_messages) >= 30, 10.0))
+        self.assertTrue(wait_for(lambda: len(self.tf_messages) >= 30, 10.0))
         both = [m for m in self.tf_messages if pairs(m) == [('map', 'odom'), ('odom', 'base_link')]]
         self.assertGreater(len(both), 0.8 * len(self.tf_messages), [pairs(m) for m in self.tf_messages[:5]])
 
@@ -135,14 +119,14 @@ class FilterHost(unittest.TestCase):
         for i in range(6):
             request.pose.pose.covariance[7 * i] = 1e-3
         rospy.ServiceProxy('ekf_map/set_pose', SetPose)(request)
-        self.assertTrue(self.wait_until(lambda: self.latest['odometry/filtered_map'].pose.pose.position.x > 45.0, 10.0))
+        self.assertTrue(wait_for(lambda: self.latest['odometry/filtered_map'].pose.pose.position.x > 45.0, 10.0))
         self.assertLess(self.latest['odometry/filtered'].pose.pose.position.x, 45.0)
 
     def test_4_diagnostics_carry_each_hosted_nodes_name(self):
         expected = ('ekf_odom: filter', 'ekf_map: filter', 'navsat_transform: navsat_transform')
-        self.assertTrue(self.wait_until(lambda: all(n in self.diagnostics for n in expected), 15.0),
-                        sorted(self.diagnostics))
-        self.assertFalse([n for n in self.diagnostics if n.startswith('localization:')])
+        latest = self.diagnostics.latest
+        self.assertTrue(wait_for(lambda: all(n in latest for n in expected), 15.0), sorted(latest))
+        self.assertFalse([n for n in latest if n.startswith('localization:')])
 
     def test_5_a_bad_list_stops_the_process(self):
         code, output = run_host('bad_list', {'/bad_list/nodes': [{'type': 'ukf_node', 'name': 'a'}]})
