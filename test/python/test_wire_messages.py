@@ -24,14 +24,8 @@ def reader(values):
     return ParameterReader(lambda name, default=None: values.get(name.lstrip('~'), default))
 
 
-def genpy_bytes(message, seq):
-    message.header.seq = seq
-    buff = io.BytesIO()
-    message.serialize(buff)
-    return buff.getvalue()
-
-
-def wire_bytes(message, seq):
+def serialized(message, seq):
+    """A genpy or a wire message's bytes, its header's seq set as rospy sets it at publishing."""
     message.header.seq = seq
     buff = io.BytesIO()
     message.serialize(buff)
@@ -64,7 +58,7 @@ def test_odometry_fields_are_where_genpy_puts_them():
         assert typed.twist.covariance[35] == odometry.velocity_covariance[1][1]
         assert [typed.twist.covariance[7 * i] for i in (1, 2, 3, 4)] == [CONSTRAINED_VARIANCE] * 4
         # The bytes are genpy's for the same message, whatever seq rospy gives it.
-        assert wire_bytes(message, 1000 + i) == genpy_bytes(typed, 1000 + i)
+        assert serialized(message, 1000 + i) == serialized(typed, 1000 + i)
     assert converter.odometry.heading_rad < -0.05 and converter.odometry.x_m > 0.0
 
 
@@ -96,8 +90,8 @@ def test_imu_and_magnetic_field_fields_are_where_genpy_puts_them():
                            typed.linear_acceleration_covariance, typed_field.magnetic_field_covariance):
             assert all(covariance[k] > 0.0 for k in (0, 4, 8))
             assert all(covariance[k] == 0.0 for k in (1, 2, 3, 5, 6, 7))
-        assert wire_bytes(message, i) == genpy_bytes(typed, i)
-        assert wire_bytes(field, i) == genpy_bytes(typed_field, i)
+        assert serialized(message, i) == serialized(typed, i)
+        assert serialized(field, i) == serialized(typed_field, i)
 
 
 def test_a_bag_written_raw_reads_back_as_the_messages(tmp_path):
@@ -112,6 +106,6 @@ def test_a_bag_written_raw_reads_back_as_the_messages(tmp_path):
             bag.write('/wheel/odom', message.raw(), message.header.stamp, raw=True)
     with rosbag.Bag(path) as bag:
         read = [m for _, m, _ in bag.read_messages()]
-    assert [genpy_bytes(m, 0) for m in read] == [genpy_bytes(as_genpy(m), 0) for m in messages]
+    assert [serialized(m, 0) for m in read] == [serialized(as_genpy(m), 0) for m in messages]
     assert [m.header.stamp for m in read] == [m.header.stamp for m in messages]
     assert as_genpy(read[0]) is read[0]

@@ -7,8 +7,6 @@
 #ifndef WHEELCHAIR_LOCALIZATION_ROS_NAVSAT_TRANSFORM_NODE_H
 #define WHEELCHAIR_LOCALIZATION_ROS_NAVSAT_TRANSFORM_NODE_H
 
-#include <memory>
-
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>

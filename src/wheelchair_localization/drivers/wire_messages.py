@@ -47,10 +47,8 @@ class WireMessage(object):
 
     def to_message(self):
         """The genpy message of these bytes."""
-        buff = _Buffer()
-        self.serialize(buff)
         message = self._layout.message_class()
-        message.deserialize(b''.join(buff.parts))
+        message.deserialize(self._bytes())
         return message
 
     @property
@@ -60,10 +58,13 @@ class WireMessage(object):
 
     def raw(self):
         """What rosbag's write(..., raw=True) takes: the same bytes as to_message() would write."""
+        message_class = self._layout.message_class
+        return message_class._type, self._bytes(), message_class._md5sum, message_class
+
+    def _bytes(self):
         buff = _Buffer()
         self.serialize(buff)
-        message_class = self._layout.message_class
-        return message_class._type, b''.join(buff.parts), message_class._md5sum, message_class
+        return b''.join(buff.parts)
 
 
 class _Buffer(object):
@@ -111,4 +112,3 @@ def magnetic_field_layout(frame_id):
 def as_genpy(message):
     """A genpy message for a WireMessage; anything else as it is."""
     return message.to_message() if isinstance(message, WireMessage) else message
-
