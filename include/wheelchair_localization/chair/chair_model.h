@@ -30,6 +30,7 @@ namespace wheelchair_localization
 namespace chair
 {
 
+// Each default's datasheet figure or physical argument: docs/defaults.md (a test keeps the two in step).
 struct ChairModelOptions
 {
   int odometry_sensor_id = -1;  // the wheel odometry (ZUPT detection, constraint)
@@ -40,19 +41,22 @@ struct ChairModelOptions
   int gps_velocity_sensor_id = -1;
 
   bool diff_drive_constraint = false;
-  double lateral_velocity_variance = 1e-4;  // (m/s)^2 of vy = vz = 0
+  double lateral_velocity_variance = 1e-4;  // (m/s)^2 of vy = vz = 0: tyres creep ~1 cm/s sideways in a turn
 
   // The wheels' yaw rate carries the wheelbase error and tyre scrub in every turn; with a gyro
   // fused, drop it (it still tells the zero-velocity detector that the chair turns on the spot).
   bool prefer_gyro_yaw_rate = false;
 
   bool zero_velocity_updates = false;
+  // One H1 count (pi * 0.1245 m / 128 = 3.05 mm) per window is the slowest motion the encoders can see.
   double zero_velocity_window_s = 0.5;
   double zero_velocity_speed_mps = 0.005;
   double zero_velocity_yaw_rate_radps = 0.003;
   double zero_velocity_variance = 1e-6;  // (m/s)^2 and (rad/s)^2 while still
 
   bool gyro_bias_estimation = false;
+  // Orientus datasheet: initial bias < 0.2 deg/s (tripled for a cold or hot start), bias instability
+  // 20 deg/h (1e-4 rad/s), which this walk reaches after 40 min.
   double gyro_bias_initial_std_radps = 0.01;
   double gyro_bias_random_walk = 2e-6;  // rad/s per sqrt(s)
 
@@ -60,14 +64,17 @@ struct ChairModelOptions
   double magnetic_disturbance_window_s = 2.0;
   double magnetic_disturbance_threshold = 10.83;  // chi-square, 1 dof, 99.9%
   double magnetic_disturbance_recovery_s = 10.0;
-  double gyro_noise_density = 1.2e-7;             // rad^2/s (integrated yaw-rate noise per second)
-  // The jitter of successive compass yaws (rad), not their absolute accuracy: what the window test needs.
+  // rad^2/s, the integrated yaw-rate noise per second: the driver's 0.0035 rad/s per sample at 100 Hz.
+  double gyro_noise_density = 1.2e-7;
+  // The jitter of successive compass yaws (rad), not their absolute accuracy: what the window test needs
+  // (Orientus datasheet: heading 1.0 deg dynamic).
   double compass_yaw_noise_rad = 0.02;
   // How far (rad, one sigma) an undisturbed compass deviates from place to place: buried services, parked
-  // cars and street furniture turn the Earth's field by a few degrees outdoors (0-5 deg in the randomized
-  // worlds' outdoor range). Between the ends of a window the compass may change by that much twice over
-  // without being disturbed; only what goes beyond it is steel. 3 deg keeps a full +-5 deg swing at
-  // 2.4 sigma (below the 3.3 sigma of the 99.9% threshold).
+  // cars and street furniture turn the Earth's field by a few degrees outdoors (a car or a lamp post, a
+  // dipole of 10-100 A m^2, 3-5 m away adds 0.1-1 uT to a horizontal field of about 20 uT: 0.3-3 deg).
+  // Between the ends of a window the compass may change by that much twice over without being
+  // disturbed; only what goes beyond it is steel. 3 deg keeps a full +-5 deg swing at 2.4 sigma (below
+  // the 3.3 sigma of the 99.9% threshold).
   double compass_local_deviation_std_rad = 0.0524;
   // With a magnetometer input (addMagneticField; needs magnetic_disturbance_rejection): the compass is
   // also taken as disturbed while the field's magnitude or dip departs from the local field learnt while
@@ -93,6 +100,10 @@ struct ChairModelOptions
   double compass_std_floor_rad = 0.0;
 
   bool gps_bias_estimation = false;
+  // BU-353 datasheet: 2.5 m CEP = 2.1 m per axis, nearly all of it correlated over minutes (ionosphere,
+  // satellite geometry); 2 sigma^2 / tau = 0.027 m^2/s, the wander rate of the real BU-353 capture in
+  // ../shared/data/nmea (0.026 m^2/s over lags of 1-10 s). Its still fixes jitter by 0.1 m; 0.5 m allows
+  // for a moving antenna and a street's multipath.
   double gps_bias_time_constant_s = 300.0;
   double gps_bias_std_m = 2.0;
   double gps_white_noise_std_m = 0.5;  // fix-to-fix jitter (for the odometry scale's comparisons)

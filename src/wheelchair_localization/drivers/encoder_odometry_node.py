@@ -38,6 +38,8 @@ def load_calibration(path):
 
 
 def load_parameters(reader):
+    # US Digital H1: 32 cycles x4 = 128 counts; 4.9 in skate wheels; the C300's 0.56 m track and twice its
+    # 2 m/s top speed as the plausibility limit. docs/defaults.md has each.
     calibration = load_calibration(reader.text('calibration_file', '', allow_empty=True))
 
     def factor(name):

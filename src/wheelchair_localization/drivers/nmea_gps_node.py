@@ -26,6 +26,9 @@ SIRF_SWITCH_INTERVAL_S = 5.0
 
 
 def load_parameters(reader):
+    # A single-frequency receiver's UERE (4-6 m; the BU-353's 2.5 m CEP is 2.1 m per axis at open sky),
+    # SBAS in the datasheet's ratio (2.0 against 2.5 m CEP); velocity twice the datasheet's 0.1 m/s, as the
+    # real BU-353 capture shows while still (0.24 m/s RMS). docs/defaults.md has each.
     def uere(name, default):
         return reader.number(name, default, minimum=0.0, exclusive_minimum=True, maximum=1000.0)
 

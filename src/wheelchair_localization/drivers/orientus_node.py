@@ -36,6 +36,9 @@ def load_magnetic_calibration(path):
 
 
 def load_parameters(reader):
+    # Standard deviations from the Orientus datasheet: roll/pitch 0.6 and heading 1.0 deg dynamic; the
+    # sensors' noise densities over their bandwidths (gyro 0.08 deg/s, accelerometer 2 mg, magnetometer
+    # 2.2 mG) times 2.5 for a chair's vibration and its motors' fields. docs/defaults.md has each.
     parameters = OrientusParameters(
         port=reader.text('port', '/dev/wheelchair/imu'),
         fallback_port=reader.text('fallback_port', '/dev/ttyUSB0', allow_empty=True),
