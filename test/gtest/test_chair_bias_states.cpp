@@ -216,6 +216,27 @@ TEST(ChairBiasStates, AReceiverThatWandersFasterThanConfiguredIsTrustedLess)
   EXPECT_DOUBLE_EQ(steady, 2.0);
 }
 
+TEST(ChairBiasStates, TheFirstCompassSampleStartsTheHeadingAsUncertainAsTheModelSays)
+{
+  // The filter initialises from its first measurement (robot_localization's way): a compass that the model
+  // floors at 0.15 rad (a building's steel) must start the heading that uncertain, not at the 0.01 rad the
+  // device claims; outdoors the place-to-place deviation is added to the first sample as to any other.
+  for (const bool indoors : { true, false })
+  {
+    ChairModelOptions options = biasStatesOn();
+    options.compass_std_floor_rad = indoors ? 0.15 : 0.0;
+    options.compass_correlation_length_m = indoors ? 0.0 : 2.0;
+    filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
+    ChairModel model(options);
+    scheduler.setAdjuster(&model);
+    scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.3, 1e-4, 0.01, kImu));
+    scheduler.integrateUpTo(0.01);
+    const double expected = indoors ? 0.15 * 0.15 : 1e-4 + std::pow(options.compass_local_deviation_std_rad, 2);
+    EXPECT_NEAR(scheduler.filter().state()(filter::kYaw), 0.3, 1e-9) << indoors;
+    EXPECT_NEAR(scheduler.filter().covariance()(filter::kYaw, filter::kYaw), expected, 1e-9) << indoors;
+  }
+}
+
 TEST(ChairBiasStates, AGpsOffsetBecomesBiasAndAJumpIsGated)
 {
   // A parked chair (wheels still), its GPS offset by 1.5 m east for ten minutes, then one fix 30 m off.
