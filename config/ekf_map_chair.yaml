@@ -89,12 +89,16 @@ compass_correlation_length: 2.0
 
 # A chair moves by its velocities: little noise on the pose itself, so the gyro and the wheels
 # carry it between absolute fixes (robot_localization's default lets yaw wander 14 deg/sqrt(s)).
+# Yaw, 1e-5 rad^2/s: what the gyro does not measure is its scale error (Orientus datasheet: < 0.5%),
+# k^2 * turn angle * turn rate per turn (a quarter circle at 0.5-1 rad/s: 2-4e-5 rad^2/s while
+# turning), over a route that turns about a quarter of the time; its noise density (0.004 deg/s/sqrt(Hz),
+# 5e-9 rad^2/s) is negligible beside it. See docs/defaults.md.
 process_noise_covariance: [0.0001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0.0001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0.001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0, 0.03, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0, 0, 0.03, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-                           0, 0, 0, 0, 0, 0.0001, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                           0, 0, 0, 0, 0, 0.00001, 0, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0, 0, 0, 0, 0.025, 0, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0, 0, 0, 0, 0, 0.025, 0, 0, 0, 0, 0, 0, 0,
                            0, 0, 0, 0, 0, 0, 0, 0, 0.04, 0, 0, 0, 0, 0, 0,
