@@ -311,6 +311,31 @@ void ChairModel::adjustAngularVelocity(const filter::Ekf& predicted, Measurement
   }
 }
 
+double ChairModel::compassLocalVariance() const
+{
+  const double deviation_std = std::max(options_.compass_local_deviation_std_rad, options_.compass_std_floor_rad);
+  return deviation_std * deviation_std;
+}
+
+void ChairModel::initializing(Measurement& measurement)
+{
+  const int row = measurement.sensor_id == options_.imu_sensor_id ? findRow(measurement, filter::kYaw) : -1;
+  if (row < 0)
+  {
+    return;
+  }
+  // As adjustOrientation fuses a first sample: one correlation length's deviation, or the floor.
+  if (options_.compass_correlation_length_m > 0.0)
+  {
+    measurement.covariance(row, row) += compassLocalVariance();
+  }
+  else
+  {
+    measurement.covariance(row, row) = std::max(measurement.covariance(row, row),
+                                                options_.compass_std_floor_rad * options_.compass_std_floor_rad);
+  }
+}
+
 bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& measurement)
 {
   const int row = findRow(measurement, filter::kYaw);
@@ -347,8 +372,7 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
     }
     if (spatial)
     {
-      const double deviation_std = options_.compass_local_deviation_std_rad;
-      const double local_variance = std::max(floor_variance, deviation_std * deviation_std);
+      const double local_variance = compassLocalVariance();
       const double speed_mps = std::hypot(predicted.state()(filter::kVx), predicted.state()(filter::kVy));
       const double moved_m = first ? options_.compass_correlation_length_m : speed_mps * interval_s;
       const double samples_per_length =

@@ -165,11 +165,8 @@ bool FusionScheduler::process(const Measurement& measurement)
     ekf_.predict(measurement.time_s - state_time_s_);
   }
   UpdateResult result;
-  if (adjuster_ != nullptr)
+  if (adjuster_ != nullptr && ekf_.isInitialized())
   {
-    // The first measurement too: the filter takes its values and covariance as they are (robot_localization's
-    // initialisation), so a variance the model would have raised (a compass floored at a building's
-    // disturbance) must be raised before, or the filter starts as sure as the device claims to be.
     Measurement adjusted = measurement;
     if (!adjuster_->adjust(ekf_, adjusted))
     {
@@ -178,10 +175,18 @@ bool FusionScheduler::process(const Measurement& measurement)
       return false;
     }
     MeasurementJacobian jacobian;
-    const bool modelled =
-        ekf_.isInitialized() && ekf_.hasBiasStates() && adjuster_->linearize(ekf_, adjusted, jacobian);
+    const bool modelled = ekf_.hasBiasStates() && adjuster_->linearize(ekf_, adjusted, jacobian);
     result = ekf_.correct(adjusted, modelled ? &jacobian : nullptr);
     adjuster_->afterUpdate(adjusted, result);
+  }
+  else if (adjuster_ != nullptr)
+  {
+    // The filter takes its first measurement's values and covariance as they are (robot_localization's
+    // initialisation): a variance the model raises (a compass floored at a building's disturbance) must be
+    // raised first, or the filter starts as sure as the device claims to be.
+    Measurement initial = measurement;
+    adjuster_->initializing(initial);
+    result = ekf_.correct(initial);
   }
   else
   {

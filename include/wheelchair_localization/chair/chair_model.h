@@ -204,6 +204,8 @@ public:
   explicit ChairModel(const ChairModelOptions& options);
 
   bool adjust(const filter::Ekf& predicted, filter::Measurement& measurement) override;
+  // A first compass sample gets the floor or the place-to-place deviation that adjust gives a first sample.
+  void initializing(filter::Measurement& measurement) override;
   bool linearize(const filter::Ekf& predicted, const filter::Measurement& measurement,
                  filter::MeasurementJacobian& jacobian) override;
   void afterUpdate(const filter::Measurement& measurement, const filter::UpdateResult& result) override;
@@ -238,6 +240,8 @@ private:
   int reliedOnSensor(const filter::Measurement& measurement) const;
   double heardAt(int sensor) const { return std::max(last_stamp_s_[sensor], last_arrival_s_[sensor]); }
   bool adjustOrientation(const filter::Ekf& predicted, filter::Measurement& measurement);
+  // The place-to-place deviation's variance a compass sample carries (or the floor's, where larger).
+  double compassLocalVariance() const;
   bool adjustGps(const filter::Ekf& predicted, filter::Measurement& measurement);
 
   ChairModelOptions options_;

@@ -17,9 +17,11 @@ class MeasurementAdjuster
 {
 public:
   virtual ~MeasurementAdjuster() = default;
-  // `predicted` is the filter at the measurement's time (its prior, not yet initialised, for the first
-  // measurement, which then initialises it as adjusted). Return false to drop the measurement.
+  // `predicted` is the filter at the measurement's time. Return false to drop the measurement.
   virtual bool adjust(const Ekf& predicted, Measurement& measurement) = 0;
+  // Instead of adjust, for the measurement that initialises the filter (its values and covariance become
+  // the state's): raise the variances the model would raise, changing nothing else.
+  virtual void initializing(Measurement& /*measurement*/) {}
   // After adjust: the measurement's model at the predicted state, for a filter with bias states.
   // Return false to fuse it as a plain selection.
   virtual bool linearize(const Ekf& predicted, const Measurement& measurement, MeasurementJacobian& jacobian)
