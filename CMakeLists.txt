@@ -70,12 +70,9 @@ add_library(${PROJECT_NAME}_chair
   src/chair/chair_model_bias_states.cpp
   src/chair/chair_model_late_data.cpp
   src/chair/doppler_noise_estimator.cpp
-  src/chair/gps_bias_model.cpp
   src/chair/gps_error_process_estimator.cpp
-  src/chair/gyro_bias_estimator.cpp
   src/chair/magnetic_field_check.cpp
   src/chair/measurement_rows.cpp
-  src/chair/odometry_scale_estimator.cpp
   src/chair/steady_driving_detector.cpp
   src/chair/yaw_consistency_gate.cpp
   src/chair/zero_velocity_detector.cpp

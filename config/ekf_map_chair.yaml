@@ -80,11 +80,10 @@ gps_innovation_gate: 4.0
 chair_gps_sensor: odom1
 odometry_scale_estimation: true
 chair_gps_velocity_sensor: twist0
-# The biases as filter states, as in the odom filter: the GPS error a Gauss-Markov state whose wander
+# The biases are filter states, as in the odom filter: the GPS error a Gauss-Markov state whose wander
 # rate is learnt from the fixes against the dead reckoning (gps_bias_std and gps_bias_time_constant are
 # where it starts, and it never goes below them), the Doppler velocity's noise learnt from its spread
 # across the chair's heading.
-bias_states: true
 compass_correlation_length: 2.0
 
 # A chair moves by its velocities: little noise on the pose itself, so the gyro and the wheels

@@ -54,10 +54,9 @@ compass_correlation_length: 2.0
 disturbed_yaw_std: 0.0
 chair_odometry_sensor: odom0
 chair_imu_sensor: imu0
-# The gyro bias, the odometry scale and (with a GPS) its bias as states of the filter, with their
+# The gyro bias, the odometry scale and (with a GPS) its bias are states of the filter, with their
 # cross-covariance (docs: the wheelchair model). The scale is carried without a GPS too: unobserved,
 # it makes the position's covariance grow with the distance driven, as a scale error does the error.
-bias_states: true
 odometry_scale_estimation: true
 
 # A chair moves by its velocities: little noise on the pose itself, so the gyro and the wheels

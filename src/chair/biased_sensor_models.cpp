@@ -15,7 +15,14 @@ namespace
 {
 // Below this speed (m/s) the ground speed's direction, and so its jacobian, is undefined.
 constexpr double kMinSpeedForJacobian_mps = 1e-3;
+// However small a fix claims its noise, the white part is at least this share of it.
+constexpr double kMinWhiteFraction = 0.1;
 }  // namespace
+
+double gpsWhiteVariance(double reported_variance_m2, double bias_std_m)
+{
+  return std::max(reported_variance_m2 - bias_std_m * bias_std_m, kMinWhiteFraction * reported_variance_m2);
+}
 
 void linearizeGyroRates(const filter::Ekf& predicted, const Measurement& measurement, MeasurementJacobian& jacobian)
 {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "wheelchair_localization/chair/biased_sensor_models.h"
 #include "wheelchair_localization/filter/angles.h"
@@ -22,33 +23,22 @@ constexpr double kNever = -std::numeric_limits<double>::infinity();
 constexpr double kStillRateGateSigma = 5.0;
 // A parked chair's compass is fused as if it had moved this far (m): its samples then barely count.
 constexpr double kMinCompassTravel_m = 1e-6;
-
-OdometryScaleOptions withGpsBias(const ChairModelOptions& options)
-{
-  OdometryScaleOptions scale = options.odometry_scale;
-  scale.gps_bias_std_m = options.gps_bias_std_m;
-  scale.gps_bias_time_constant_s = options.gps_bias_time_constant_s;
-  scale.gps_white_noise_std_m = options.gps_white_noise_std_m;
-  return scale;
-}
 }  // namespace
 
 ChairModel::ChairModel(const ChairModelOptions& options)
   : options_(options)
   , zero_velocity_(options.zero_velocity_window_s, options.zero_velocity_speed_mps,
                    options.zero_velocity_yaw_rate_radps)
-  , gyro_bias_(options.gyro_bias_initial_std_radps, options.gyro_bias_random_walk)
   , yaw_gate_(options.magnetic_disturbance_window_s, options.magnetic_disturbance_threshold,
               options.gyro_noise_density,
               options.compass_local_deviation_std_rad * options.compass_local_deviation_std_rad,
               options.magnetic_disturbance_recovery_s)
   , magnetic_field_(options.magnetic_field)
-  , gps_bias_(options.gps_bias_time_constant_s, options.gps_bias_std_m, options.gps_innovation_gate_sigma)
-  , odometry_scale_(withGpsBias(options))
   , steady_driving_(options.odometry_scale.steady)
   , gps_error_process_(GpsErrorProcessOptions(), options.gps_white_noise_std_m, options.gps_bias_std_m,
                        options.gps_bias_time_constant_s)
   , gps_bias_process_std_m_(options.gps_bias_std_m)
+  , bias_states_(biasStateOptions(options).any())
   , first_measurement_time_s_(kNever)
 {
   last_stamp_s_.fill(kNever);
@@ -63,11 +53,8 @@ void ChairModel::reset()
 
 void ChairModel::restartClock()
 {
-  gyro_bias_.restartClock();
-  gps_bias_.restartClock();
   yaw_gate_.restartClock();
   magnetic_field_.restartClock();
-  odometry_scale_.restartClock();
   steady_driving_.forget();
   gps_error_process_.restartClock();
   last_ground_speed_time_s_ = kNever;
@@ -131,13 +118,16 @@ bool ChairModel::silentAt(double last_time_s, double now_s, double timeout_s) co
 
 bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
 {
+  if (bias_states_ && !predicted.hasBiasStates())
+  {
+    // The gyro, wheel and GPS models measure the bias states: without them the rates would go uncorrected.
+    throw std::logic_error("ChairModel: the filter has no bias states; build it with biasStateOptions()");
+  }
   const double time_s = measurement.time_s;
   if (first_measurement_time_s_ == kNever)
   {
     first_measurement_time_s_ = time_s;
   }
-  gyro_bias_.predict(time_s);
-  gps_bias_.predict(time_s);
   gps_pending_ = false;
   const int sensor = reliedOnSensor(measurement);
   if (sensor == kWheels && !heardWithin(last_stamp_s_[kWheels], time_s, options_.odometry_timeout_s))
@@ -151,12 +141,7 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   zero_velocity_applied_ = false;
   if (measurement.sensor_id == options_.gps_velocity_sensor_id)
   {
-    if (options_.bias_states)
-    {
-      return adjustGroundSpeed(predicted, measurement);
-    }
-    observeGroundSpeed(measurement);
-    return false;  // an ENU velocity is not a body twist: only its magnitude is used
+    return adjustGroundSpeed(predicted, measurement);
   }
   if (measurement.sensor_id == options_.odometry_sensor_id && findRow(measurement, filter::kVx) >= 0)
   {
@@ -172,7 +157,7 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
   }
   if (measurement.sensor_id == options_.gps_sensor_id && options_.gps_bias_estimation)
   {
-    return options_.bias_states ? adjustGpsBiasState(measurement) : adjustGps(predicted, measurement);
+    return adjustGpsBiasState(measurement);
   }
   return measurement.size() > 0;
 }
@@ -181,16 +166,11 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
 {
   const int vx_row = findRow(measurement, filter::kVx);
   const int yaw_rate_row = findRow(measurement, filter::kVyaw);
-  const bool scale_beside_filter = options_.odometry_scale_estimation && !options_.bias_states;
-  if (scale_beside_filter)
-  {
-    odometry_scale_.addOdometry(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
-  }
-  else if (options_.odometry_scale_estimation)
+  if (options_.odometry_scale_estimation)
   {
     steady_driving_.add(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
   }
-  if (options_.bias_states && options_.gps_bias_estimation)
+  if (options_.gps_bias_estimation)
   {
     gps_error_process_.addOdometry(measurement.time_s, measurement.values(vx_row), predicted.state()(filter::kYaw));
   }
@@ -204,7 +184,7 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
     }
     ++zero_velocity_updates_;
     zero_velocity_applied_ = true;
-    if (options_.bias_states)
+    if (options_.gyro_bias_estimation)
     {
       // Stillness is known only up to the wheels' last message: a chair starting to turn on the spot
       // meanwhile would, pinned still, teach its turn rate as gyro bias, and through the bias' correlation
@@ -213,23 +193,6 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
       measurement.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold, kStillRateGateSigma);
     }
     return;
-  }
-  if (scale_beside_filter)
-  {
-    // Both wheels' travel scales alike, so the speed and the wheels' yaw rate do; the scale's own
-    // uncertainty is added to each sample's (it is correlated over time, but small once learnt).
-    const double scale = odometry_scale_.scale(), scale_variance = odometry_scale_.variance();
-    for (int row : { vx_row, yaw_rate_row })
-    {
-      if (row >= 0)
-      {
-        const double value = measurement.values(row);
-        measurement.values(row) = scale * value;
-        measurement.covariance.row(row) *= scale;
-        measurement.covariance.col(row) *= scale;
-        measurement.covariance(row, row) += value * value * scale_variance;
-      }
-    }
   }
   if (options_.prefer_gyro_yaw_rate && yaw_rate_row >= 0)
   {
@@ -255,59 +218,14 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
   }
 }
 
-void ChairModel::observeGroundSpeed(const Measurement& measurement)
-{
-  const int east_row = findRow(measurement, filter::kVx), north_row = findRow(measurement, filter::kVy);
-  if (!options_.odometry_scale_estimation || east_row < 0 || north_row < 0)
-  {
-    return;
-  }
-  // The magnitude does not depend on the frame the velocity was rotated into.
-  odometry_scale_.addGroundSpeed(
-      measurement.time_s, std::hypot(measurement.values(east_row), measurement.values(north_row)),
-      0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row)));
-}
-
 void ChairModel::adjustAngularVelocity(const filter::Ekf& predicted, Measurement& measurement)
 {
-  for (int axis = 0; axis < 3; ++axis)
+  // The filter's gyro-rate model subtracts the bias state; the compass window integrates the rates too.
+  const int row = findRow(measurement, filter::kVyaw);
+  if (row >= 0 && options_.magnetic_disturbance_rejection)
   {
-    const int row = findRow(measurement, filter::kVroll + axis);
-    if (row < 0)
-    {
-      continue;
-    }
-    if (options_.gyro_bias_estimation && options_.bias_states)
-    {
-      // The filter's gyro-rate model subtracts the bias state; the compass window integrates rates too.
-      if (axis == 2 && options_.magnetic_disturbance_rejection)
-      {
-        const double rate = measurement.values(row) - predicted.biasState()(filter::kGyroBiasYaw);
-        yaw_gate_.addRate(measurement.time_s, rate);
-      }
-      continue;
-    }
-    if (options_.gyro_bias_estimation)
-    {
-      // Still by the wheels (and they spoke lately), and the rate itself no more than a bias could be:
-      // stillness is known only up to the wheels' last message, and a chair starting to turn meanwhile
-      // must not teach its turn rate as bias.
-      const double value = measurement.values(row), variance = measurement.covariance(row, row);
-      const double bias_gate = kStillRateGateSigma * kStillRateGateSigma * (variance + gyro_bias_.variance(axis));
-      const double offset = value - gyro_bias_.bias(axis);
-      if (zero_velocity_.stationary() &&
-          heardWithin(last_stamp_s_[kWheels], measurement.time_s, options_.odometry_timeout_s) &&
-          offset * offset <= bias_gate)
-      {
-        gyro_bias_.observeStill(axis, value, variance);
-      }
-      measurement.values(row) -= gyro_bias_.bias(axis);
-      measurement.covariance(row, row) += gyro_bias_.variance(axis);
-    }
-    if (axis == 2 && options_.magnetic_disturbance_rejection)
-    {
-      yaw_gate_.addRate(measurement.time_s, measurement.values(row));
-    }
+    const double bias = options_.gyro_bias_estimation ? predicted.biasState()(filter::kGyroBiasYaw) : 0.0;
+    yaw_gate_.addRate(measurement.time_s, measurement.values(row) - bias);
   }
 }
 
@@ -386,9 +304,8 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   }
   // The rates the gate integrates are corrected by the learnt bias (its variance) or not at all (the prior's).
   const double rate_bias_variance =
-      !options_.gyro_bias_estimation ? options_.gyro_bias_initial_std_radps * options_.gyro_bias_initial_std_radps
-      : options_.bias_states         ? predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw)
-                                     : gyro_bias_.variance(2);
+      options_.gyro_bias_estimation ? predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw)
+                                    : options_.gyro_bias_initial_std_radps * options_.gyro_bias_initial_std_radps;
   bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
                                  options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad, rate_bias_variance,
                                  predicted.state()(filter::kYaw), predicted.covariance()(filter::kYaw, filter::kYaw));
@@ -409,54 +326,11 @@ bool ChairModel::adjustOrientation(const filter::Ekf& predicted, Measurement& me
   return measurement.size() > 0;
 }
 
-bool ChairModel::adjustGps(const filter::Ekf& predicted, Measurement& measurement)
-{
-  double values[2], variances[2];
-  int rows[2];
-  for (int axis = 0; axis < 2; ++axis)
-  {
-    rows[axis] = findRow(measurement, filter::kX + axis);
-    if (rows[axis] < 0)
-    {
-      continue;
-    }
-    const int index = filter::kX + axis;
-    if (!gps_bias_.prepare(axis, measurement.values(rows[axis]), measurement.covariance(rows[axis], rows[axis]),
-                           predicted.state()(index), predicted.covariance()(index, index), values[axis],
-                           variances[axis]))
-    {
-      return false;  // a multipath jump: neither axis of this fix is fused
-    }
-  }
-  if (options_.odometry_scale_estimation && rows[0] >= 0 && rows[1] >= 0)
-  {
-    const double reported_variance =
-        0.5 * (measurement.covariance(rows[0], rows[0]) + measurement.covariance(rows[1], rows[1]));
-    odometry_scale_.addFix(measurement.time_s, measurement.values(rows[0]), measurement.values(rows[1]),
-                           reported_variance);
-  }
-  for (int axis = 0; axis < 2; ++axis)
-  {
-    if (rows[axis] >= 0)
-    {
-      setRow(measurement, filter::kX + axis, values[axis], variances[axis]);
-    }
-  }
-  gps_pending_ = true;
-  return true;
-}
-
 void ChairModel::afterUpdate(const Measurement& measurement, const filter::UpdateResult& result)
 {
-  if (gps_pending_ && options_.bias_states)
+  if (gps_pending_ && measurement.sensor_id == options_.gps_sensor_id)
   {
     gps_fixes_gated_by_filter_ += result.outcome == filter::UpdateOutcome::kRejectedByGate ? 1 : 0;
-  }
-  else if (gps_pending_ && measurement.sensor_id == options_.gps_sensor_id &&
-           result.outcome == filter::UpdateOutcome::kFused)
-  {
-    gps_bias_.learn(0);
-    gps_bias_.learn(1);
   }
   gps_pending_ = false;
 }
@@ -473,11 +347,8 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.zero_velocity_updates = zero_velocity_updates_;
   for (int axis = 0; axis < 3; ++axis)
   {
-    status.gyro_bias_radps[axis] = options_.bias_states ? filter_bias_(filter::kGyroBiasRoll + axis)
-                                                        : gyro_bias_.bias(axis);
-    status.gyro_bias_std_radps[axis] = std::sqrt(options_.bias_states
-                                                     ? filter_bias_variance_(filter::kGyroBiasRoll + axis)
-                                                     : gyro_bias_.variance(axis));
+    status.gyro_bias_radps[axis] = filter_bias_(filter::kGyroBiasRoll + axis);
+    status.gyro_bias_std_radps[axis] = std::sqrt(filter_bias_variance_(filter::kGyroBiasRoll + axis));
   }
   status.compass_disturbed = yaw_gate_.disturbed();
   status.compass_disturbances = yaw_gate_.disturbances();
@@ -489,26 +360,22 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.gyro_gaps = yaw_gate_.rateGaps();
   for (int axis = 0; axis < 2; ++axis)
   {
-    status.gps_bias_m[axis] = options_.bias_states ? filter_bias_(filter::kGpsBiasX + axis) : gps_bias_.bias(axis);
-    status.gps_bias_std_m[axis] =
-        std::sqrt(options_.bias_states ? filter_bias_variance_(filter::kGpsBiasX + axis) : gps_bias_.variance(axis));
+    status.gps_bias_m[axis] = filter_bias_(filter::kGpsBiasX + axis);
+    status.gps_bias_std_m[axis] = std::sqrt(filter_bias_variance_(filter::kGpsBiasX + axis));
   }
-  status.gps_fixes_gated = options_.bias_states ? gps_fixes_gated_by_filter_ : gps_bias_.rejected();
+  status.gps_fixes_gated = gps_fixes_gated_by_filter_;
   status.gps_fixes_restated = gps_fixes_restated_;
   status.odometry_restated = odometry_restated_;
   status.imu_restated = imu_restated_;
-  status.odometry_scale = options_.bias_states ? 1.0 + filter_bias_(filter::kOdometryScale) : odometry_scale_.scale();
-  status.odometry_scale_std =
-      std::sqrt(options_.bias_states ? filter_bias_variance_(filter::kOdometryScale) : odometry_scale_.variance());
+  status.odometry_scale = 1.0 + filter_bias_(filter::kOdometryScale);
+  status.odometry_scale_std = std::sqrt(filter_bias_variance_(filter::kOdometryScale));
   status.odometry_yaw_rate_scale = 1.0 + filter_bias_(filter::kOdometryYawRateScale);
   status.ground_speeds_fused = ground_speeds_fused_;
   status.doppler_std_mps = std::sqrt(ground_speed_variance_);
-  if (options_.bias_states && options_.gps_bias_estimation)
+  if (options_.gps_bias_estimation)
   {
     status.gps_bias_process_std_m = gps_bias_process_std_m_;
   }
-  status.odometry_scale_comparisons = odometry_scale_.comparisons();
-  status.odometry_scale_rejected = odometry_scale_.rejected();
   return status;
 }
 

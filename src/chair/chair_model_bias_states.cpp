@@ -1,4 +1,4 @@
-// The wheelchair model's side of the filter's bias states (ChairModelOptions::bias_states): which
+// The wheelchair model's side of the filter's bias states: which
 // states, and the sensors' measurement models and gates that use them.
 #include "wheelchair_localization/chair/chair_model.h"
 
@@ -28,10 +28,6 @@ void enableRandomWalk(filter::BiasStateModel& model, double initial_std, double 
 filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options)
 {
   filter::BiasStateOptions states;
-  if (!options.bias_states)
-  {
-    return states;
-  }
   if (options.gyro_bias_estimation)
   {
     for (int axis = 0; axis < 3; ++axis)
@@ -63,7 +59,7 @@ filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options)
 bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& measurement,
                            filter::MeasurementJacobian& jacobian)
 {
-  if (!options_.bias_states)
+  if (!bias_states_)
   {
     return false;
   }
@@ -92,7 +88,7 @@ bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& meas
 
 bool ChairModel::learnedBiasProcess(filter::BiasStateOptions& process)
 {
-  if (!options_.bias_states || !options_.gps_bias_estimation)
+  if (!options_.gps_bias_estimation)
   {
     return false;
   }
@@ -129,7 +125,7 @@ bool ChairModel::adjustGpsBiasState(Measurement& measurement)
     if (row >= 0)
     {
       setRow(measurement, filter::kX + axis, measurement.values(row),
-             gps_bias_.whiteVariance(measurement.covariance(row, row)));
+             gpsWhiteVariance(measurement.covariance(row, row), options_.gps_bias_std_m));
     }
   }
   measurement.mahalanobis_threshold = std::min(measurement.mahalanobis_threshold, options_.gps_innovation_gate_sigma);

@@ -44,10 +44,7 @@ const std::set<std::string> kChairModelParameterNames = {
   "odometry_scale_estimation",
   "odometry_scale_initial_std",
   "odometry_scale_random_walk",
-  "odometry_scale_window",
-  "odometry_scale_min_displacement",
   "odometry_yaw_rate_scale_initial_std",
-  "bias_states",
   "chair_odometry_sensor",
   "chair_imu_sensor",
   "chair_gps_sensor",
@@ -123,10 +120,7 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   o.odometry_scale_estimation = readBool(source, "odometry_scale_estimation", false);
   o.odometry_scale.initial_std = readDouble(source, "odometry_scale_initial_std", 0.02, 1e-6, 0.5);
   o.odometry_scale.random_walk_per_sqrt_s = readDouble(source, "odometry_scale_random_walk", 1e-5, 0.0, 0.1);
-  o.odometry_scale.window_s = readDouble(source, "odometry_scale_window", 60.0, 1.0, 3600.0);
-  o.odometry_scale.min_displacement_m = readDouble(source, "odometry_scale_min_displacement", 20.0, 0.1, 1e4);
   // The defaults are the options struct's (chair_model.h says why they are what they are).
-  o.bias_states = readBool(source, "bias_states", o.bias_states);
   o.magnetic_field_check = !readString(source, "chair_magnetic_field_topic", "").empty();
   MagneticFieldCheckOptions& field = o.magnetic_field;
   field.magnitude_tolerance =
@@ -143,11 +137,6 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   o.imu_timeout_s = readDouble(source, "chair_imu_timeout", o.imu_timeout_s, 1e-3, 60.0);
   o.odometry_timeout_s = readDouble(source, "chair_odometry_timeout", o.odometry_timeout_s, 1e-3, 60.0);
   o.gps_timeout_s = readDouble(source, "chair_gps_timeout", o.gps_timeout_s, 0.1, 3600.0);
-  if (o.odometry_scale_estimation && !o.gps_bias_estimation && !o.bias_states)
-  {
-    throw ParameterError("odometry_scale_estimation", "needs gps_bias_estimation (it shares the GPS bias model) "
-                                                      "unless bias_states is on");
-  }
   const bool needs_odometry = o.diff_drive_constraint || o.prefer_gyro_yaw_rate || o.zero_velocity_updates ||
                               o.gyro_bias_estimation || o.odometry_scale_estimation;
   const bool needs_imu = o.gyro_bias_estimation || o.magnetic_disturbance_rejection || o.prefer_gyro_yaw_rate;
@@ -167,11 +156,6 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   }
   o.gps_velocity_sensor_id =
       gps_velocity.empty() ? -1 : sensorId(sensors, "chair_gps_velocity_sensor", gps_velocity, true);
-  if (o.bias_states && !(o.gyro_bias_estimation || o.odometry_scale_estimation || o.gps_bias_estimation))
-  {
-    throw ParameterError("bias_states", "needs one of gyro_bias_estimation, odometry_scale_estimation and "
-                                        "gps_bias_estimation (the biases it puts in the state)");
-  }
   if (o.any() && smooth_lagged_data)
   {
     throw ParameterError("smooth_lagged_data", "cannot be combined with the wheelchair options (a rewind would "

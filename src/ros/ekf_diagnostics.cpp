@@ -114,8 +114,6 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("GPS ground speeds fused", s.ground_speeds_fused);
   status.add("GPS Doppler noise in use (m/s)", s.doppler_std_mps);
   status.add("GPS error wander sigma in use (m)", s.gps_bias_process_std_m);
-  status.add("odometry scale comparisons", s.odometry_scale_comparisons);
-  status.add("odometry scale comparisons rejected", s.odometry_scale_rejected);
 }
 
 void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& status)

@@ -1,5 +1,5 @@
-// What the wheelchair-model gtests share: sensor ids, a two-row measurement, a planar filter,
-// and the model with its main options on.
+// What the wheelchair-model gtests share: sensor ids, a two-row measurement, a planar filter (with
+// the model's bias states), and the model with its main options on.
 #ifndef WHEELCHAIR_LOCALIZATION_TEST_CHAIR_TEST_SUPPORT_H
 #define WHEELCHAIR_LOCALIZATION_TEST_CHAIR_TEST_SUPPORT_H
 
@@ -41,6 +41,14 @@ inline chair::ChairModelOptions allOn()
   options.gps_sensor_id = kGps;
   options.diff_drive_constraint = options.zero_velocity_updates = options.gyro_bias_estimation = true;
   options.magnetic_disturbance_rejection = options.gps_bias_estimation = true;
+  return options;
+}
+
+// The planar filter with the bias states the model's options ask for (a filter the model adjusts needs them).
+inline filter::EkfOptions filterFor(const chair::ChairModelOptions& chair_options)
+{
+  filter::EkfOptions options = planarOptions();
+  options.bias_states = chair::biasStateOptions(chair_options);
   return options;
 }
 

@@ -1,9 +1,10 @@
-// The wheelchair model with its biases as filter states (ChairModelOptions::bias_states): the
+// The wheelchair model with its biases as filter states (biasStateOptions): the
 // scheduler, the model and the augmented filter together, on synthetic sensor streams.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "chair_test_support.h"
 #include "wheelchair_localization/filter/angles.h"
@@ -24,14 +25,6 @@ ChairModelOptions biasStatesOn()
   options.magnetic_disturbance_rejection = false;
   options.gps_velocity_sensor_id = kGpsVelocity;
   options.odometry_scale_estimation = true;
-  options.bias_states = true;
-  return options;
-}
-
-filter::EkfOptions filterFor(const ChairModelOptions& chair_options)
-{
-  filter::EkfOptions options = planarOptions();
-  options.bias_states = chair::biasStateOptions(chair_options);
   return options;
 }
 
@@ -58,9 +51,6 @@ struct MovingChair
 TEST(ChairBiasStates, TheOptionsChooseTheStatesAndTheirProcesses)
 {
   ChairModelOptions options = biasStatesOn();
-  options.bias_states = false;
-  EXPECT_FALSE(chair::biasStateOptions(options).any());
-  options.bias_states = true;
   options.gyro_bias_initial_std_radps = 0.004;
   options.gps_bias_std_m = 1.5;
   options.gps_bias_time_constant_s = 120.0;
@@ -76,6 +66,22 @@ TEST(ChairBiasStates, TheOptionsChooseTheStatesAndTheirProcesses)
   const filter::BiasStateOptions gyro_only = chair::biasStateOptions(options);
   EXPECT_FALSE(gyro_only.models[filter::kOdometryScale].enabled);
   EXPECT_FALSE(gyro_only.models[filter::kGpsBiasX].enabled);
+  options.gyro_bias_estimation = false;
+  EXPECT_FALSE(chair::biasStateOptions(options).any());
+}
+
+TEST(ChairBiasStates, AFilterWithoutTheModelsBiasStatesIsRefused)
+{
+  // The model's gyro, wheel and GPS models are measurements of the bias states: a filter built without
+  // them would fuse the gyro's rates uncorrected, silently. It is a programming error, said at once.
+  const ChairModelOptions options = biasStatesOn();
+  filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  scheduler.integrateUpTo(0.0);
+  scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.01, 1e-5, 0.01, kImu));
+  EXPECT_THROW(scheduler.integrateUpTo(0.01), std::logic_error);
 }
 
 TEST(ChairBiasStates, AParkedChairTeachesTheFilterItsGyroBias)
@@ -85,6 +91,10 @@ TEST(ChairBiasStates, AParkedChairTeachesTheFilterItsGyroBias)
   ChairModel model(options);
   scheduler.setAdjuster(&model);
   parkWithBiasedGyro(scheduler, 0.01, 30.0);
+  // Without the model the same gyro turns the parked chair by its bias times the time.
+  filter::FusionScheduler baseline(planarOptions(), filter::SchedulerOptions());
+  parkWithBiasedGyro(baseline, 0.01, 30.0);
+  EXPECT_GT(std::abs(baseline.filter().state()(filter::kYaw)), 0.1);
   const filter::Ekf& ekf = scheduler.filter();
   EXPECT_NEAR(ekf.biasState()(filter::kGyroBiasYaw), 0.01, 5e-4);
   EXPECT_LT(std::abs(ekf.state()(filter::kYaw)), 0.01);
@@ -146,6 +156,33 @@ TEST(ChairBiasStates, DopplerSpeedTeachesTheOdometryScale)
   EXPECT_NEAR(chair.scheduler.filter().state()(filter::kVx) * status.odometry_scale, 1.02, 0.01);
   // The zeroed speeds are not the chair's, and the first second's is not yet after 2 s of steady driving.
   EXPECT_EQ(status.ground_speeds_fused, 240u - 24u - 1u);
+}
+
+TEST(ChairBiasStates, GpsFixesAloneTeachTheOdometryScaleOverDistance)
+{
+  // East at 1 m/s for 400 s; the wheels read 2% fast; an error-free receiver once a second, no Doppler.
+  // The fixes drift from the dead reckoning by 0.02 m per metre: far more than the GPS bias' 2 m over
+  // 300 s can explain, so the filter takes it for the scale.
+  ChairModelOptions options = biasStatesOn();
+  options.gps_velocity_sensor_id = -1;
+  MovingChair chair(options, 1.0);
+  chair.scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  for (int i = 1; i <= 50 * 400; ++i)
+  {
+    const double t = i * 0.02;
+    chair.scheduler.enqueue(twoRows(filter::kVx, 1.02, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+    if (i % 50 == 0)
+    {
+      chair.scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-4, t, kImu));
+      chair.scheduler.enqueue(twoRows(filter::kX, t, filter::kY, 0.0, 4.0, t, kGps));
+    }
+    chair.scheduler.integrateUpTo(t);
+  }
+  const chair::ChairModelStatus status = chair.model.status(chair.scheduler.stateTime());
+  EXPECT_LT(status.odometry_scale_std, 0.01);  // from the 2% prior
+  EXPECT_GT(status.odometry_scale, 1.01);
+  EXPECT_NEAR(status.odometry_scale, 1.02, 3.0 * status.odometry_scale_std);
+  EXPECT_NEAR(chair.scheduler.filter().state()(filter::kVx), 1.0, 0.01);
 }
 
 TEST(ChairBiasStates, ANoisyReceiversVelocityDoesNotStretchTheScale)

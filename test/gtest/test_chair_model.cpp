@@ -1,8 +1,6 @@
-// The wheelchair models beside the filter: stillness, gyro bias, the compass
-// consistency gate, the GPS bias, and the ChairModel that applies them to
-// measurements, including a parked chair through the real scheduler.
+// The wheelchair model's parts that need no bias state: stillness, the compass consistency gate, and
+// the ChairModel's adjustments of measurements (rows, the compass' floor and correlation, late data).
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
 
@@ -27,24 +25,6 @@ TEST(ZeroVelocityDetector, StillOnlyAfterAWholeWindowOfNoMotion)
   EXPECT_FALSE(detector.update(0.6, 0.2, 0.0));  // moving again
   EXPECT_FALSE(detector.update(0.7, 0.0, 0.0));
   EXPECT_TRUE(detector.update(1.2, 0.0, 0.0));
-}
-
-TEST(GyroBiasEstimator, StillReadingsConvergeOnTheBiasAndUncertaintyGrowsWhileMoving)
-{
-  chair::GyroBiasEstimator estimator(0.01, 2e-5);
-  std::mt19937 rng(3);
-  std::normal_distribution<double> noise(0.0, 0.0035);
-  for (int i = 0; i < 500; ++i)
-  {
-    estimator.predict(i * 0.01);
-    estimator.observeStill(2, 0.002 + noise(rng), 0.0035 * 0.0035);
-  }
-  EXPECT_NEAR(estimator.bias(2), 0.002, 0.0005);
-  const double settled = estimator.variance(2);
-  EXPECT_LT(settled, 1e-7);
-  estimator.predict(4.99 + 100.0);  // 100 s of driving after the last still reading, nothing observed
-  EXPECT_NEAR(estimator.variance(2), settled + 4e-10 * 100.0, 1e-12);
-  EXPECT_EQ(estimator.bias(0), 0.0);  // axes are independent
 }
 
 TEST(YawConsistencyGate, AcceptsAYawThatFollowsTheGyroAndStopsADriftingOne)
@@ -153,187 +133,10 @@ TEST(YawConsistencyGate, AGyroBiasWithinItsUncertaintyIsNotADisturbance)
   EXPECT_EQ(without.disturbances(), 1u);
 }
 
-TEST(GpsBiasModel, AConstantOffsetBecomesBiasNotMotionAndJumpsAreGated)
-{
-  chair::GpsBiasModel model(300.0, 2.0, 4.0);
-  double value = 0.0, variance = 0.0;
-  // The chair is well known to be at x = 0 (odometry); the receiver says 3 m, every second.
-  for (int i = 0; i < 120; ++i)
-  {
-    model.predict(i);
-    ASSERT_TRUE(model.prepare(0, 3.0, 13.0, 0.0, 0.01, value, variance));
-    model.learn(0);
-  }
-  EXPECT_NEAR(model.bias(0), 3.0, 0.3);
-  EXPECT_NEAR(value, 0.0, 0.3);  // what reaches the filter: the fix minus the bias
-  EXPECT_GT(variance, 9.0 * 0.99);  // the white part of 13 m^2 beside the 4 m^2 bias share
-  // A multipath jump of 40 m is refused and counted.
-  model.predict(120.0);
-  EXPECT_FALSE(model.prepare(0, 43.0, 13.0, 0.0, 0.01, value, variance));
-  EXPECT_EQ(model.rejected(), 1u);
-  // Unobserved for a long time, the bias decays towards zero and its variance back to the prior.
-  model.predict(120.0 + 3000.0);
-  EXPECT_NEAR(model.bias(0), 0.0, 1e-3);
-  EXPECT_NEAR(model.variance(0), 4.0, 1e-3);
-}
-
-TEST(OdometryScaleEstimator, LearnsTheTyresScaleFromCorrelatedGpsAndGatesAJump)
-{
-  // Two laps of a 180 m x 120 m block at 1.5 m/s; the odometry reads 1.2% short. The receiver's error
-  // is a 2 m, 300 s Gauss-Markov bias plus 0.5 m white noise, one fix per second, and for 70 s the
-  // fixes are 30 m off (multipath): longer than a window, so at least one comparison ends in it.
-  const double true_scale = 1.012, speed_mps = 1.5, odometry_period_s = 0.05;
-  chair::OdometryScaleEstimator estimator{ chair::OdometryScaleOptions() };
-  std::mt19937 rng(7);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  const double phi = std::exp(-1.0 / 300.0);
-  double bias[2] = { 2.0 * unit(rng), 2.0 * unit(rng) };
-  double x = 0.0, y = 0.0, time_s = 0.0, next_fix_s = 0.0;
-  int fixes = 0;
-  for (int leg = 0; leg < 8; ++leg)
-  {
-    const double length_m = leg % 2 == 0 ? 180.0 : 120.0, yaw = leg * M_PI / 2;
-    for (double travelled = 0.0; travelled < length_m; travelled += speed_mps * odometry_period_s)
-    {
-      x += std::cos(yaw) * speed_mps * odometry_period_s;
-      y += std::sin(yaw) * speed_mps * odometry_period_s;
-      time_s += odometry_period_s;
-      estimator.addOdometry(time_s, speed_mps / true_scale, yaw);
-      if (time_s >= next_fix_s)
-      {
-        next_fix_s += 1.0;
-        for (double& b : bias)
-        {
-          b = phi * b + 2.0 * std::sqrt(1.0 - phi * phi) * unit(rng);
-        }
-        ++fixes;
-        const double jump_m = fixes >= 390 && fixes < 460 ? 30.0 : 0.0;
-        // Reported: bias and jitter variances together (HDOP 1).
-        estimator.addFix(time_s, x + bias[0] + 0.5 * unit(rng) + jump_m, y + bias[1] + 0.5 * unit(rng), 4.25);
-      }
-    }
-  }
-  const double std = std::sqrt(estimator.variance());
-  EXPECT_LT(std, 0.006);  // from the 2% prior
-  EXPECT_NEAR(estimator.scale(), true_scale, 3.0 * std);
-  EXPECT_GE(estimator.comparisons(), 10u);
-  EXPECT_GE(estimator.rejected(), 1u);  // the comparisons into and out of the jump
-  EXPECT_LE(estimator.rejected(), 3u);
-}
-
-TEST(OdometryScaleEstimator, AComparisonWeighsTheBiasChangeAndBothFixesJitter)
-{
-  // 60 s east at 1 m/s; a fix at each end, the first with a poor DOP (reported 40 m^2), the second a
-  // good one (4.25 m^2), both exactly on the odometry's track.
-  const chair::OdometryScaleOptions options;
-  chair::OdometryScaleEstimator estimator(options);
-  estimator.addOdometry(0.0, 1.0, 0.0);
-  estimator.addFix(0.0, 0.0, 0.0, 40.0);
-  for (int step = 1; step <= 600; ++step)
-  {
-    estimator.addOdometry(0.1 * step, 1.0, 0.0);
-  }
-  estimator.addFix(60.0, 60.0, 0.0, 4.25);
-  ASSERT_EQ(estimator.comparisons(), 1u);
-  const double share = 0.25 / 4.25;  // jitter : bias = 0.5^2 : 2^2
-  const double r = 2.0 * 4.0 * (1.0 - std::exp(-60.0 / 300.0)) + share * 40.0 + share * 4.25;
-  const double prior = 0.02 * 0.02 + 1e-10 * 60.0;
-  const double hh = 60.0 * 60.0;
-  EXPECT_NEAR(estimator.variance(), prior * r / (r + prior * hh), 1e-12);
-  EXPECT_NEAR(estimator.scale(), 1.0, 1e-12);
-}
-
-TEST(OdometryScaleEstimator, LearnsFromGroundSpeedOnlyWhileDrivingSteadilyStraight)
-{
-  const double true_scale = 0.988;
-  chair::OdometryScaleEstimator estimator{ chair::OdometryScaleOptions() };
-  std::mt19937 rng(3);
-  std::normal_distribution<double> doppler(0.0, 0.05);
-  // 10 s speeding up from 0 to 1.5 m/s, then 2 minutes steady, at 50 Hz; a Doppler speed each second.
-  for (int step = 1; step <= 6500; ++step)
-  {
-    const double time_s = 0.02 * step, speed = std::min(1.5, 0.15 * time_s);
-    // Each sample jumps by a count's worth (0.15 m/s), as the encoders' 50 Hz speeds do.
-    const double quantization = step % 2 == 0 ? 0.075 : -0.075;
-    estimator.addOdometry(time_s, speed / true_scale + quantization, 0.3);
-    if (step % 50 == 0)
-    {
-      const double reported = speed + doppler(rng);
-      estimator.addGroundSpeed(time_s, reported, 0.01);  // RMC: the BU-353's 0.1 m/s
-      estimator.addGroundSpeed(time_s + 0.1, reported, 0.01);  // VTG: the same epoch again, not counted
-    }
-    if (step == 550)
-    {
-      EXPECT_EQ(estimator.comparisons(), 0u);  // nothing while the window holds the ramp (until 11 s)
-    }
-  }
-  EXPECT_GE(estimator.comparisons(), 100u);
-  EXPECT_EQ(estimator.rejected(), 0u);
-  EXPECT_NEAR(estimator.scale(), true_scale, 0.003);
-  EXPECT_LT(std::sqrt(estimator.variance()), 0.006);  // as the reported 0.1 m/s allows
-  // A receiver's static navigation reporting 0 m/s while the wheels turn is gated, not learnt.
-  const double before = estimator.scale();
-  for (int step = 6501; step <= 6600; ++step)
-  {
-    estimator.addOdometry(0.02 * step, 1.5 / true_scale, 0.3);
-  }
-  estimator.addGroundSpeed(132.0, 0.0, 0.01);
-  EXPECT_EQ(estimator.rejected(), 1u);
-  EXPECT_EQ(estimator.scale(), before);
-  // Turning: no comparison.
-  const std::uint64_t comparisons = estimator.comparisons();
-  for (int step = 6601; step <= 6800; ++step)
-  {
-    estimator.addOdometry(0.02 * step, 1.5 / true_scale, 0.3 + 0.5 * 0.02 * (step - 6600));
-  }
-  estimator.addGroundSpeed(136.0, 1.5, 0.01);
-  EXPECT_EQ(estimator.comparisons(), comparisons);
-}
-
-TEST(ChairModel, TheLearntScaleIsAppliedToTheWheelsSpeed)
-{
-  ChairModelOptions options = allOn();
-  options.odometry_scale_estimation = true;
-  ChairModel model(options);
-  filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
-  scheduler.setAdjuster(&model);
-  scheduler.setState(filter::StateVector::Zero(), filter::StateMatrix::Identity() * 1e-4, 0.0);
-  // Heading east, the odometry says 1 m/s; the GPS (no error) sees 1.02 m/s.
-  for (int step = 1; step <= 4000; ++step)
-  {
-    const double time_s = 0.1 * step;
-    scheduler.enqueue(scalarMeasurement(filter::kVx, 1.0, 1e-4, time_s, kOdometry));
-    if (step % 10 == 0)
-    {
-      scheduler.enqueue(twoRows(filter::kX, 1.02 * time_s, filter::kY, 0.0, 0.25, time_s, kGps));
-    }
-    scheduler.integrateUpTo(time_s);
-  }
-  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
-  // Six comparisons of 60 m, each allowing for 1.2 m of bias change, against a 2% prior: the
-  // estimate is most of the way there (a Kalman filter shrinks towards its prior).
-  EXPECT_GE(status.odometry_scale_comparisons, 6u);
-  EXPECT_LT(status.odometry_scale_std, 0.01);
-  EXPECT_GT(status.odometry_scale, 1.015);
-  EXPECT_NEAR(status.odometry_scale, 1.02, 2.0 * status.odometry_scale_std);
-  EXPECT_NEAR(scheduler.filter().state()(filter::kVx), status.odometry_scale, 5e-3);  // the wheels' speed, scaled
-  Measurement odometry = scalarMeasurement(filter::kVx, 1.0, 1e-4, 400.1, kOdometry);
-  ASSERT_TRUE(model.adjust(scheduler.filter(), odometry));
-  const int row = chair::findRow(odometry, filter::kVx);
-  EXPECT_NEAR(odometry.values(row), status.odometry_scale, 1e-12);
-  EXPECT_GT(odometry.covariance(row, row), 1e-4 * status.odometry_scale * status.odometry_scale);
-
-  // The GPS velocity input teaches the scale and is never fused.
-  options.gps_velocity_sensor_id = kGpsVelocity;
-  ChairModel with_velocity(options);
-  Measurement velocity = twoRows(filter::kVx, 1.0, filter::kVy, 1.0, 0.04, 400.2, kGpsVelocity);
-  EXPECT_FALSE(with_velocity.adjust(scheduler.filter(), velocity));
-}
-
 TEST(ChairModel, OdometryGetsTheNonHolonomicRowsAndZeroVelocityWhenStill)
 {
   ChairModel model(allOn());
-  filter::Ekf ekf(planarOptions());
+  filter::Ekf ekf(filterFor(allOn()));
   ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
   Measurement moving = twoRows(filter::kVx, 1.0, filter::kVyaw, 0.1, 1e-3, 0.0, kOdometry);
   ASSERT_TRUE(model.adjust(ekf, moving));
@@ -367,40 +170,12 @@ TEST(ChairModel, RowHelpersKeepTheOtherRowsAndTheirCovariance)
   EXPECT_EQ(m.covariance(0, 1), 0.0);
 }
 
-TEST(ChairModel, AParkedChairWithABiasedGyroKeepsItsHeading)
-{
-  // Only angular velocity from the IMU (as when the compass is rejected), biased by 0.01 rad/s,
-  // and the wheels standing still: without the model the heading drifts, with it it stays.
-  for (bool with_model : { false, true })
-  {
-    filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
-    ChairModelOptions options = allOn();
-    options.magnetic_disturbance_rejection = options.gps_bias_estimation = false;
-    ChairModel model(options);
-    if (with_model)
-    {
-      scheduler.setAdjuster(&model);
-    }
-    parkWithBiasedGyro(scheduler, 0.01, 60.0);
-    const double yaw = scheduler.filter().state()(filter::kYaw);
-    if (with_model)
-    {
-      EXPECT_LT(std::abs(yaw), 0.01) << "heading drifted with the chair model";
-      EXPECT_NEAR(model.status(scheduler.stateTime()).gyro_bias_radps[2], 0.01, 0.001);
-    }
-    else
-    {
-      EXPECT_GT(std::abs(yaw), 0.1) << "the baseline should drift with a biased gyro";
-    }
-  }
-}
-
 TEST(ChairModel, TheGyroYawRateReplacesTheWheelsButStillnessIsStillSeen)
 {
   ChairModelOptions options = allOn();
   options.prefer_gyro_yaw_rate = true;
   ChairModel model(options);
-  filter::Ekf ekf(planarOptions());
+  filter::Ekf ekf(filterFor(options));
   ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
   // Turning on the spot: no forward speed, but a yaw rate: not still, and the wheels' yaw rate is dropped.
   for (int i = 0; i <= 10; ++i)
@@ -420,7 +195,7 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
 {
   ChairModelOptions options = allOn();
   ChairModel model(options);
-  filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+  filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
   // The chair heads north (yaw 90 deg) at 1.5 m/s.
   filter::StateVector state = filter::StateVector::Zero();
   state(filter::kYaw) = M_PI / 2;
@@ -457,7 +232,7 @@ TEST(ChairModel, ALateFixIsMovedAlongByTheFiltersVelocity)
   {
     filter::SchedulerOptions scheduler_options;
     scheduler_options.late_measurement_limit_s = limit;
-    filter::FusionScheduler late(planarOptions(), scheduler_options);
+    filter::FusionScheduler late(filterFor(options), scheduler_options);
     ChairModel fresh(options);
     late.setAdjuster(&fresh);
     late.setState(state, filter::StateMatrix::Identity() * 1e-4, 9.5);

@@ -2,6 +2,8 @@
 // filter restarts: it degrades and says so, and resets with the filter.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "chair_test_support.h"
 #include "wheelchair_localization/filter/fusion_scheduler.h"
 
@@ -29,9 +31,9 @@ bool wheelYawRateKept(ChairModel& model, const filter::Ekf& ekf, double time_s)
   return chair::findRow(wheels, filter::kVyaw) >= 0;
 }
 
-filter::Ekf initialisedFilter()
+filter::Ekf initialisedFilter(const ChairModelOptions& options)
 {
-  filter::Ekf ekf(planarOptions());
+  filter::Ekf ekf(filterFor(options));
   ekf.correct(scalarMeasurement(filter::kX, 0.0, 1.0));
   return ekf;
 }
@@ -41,7 +43,7 @@ filter::Ekf initialisedFilter()
 TEST(ChairModelDegrade, WithoutAGyroTheWheelsYawRateIsFusedDespitePreferGyroYawRate)
 {
   ChairModel model(preferGyro());
-  const filter::Ekf ekf = initialisedFilter();
+  const filter::Ekf ekf = initialisedFilter(model.options());
   // No IMU has ever spoken: the wheels' yaw rate is the only one there is.
   EXPECT_TRUE(wheelYawRateKept(model, ekf, 0.0));
   // The gyro speaks: its rate is preferred.
@@ -70,37 +72,38 @@ TEST(ChairModelDegrade, WithoutAGyroTheWheelsYawRateIsFusedDespitePreferGyroYawR
 
 TEST(ChairModelDegrade, WithoutWheelOdometryTheChairIsNotKnownStillAndTheGyroBiasIsNotLearnt)
 {
-  ChairModel model(allOn());
-  const filter::Ekf ekf = initialisedFilter();
-  for (int i = 0; i <= 10; ++i)
-  {
-    Measurement still = twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-3, 0.1 * i, kOdometry);
-    ASSERT_TRUE(model.adjust(ekf, still));
-  }
+  ChairModelOptions options = allOn();
+  options.magnetic_disturbance_rejection = options.gps_bias_estimation = false;
+  ChairModel model(options);
+  filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
+  scheduler.setAdjuster(&model);
+  // Parked for a second with an unbiased gyro: still by the wheels.
+  parkWithBiasedGyro(scheduler, 0.0, 1.0);
   ASSERT_TRUE(model.status(1.0).stationary);
-  // The encoders fall silent while the gyro keeps reading: the chair may have driven off, so its
-  // rates are not taken for the bias.
+  // The encoders fall silent while the gyro reads 0.2 rad/s: the chair may have driven off (turned on the
+  // spot), so nothing pins its yaw rate and the rates are taken for a turn, not for the bias.
   for (int i = 1; i <= 200; ++i)
   {
-    Measurement gyro = scalarMeasurement(filter::kVyaw, 0.2, 1e-5, 1.0 + 0.01 * i, kImu);
-    ASSERT_TRUE(model.adjust(ekf, gyro));
+    const double t = 1.0 + 0.01 * i;
+    scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.2, 0.0035 * 0.0035, t, kImu));
+    scheduler.integrateUpTo(t);
   }
   const chair::ChairModelStatus silent = model.status(3.0);
   EXPECT_TRUE(silent.odometry_silent);
   EXPECT_FALSE(silent.stationary);
-  // Only the samples within the timeout after the last wheel message may have been taken as still.
-  EXPECT_LT(silent.gyro_bias_radps[2], 0.2 * 0.5);
+  EXPECT_LT(std::abs(silent.gyro_bias_radps[2]), 0.01);  // within its 0.01 rad/s prior: not taught 0.2
+  EXPECT_NEAR(scheduler.filter().state()(filter::kVyaw), 0.2, 0.02);
   // When they return still, stillness must last a whole window again.
-  Measurement back = twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-3, 3.0, kOdometry);
-  ASSERT_TRUE(model.adjust(ekf, back));
-  EXPECT_FALSE(model.status(3.0).stationary);
-  EXPECT_FALSE(model.status(3.0).odometry_silent);
+  scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-3, 3.01, kOdometry));
+  scheduler.integrateUpTo(3.01);
+  EXPECT_FALSE(model.status(3.01).stationary);
+  EXPECT_FALSE(model.status(3.01).odometry_silent);
 }
 
 TEST(ChairModelDegrade, ASilentOrAbsentGpsIsReportedAfterItsTimeout)
 {
   ChairModel model(allOn());
-  const filter::Ekf ekf = initialisedFilter();
+  const filter::Ekf ekf = initialisedFilter(model.options());
   Measurement wheels = twoRows(filter::kVx, 1.0, filter::kVyaw, 0.0, 1e-3, 10.0, kOdometry);
   ASSERT_TRUE(model.adjust(ekf, wheels));
   // Before any measurement nothing is silent yet; a GPS that never speaks is, after its timeout.
@@ -117,7 +120,7 @@ TEST(ChairModelDegrade, TheModelResetsWithTheFilterAndKeepsWhatItLearntWhenOnlyT
   for (bool only_the_clock : { false, true })
   {
     ChairModel model(allOn());
-    filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+    filter::FusionScheduler scheduler(filterFor(allOn()), filter::SchedulerOptions());
     scheduler.setAdjuster(&model);
     // A parked chair whose gyro reads 0.01 rad/s: the model learns the bias.
     for (int i = 0; i <= 300; ++i)
@@ -159,7 +162,7 @@ TEST(ChairModelDegrade, TheModelResetsWithTheFilterAndKeepsWhatItLearntWhenOnlyT
 TEST(ChairModelDegrade, SetPoseResetsTheModel)
 {
   ChairModel model(allOn());
-  filter::FusionScheduler scheduler(planarOptions(), filter::SchedulerOptions());
+  filter::FusionScheduler scheduler(filterFor(allOn()), filter::SchedulerOptions());
   scheduler.setAdjuster(&model);
   for (int i = 0; i <= 10; ++i)
   {
@@ -174,7 +177,7 @@ TEST(ChairModelDegrade, SetPoseResetsTheModel)
 TEST(ChairModelDegrade, ALateButLivingGyroIsNotTakenForSilent)
 {
   ChairModel model(preferGyro());
-  const filter::Ekf ekf = initialisedFilter();
+  const filter::Ekf ekf = initialisedFilter(model.options());
   Measurement gyro = scalarMeasurement(filter::kVyaw, 0.3, 1e-5, 1.5, kImu);
   ASSERT_TRUE(model.adjust(ekf, gyro));
   // A loaded machine delivers the IMU in bursts: at 2.0 s the gyro's samples after 1.5 s are still on

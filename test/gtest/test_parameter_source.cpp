@@ -151,15 +151,21 @@ TEST(EkfParametersWithoutMaster, TheShippedConfigurationsLoad)
   }
 }
 
-TEST(EkfParametersWithoutMaster, BiasStatesNeedABiasAndReachTheFilter)
+TEST(EkfParametersWithoutMaster, TheChairsBiasesReachTheFilterAsStates)
 {
   const std::string sensors = kWheelsAndImu;
-  EXPECT_EQ(parameterErrorName(sensors + "bias_states: true\nzero_velocity_updates: true\n"), "bias_states");
-  EXPECT_EQ(parameterErrorName(sensors + "odometry_scale_estimation: true\n"), "odometry_scale_estimation");
   EXPECT_EQ(parameterErrorName(sensors + "compass_correlation_length: -1\n"), "compass_correlation_length");
+  EXPECT_EQ(parameterErrorName(sensors + "odometry_scale_initial_std: 0\n"), "odometry_scale_initial_std");
+  // The scale needs no GPS: unobserved, it still grows the position's covariance with the distance.
+  std::vector<std::string> ignored;
   const wl::EkfNodeParameters p =
-      load(sensors + "bias_states: true\ngyro_bias_estimation: true\nodometry_scale_estimation: true\n"
-                     "gyro_bias_initial_std: 0.003\nodometry_yaw_rate_scale_initial_std: 0.04\n");
+      load(sensors + "gyro_bias_estimation: true\nodometry_scale_estimation: true\n"
+                     "gyro_bias_initial_std: 0.003\nodometry_yaw_rate_scale_initial_std: 0.04\n"
+                     "bias_states: true\n",
+           &ignored);
+  // The biases are always states now: the old switch is reported as not a parameter, not obeyed silently.
+  ASSERT_EQ(ignored.size(), 1u);
+  EXPECT_EQ(ignored[0].rfind("bias_states:", 0), 0u) << ignored[0];
   const wheelchair_localization::filter::EkfOptions options = p.ekfOptions();
   using wheelchair_localization::filter::kGyroBiasYaw;
   using wheelchair_localization::filter::kOdometryYawRateScale;
@@ -168,5 +174,5 @@ TEST(EkfParametersWithoutMaster, BiasStatesNeedABiasAndReachTheFilter)
   EXPECT_DOUBLE_EQ(options.bias_states.models[kGyroBiasYaw].initial_std, 0.003);
   EXPECT_DOUBLE_EQ(options.bias_states.models[kOdometryYawRateScale].initial_std, 0.04);
   EXPECT_FALSE(options.bias_states.models[kGpsBiasX].enabled);
-  EXPECT_FALSE(load(sensors + "gyro_bias_estimation: true\n").ekfOptions().bias_states.any());
+  EXPECT_FALSE(load(sensors + "zero_velocity_updates: true\n").ekfOptions().bias_states.any());
 }

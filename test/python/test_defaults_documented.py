@@ -13,7 +13,7 @@ ROOT = os.path.join(os.path.dirname(__file__), '..', '..')
 DOC = os.path.join(ROOT, 'docs', 'defaults.md')
 CHAIR_PARAMETERS = os.path.join(ROOT, 'src', 'ros', 'chair_model_parameters.cpp')
 CHAIR_HEADERS = [os.path.join(ROOT, 'include', 'wheelchair_localization', 'chair', name)
-                 for name in ('chair_model.h', 'magnetic_field_check.h', 'odometry_scale_estimator.h')]
+                 for name in ('chair_model.h', 'magnetic_field_check.h', 'odometry_scale_options.h')]
 
 
 def read(path):

@@ -1,4 +1,4 @@
-// The chair's sensors as measurements of the filter's augmented state (ChairModelOptions::bias_states):
+// The chair's sensors as measurements of the filter's augmented state (biasStateOptions):
 // each function turns the selection jacobian of one sensor's measurement into that sensor's model,
 // linearised at the predicted state. Rows the model does not concern keep the selection.
 //   gyro rates        h = omega + b_gyro                          (per axis)
@@ -25,6 +25,11 @@ void linearizeGyroRates(const filter::Ekf& predicted, const filter::Measurement&
 // `yaw_rate_scale`: whether the wheels' yaw rate carries the yaw-rate scale state too.
 void linearizeWheelOdometry(const filter::Ekf& predicted, const filter::Measurement& measurement,
                             bool yaw_rate_scale, filter::MeasurementJacobian& jacobian);
+
+// The part of a fix's reported variance (m^2, per axis) that is white from fix to fix: what is left
+// after the Gauss-Markov bias' share (bias_std_m^2), and at least a tenth of it however small the
+// receiver claims its noise. The bias states take the rest, correlated over minutes.
+double gpsWhiteVariance(double reported_variance_m2, double bias_std_m);
 
 void linearizeGpsFix(const filter::Ekf& predicted, const filter::Measurement& measurement,
                      filter::MeasurementJacobian& jacobian);

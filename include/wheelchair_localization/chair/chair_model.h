@@ -4,7 +4,10 @@
 // with the wheel odometry), a parked chair is still (zero-velocity updates from
 // the encoders), its gyro has a bias (learnt while still), its compass is
 // disturbed near steel (yaw consistency gate), and its GPS error is a slowly
-// wandering offset (Gauss-Markov bias, innovation gate). ROS-free.
+// wandering offset (Gauss-Markov bias, innovation gate). The gyro bias, the
+// odometry's scale and the GPS bias are states of the filter (bias_states.h,
+// biasStateOptions below), the sensors measurements of them (biased_sensor_models.h).
+// ROS-free.
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_CHAIR_MODEL_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_CHAIR_MODEL_H
 
@@ -14,12 +17,10 @@
 #include <memory>
 
 #include "wheelchair_localization/chair/doppler_noise_estimator.h"
-#include "wheelchair_localization/chair/gps_bias_model.h"
 #include "wheelchair_localization/chair/gps_error_process_estimator.h"
-#include "wheelchair_localization/chair/gyro_bias_estimator.h"
 #include "wheelchair_localization/chair/magnetic_field_check.h"
 #include "wheelchair_localization/chair/measurement_rows.h"
-#include "wheelchair_localization/chair/odometry_scale_estimator.h"
+#include "wheelchair_localization/chair/odometry_scale_options.h"
 #include "wheelchair_localization/chair/steady_driving_detector.h"
 #include "wheelchair_localization/chair/yaw_consistency_gate.h"
 #include "wheelchair_localization/chair/zero_velocity_detector.h"
@@ -106,7 +107,7 @@ struct ChairModelOptions
   // for a moving antenna and a street's multipath.
   double gps_bias_time_constant_s = 300.0;
   double gps_bias_std_m = 2.0;
-  double gps_white_noise_std_m = 0.5;  // fix-to-fix jitter (for the odometry scale's comparisons)
+  double gps_white_noise_std_m = 0.5;  // fix-to-fix jitter (the learnt wander rate's prior)
   double gps_innovation_gate_sigma = 4.0;
   // A fix reaches the filter after it has moved on (4800 baud, navsat's timer): up to this
   // late (s) it is moved along by the filter's velocity instead of being dropped.
@@ -121,10 +122,9 @@ struct ChairModelOptions
   // acceleration.
   double imu_latency_limit_s = 0.25;
 
-  // The odometry's common scale learnt from GPS displacements (needs gps_bias_estimation, whose
-  // bias parameters it shares) and applied to the wheels' speeds. With bias_states a state of the
-  // filter, also without a GPS: unobserved, it still makes the position's covariance grow with the
-  // distance driven as a scale error makes the position's error grow.
+  // The odometry's common scale (and the wheels' yaw-rate scale) as states of the filter, learnt from
+  // the GPS fixes and Doppler speeds where there are any; unobserved, they still make the position's
+  // covariance grow with the distance driven as a scale error makes the position's error grow.
   bool odometry_scale_estimation = false;
   OdometryScaleOptions odometry_scale;
 
@@ -143,15 +143,9 @@ struct ChairModelOptions
   double odometry_timeout_s = 0.5;
   double gps_timeout_s = 3.0;
 
-  // The gyro bias, the odometry scale and the GPS bias (those of the three switched on above) as states
-  // of the filter (bias_states.h) instead of estimators beside it: their uncertainty then stays
-  // correlated with the pose it causes, instead of entering each sample as white noise, and the
-  // Doppler ground speed becomes a measurement of the chair's speed. The estimators' own parameters
-  // (windows, comparisons) are then unused; the priors and processes carry over.
-  bool bias_states = false;
   // The wheels' yaw rate errs beyond the common scale by the wheelbase's error and tyre scrub: the
   // contact patches of the chair's drive tyres are some 5 cm wide against a track of about 0.55 m, so
-  // the effective wheelbase is uncertain by a few percent. Learnt (with bias_states) only where the
+  // the effective wheelbase is uncertain by a few percent. Learnt only where the
   // wheels' yaw rate is fused.
   double odometry_yaw_rate_scale_initial_std = 0.03;
 
@@ -188,14 +182,12 @@ struct ChairModelStatus
   std::uint64_t imu_restated = 0;
   double odometry_scale = 1.0;
   double odometry_scale_std = 0.0;
-  double odometry_yaw_rate_scale = 1.0;  // with bias_states
+  double odometry_yaw_rate_scale = 1.0;
   double gyro_bias_std_radps[3] = { 0.0, 0.0, 0.0 };
   double gps_bias_std_m[2] = { 0.0, 0.0 };
-  double gps_bias_process_std_m = 0.0;  // with bias_states: the Gauss-Markov sigma in use (learnt)
-  double doppler_std_mps = 0.0;         // with bias_states: the Doppler velocity's noise in use (learnt)
-  std::uint64_t ground_speeds_fused = 0;  // with bias_states: Doppler speeds handed to the filter
-  std::uint64_t odometry_scale_comparisons = 0;
-  std::uint64_t odometry_scale_rejected = 0;
+  double gps_bias_process_std_m = 0.0;  // the Gauss-Markov sigma in use (learnt)
+  double doppler_std_mps = 0.0;         // the Doppler velocity's noise in use (learnt)
+  std::uint64_t ground_speeds_fused = 0;  // Doppler speeds handed to the filter
 };
 
 class ChairModel : public filter::MeasurementAdjuster
@@ -226,7 +218,6 @@ public:
 
 private:
   void adjustOdometry(const filter::Ekf& predicted, filter::Measurement& measurement);
-  void observeGroundSpeed(const filter::Measurement& measurement);
   bool bringOdometryForward(const filter::Measurement& measurement, double state_time_s);
   bool bringImuForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s);
   void adjustAngularVelocity(const filter::Ekf& predicted, filter::Measurement& measurement);
@@ -242,19 +233,15 @@ private:
   bool adjustOrientation(const filter::Ekf& predicted, filter::Measurement& measurement);
   // The place-to-place deviation's variance a compass sample carries (or the floor's, where larger).
   double compassLocalVariance() const;
-  bool adjustGps(const filter::Ekf& predicted, filter::Measurement& measurement);
 
   ChairModelOptions options_;
   ZeroVelocityDetector zero_velocity_;
-  GyroBiasEstimator gyro_bias_;
   YawConsistencyGate yaw_gate_;
   MagneticFieldCheck magnetic_field_;
   std::uint64_t magnetic_field_samples_ = 0;
-  GpsBiasModel gps_bias_;
-  DopplerNoiseEstimator doppler_noise_;  // with bias_states: the Doppler velocity's own spread
-  OdometryScaleEstimator odometry_scale_;
-  SteadyDrivingDetector steady_driving_;  // with bias_states: when a ground speed may be fused
-  GpsErrorProcessEstimator gps_error_process_;  // with bias_states: how fast the GPS error wanders
+  DopplerNoiseEstimator doppler_noise_;  // the Doppler velocity's own spread
+  SteadyDrivingDetector steady_driving_;  // when a ground speed may be fused
+  GpsErrorProcessEstimator gps_error_process_;  // how fast the GPS error wanders
   double gps_bias_process_std_m_;  // its Gauss-Markov sigma at the configured tau, as of the last fix
   double last_ground_speed_time_s_;
   std::uint64_t zero_velocity_updates_ = 0;
@@ -266,7 +253,10 @@ private:
   std::uint64_t wheel_yaw_rates_for_silent_imu_ = 0;
   bool gps_pending_ = false;
   bool zero_velocity_applied_ = false;  // to the measurement being adjusted
-  // With bias_states: the filter's biases and their variances as last seen, for the status.
+  // Whether any bias is a state of the filter (gyro_bias_estimation, odometry_scale_estimation,
+  // gps_bias_estimation).
+  bool bias_states_;
+  // The filter's biases and their variances as last seen, for the status.
   filter::BiasVector filter_bias_ = filter::BiasVector::Zero();
   filter::BiasVector filter_bias_variance_ = filter::BiasVector::Zero();
   std::uint64_t gps_fixes_gated_by_filter_ = 0;
@@ -281,7 +271,8 @@ private:
   std::array<double, 3> last_arrival_s_;
 };
 
-// The filter's bias states for these options (ChairModelOptions::bias_states; none without).
+// The filter's bias states for these options: those of gyro_bias_estimation, odometry_scale_estimation
+// and gps_bias_estimation that are on (none without). A filter the model adjusts must have them.
 filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options);
 
 }  // namespace chair

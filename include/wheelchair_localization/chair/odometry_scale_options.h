@@ -1,0 +1,29 @@
+// The odometry's scale states (the tyres' common rolling-radius error and the wheels' yaw-rate
+// scale) and when a receiver's Doppler speed measures them. ROS-free.
+#ifndef WHEELCHAIR_LOCALIZATION_CHAIR_ODOMETRY_SCALE_OPTIONS_H
+#define WHEELCHAIR_LOCALIZATION_CHAIR_ODOMETRY_SCALE_OPTIONS_H
+
+#include "wheelchair_localization/chair/steady_driving_detector.h"
+
+namespace wheelchair_localization
+{
+namespace chair
+{
+
+struct OdometryScaleOptions
+{
+  // The encoders measure tyre-surface travel, and a tyre's rolling radius moves by a percent or so
+  // with load and pressure: UMBmark calibrates the wheels' ratio and the wheelbase, not this scale.
+  double initial_std = 0.02;             // of the scale (1 = the calibration is right)
+  double random_walk_per_sqrt_s = 1e-5;  // tyre pressure and load change slowly
+  double speed_gate_chi_square = 10.83;  // ground speeds: 1 dof, 99.9%
+  // Ground speeds are fused while the chair drives steadily straight (SteadyDrivingDetector).
+  SteadyDrivingOptions steady;
+  // A receiver reports each epoch's speed twice (RMC and VTG): speeds closer than this are one.
+  double min_speed_interval_s = 0.5;
+};
+
+}  // namespace chair
+}  // namespace wheelchair_localization
+
+#endif  // WHEELCHAIR_LOCALIZATION_CHAIR_ODOMETRY_SCALE_OPTIONS_H
