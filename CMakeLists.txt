@@ -63,17 +63,21 @@ add_library(${PROJECT_NAME}_filter
   src/filter/process_noise.cpp
 )
 
-# The wheelchair models beside the filter (ROS-free too).
+# The wheelchair model: one measurement model per kind of sensor input (ROS-free too).
 add_library(${PROJECT_NAME}_chair
   src/chair/biased_sensor_models.cpp
   src/chair/chair_model.cpp
   src/chair/chair_model_bias_states.cpp
   src/chair/chair_model_late_data.cpp
+  src/chair/compass_model.cpp
   src/chair/doppler_noise_estimator.cpp
   src/chair/gps_error_process_estimator.cpp
+  src/chair/gps_fix_model.cpp
+  src/chair/ground_speed_model.cpp
   src/chair/magnetic_field_check.cpp
   src/chair/measurement_rows.cpp
   src/chair/steady_driving_detector.cpp
+  src/chair/wheel_odometry_model.cpp
   src/chair/yaw_consistency_gate.cpp
   src/chair/zero_velocity_detector.cpp
 )
@@ -168,9 +172,17 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_network_thread_clock test/gtest/test_network_thread_clock.cpp)
   target_link_libraries(test_network_thread_clock ${PROJECT_NAME}_ros gtest_main)
 
-  catkin_add_gtest(test_chair_model test/gtest/test_chair_model.cpp test/gtest/test_chair_model_degrade.cpp
-                   test/gtest/test_chair_bias_states.cpp test/gtest/test_magnetic_field_check.cpp
-                   test/gtest/test_gps_error_models.cpp)
+  catkin_add_gtest(test_chair_model
+    test/gtest/test_chair_model.cpp
+    test/gtest/test_chair_model_degrade.cpp
+    test/gtest/test_chair_bias_states.cpp
+    test/gtest/test_compass_model.cpp
+    test/gtest/test_gps_error_models.cpp
+    test/gtest/test_magnetic_field_check.cpp
+    test/gtest/test_wheel_odometry_model.cpp
+    test/gtest/test_yaw_consistency_gate.cpp
+    test/gtest/test_zero_velocity_detector.cpp
+  )
   target_link_libraries(test_chair_model ${PROJECT_NAME}_chair gtest_main)
   catkin_add_gtest(test_navsat_transform test/gtest/test_navsat_transform.cpp)
   target_link_libraries(test_navsat_transform ${PROJECT_NAME}_navsat gtest_main)

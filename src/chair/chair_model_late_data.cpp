@@ -2,8 +2,6 @@
 // stamp: restated at the filter's time where a chair's motion in the lag is known well enough.
 #include "wheelchair_localization/chair/chair_model.h"
 
-#include <cmath>
-
 #include "wheelchair_localization/filter/angles.h"
 
 namespace wheelchair_localization
@@ -23,23 +21,11 @@ bool ChairModel::bringForward(const filter::Ekf& filter, Measurement& measuremen
   {
     return bringImuForward(filter, measurement, state_time_s);
   }
-  if (measurement.sensor_id != options_.gps_sensor_id || !options_.gps_bias_estimation)
+  if (measurement.sensor_id != options_.gps_sensor_id || !options_.gps.gps_bias_estimation)
   {
     return false;
   }
-  const filter::StateVector& x = filter.state();
-  const double lag_s = state_time_s - measurement.time_s;
-  const double c = std::cos(x(filter::kYaw)), s = std::sin(x(filter::kYaw));
-  const double velocity[2] = { c * x(filter::kVx) - s * x(filter::kVy), s * x(filter::kVx) + c * x(filter::kVy) };
-  for (int axis = 0; axis < 2; ++axis)
-  {
-    const int row = findRow(measurement, filter::kX + axis);
-    if (row >= 0)
-    {
-      measurement.values(row) += velocity[axis] * lag_s;
-    }
-  }
-  ++gps_fixes_restated_;
+  gps_.bringForward(filter, measurement, state_time_s - measurement.time_s);
   return true;
 }
 

@@ -61,7 +61,7 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   std::string degraded;
   if (s.imu_silent)
   {
-    degraded += options.prefer_gyro_yaw_rate ? "IMU silent: wheel yaw rate fused; " : "IMU silent; ";
+    degraded += options.wheels.prefer_gyro_yaw_rate ? "IMU silent: wheel yaw rate fused; " : "IMU silent; ";
   }
   if (s.odometry_silent)
   {

@@ -89,7 +89,7 @@ void EkfEngine::reportChairFallbacks(const ros::Time& now)
 {
   const chair::ChairModelStatus status = chair_model_->status(now.toSec());
   const bool silent[3] = { status.imu_silent, status.odometry_silent, status.gps_silent };
-  const char* what[3] = { chair_model_->options().prefer_gyro_yaw_rate
+  const char* what[3] = { chair_model_->options().wheels.prefer_gyro_yaw_rate
                               ? "no gyro (IMU silent): the wheels' yaw rate is fused (prefer_gyro_yaw_rate suspended)"
                               : "no gyro (IMU silent)",
                           "no wheel odometry: zero-velocity updates and gyro-bias learning paused, the IMU keeps "
@@ -217,7 +217,7 @@ void EkfEngine::reset()
 
 void EkfEngine::onMagneticField(const sensor_msgs::MagneticField& field)
 {
-  if (!chair_model_ || !parameters_.chair_model.magnetic_field_check)
+  if (!chair_model_ || !parameters_.chair_model.compass.magnetic_field_check)
   {
     return;
   }

@@ -34,28 +34,6 @@ const std::set<std::string> kUnsupported = {
   "permit_corrected_publication",
 };
 
-const std::set<std::string> kGlobalNames = {
-  "frequency",          "sensor_timeout",        "two_d_mode",          "transform_time_offset",
-  "transform_timeout",  "print_diagnostics",     "publish_tf",          "publish_acceleration",
-  "map_frame",          "odom_frame",            "base_link_frame",     "world_frame",
-  "process_noise_covariance", "initial_estimate_covariance", "dynamic_process_noise_covariance",
-  "use_dynamic_process_noise", "initial_state",  "reset_on_time_jump",  "smooth_lagged_data",
-  "history_length",     "gravitational_acceleration", "predict_to_current_time", "disabled_at_startup",
-};
-
-const std::set<std::string> kSensorSuffixes = {
-  "",
-  "_config",
-  "_differential",
-  "_relative",
-  "_queue_size",
-  "_nodelay",
-  "_pose_rejection_threshold",
-  "_twist_rejection_threshold",
-  "_linear_acceleration_rejection_threshold",
-  "_remove_gravitational_acceleration",
-};
-
 const std::set<std::string> kUnsupportedSensorSuffixes = { "_pose_use_child_frame" };
 
 // Reads a 15x15 matrix given as 225 numbers (robot_localization's layout) or
@@ -133,8 +111,9 @@ void readSensor(const ParameterSource& source, SensorType type, int index, Senso
   }
 }
 
-// Reports parameters under our namespace that nothing reads.
-void findIgnored(const ParameterSource& source, const EkfNodeParameters& params, std::vector<std::string>& ignored)
+// Reports the parameters under our namespace that the loader did not read.
+void findIgnored(const RecordingParameterSource& source, const EkfNodeParameters& params,
+                 std::vector<std::string>& ignored)
 {
   std::set<std::string> sensors_loaded;
   for (const SensorParameters& s : params.sensors)
@@ -144,7 +123,7 @@ void findIgnored(const ParameterSource& source, const EkfNodeParameters& params,
   const std::regex sensor_pattern("^(odom|imu|pose|twist)([0-9]+)(.*)$");
   for (const std::string& name : source.names())
   {
-    if (name.find('/') != std::string::npos || kGlobalNames.count(name) > 0 || kChairModelParameterNames.count(name) > 0)
+    if (name.find('/') != std::string::npos || source.asked(name))
     {
       continue;
     }
@@ -156,16 +135,15 @@ void findIgnored(const ParameterSource& source, const EkfNodeParameters& params,
     else if (std::regex_match(name, match, sensor_pattern))
     {
       const std::string sensor = match[1].str() + match[2].str();
-      const std::string suffix = match[3].str();
-      if (kUnsupportedSensorSuffixes.count(suffix) > 0)
+      if (kUnsupportedSensorSuffixes.count(match[3].str()) > 0)
       {
         ignored.push_back(name + ": a robot_localization parameter ekf_node does not support yet; ignored");
       }
-      else if (kSensorSuffixes.count(suffix) == 0)
+      else if (sensors_loaded.count(sensor) > 0)
       {
         ignored.push_back(name + ": not a parameter of ekf_node; ignored");
       }
-      else if (sensors_loaded.count(sensor) == 0)
+      else
       {
         ignored.push_back(name + ": sensor numbering must be contiguous from 0 (as in robot_localization); " +
                           sensor + " is not loaded");
@@ -213,7 +191,7 @@ filter::SchedulerOptions EkfNodeParameters::schedulerOptions() const
   options.sensor_timeout_s = sensor_timeout_s;
   options.smooth_lagged_data = smooth_lagged_data;
   options.history_length_s = history_length_s;
-  if (chair_model.gps_bias_estimation)
+  if (chair_model.gps.gps_bias_estimation)
   {
     options.late_measurement_limit_s = chair_model.gps_latency_limit_s;
   }
@@ -225,8 +203,9 @@ filter::SchedulerOptions EkfNodeParameters::schedulerOptions() const
   return options;
 }
 
-EkfNodeParameters loadEkfNodeParameters(const ParameterSource& source, std::vector<std::string>& ignored)
+EkfNodeParameters loadEkfNodeParameters(const ParameterSource& all, std::vector<std::string>& ignored)
 {
+  const RecordingParameterSource source(all);
   EkfNodeParameters p;
   p.frequency_hz = readDouble(source, "frequency", 30.0, 1e-3, 10000.0);
   p.sensor_timeout_s = readDouble(source, "sensor_timeout", 1.0 / p.frequency_hz, 0.0, kInf);

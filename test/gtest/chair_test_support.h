@@ -39,8 +39,9 @@ inline chair::ChairModelOptions allOn()
   options.odometry_sensor_id = kOdometry;
   options.imu_sensor_id = kImu;
   options.gps_sensor_id = kGps;
-  options.diff_drive_constraint = options.zero_velocity_updates = options.gyro_bias_estimation = true;
-  options.magnetic_disturbance_rejection = options.gps_bias_estimation = true;
+  options.wheels.diff_drive_constraint = options.wheels.zero_velocity_updates = true;
+  options.gyro_bias.gyro_bias_estimation = true;
+  options.compass.magnetic_disturbance_rejection = options.gps.gps_bias_estimation = true;
   return options;
 }
 

@@ -22,9 +22,9 @@ namespace
 ChairModelOptions biasStatesOn()
 {
   ChairModelOptions options = allOn();
-  options.magnetic_disturbance_rejection = false;
+  options.compass.magnetic_disturbance_rejection = false;
   options.gps_velocity_sensor_id = kGpsVelocity;
-  options.odometry_scale_estimation = true;
+  options.odometry_scale.odometry_scale_estimation = true;
   return options;
 }
 
@@ -51,9 +51,9 @@ struct MovingChair
 TEST(ChairBiasStates, TheOptionsChooseTheStatesAndTheirProcesses)
 {
   ChairModelOptions options = biasStatesOn();
-  options.gyro_bias_initial_std_radps = 0.004;
-  options.gps_bias_std_m = 1.5;
-  options.gps_bias_time_constant_s = 120.0;
+  options.gyro_bias.gyro_bias_initial_std_radps = 0.004;
+  options.gps.gps_bias_std_m = 1.5;
+  options.gps.gps_bias_time_constant_s = 120.0;
   const filter::BiasStateOptions states = chair::biasStateOptions(options);
   EXPECT_TRUE(states.models[filter::kGyroBiasYaw].enabled);
   EXPECT_DOUBLE_EQ(states.models[filter::kGyroBiasYaw].initial_std, 0.004);
@@ -62,11 +62,11 @@ TEST(ChairBiasStates, TheOptionsChooseTheStatesAndTheirProcesses)
   EXPECT_TRUE(states.models[filter::kOdometryYawRateScale].enabled);
   EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].initial_std, 1.5);
   EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].time_constant_s, 120.0);
-  options.odometry_scale_estimation = options.gps_bias_estimation = false;
+  options.odometry_scale.odometry_scale_estimation = options.gps.gps_bias_estimation = false;
   const filter::BiasStateOptions gyro_only = chair::biasStateOptions(options);
   EXPECT_FALSE(gyro_only.models[filter::kOdometryScale].enabled);
   EXPECT_FALSE(gyro_only.models[filter::kGpsBiasX].enabled);
-  options.gyro_bias_estimation = false;
+  options.gyro_bias.gyro_bias_estimation = false;
   EXPECT_FALSE(chair::biasStateOptions(options).any());
 }
 
@@ -210,8 +210,8 @@ namespace
 double gpsBiasProcessStdAfterDriving(double std_m, double tau_s, chair::ChairModelStatus* status_out)
 {
   ChairModelOptions options = biasStatesOn();
-  options.gps_bias_std_m = 2.0;
-  options.gps_bias_time_constant_s = 300.0;
+  options.gps.gps_bias_std_m = 2.0;
+  options.gps.gps_bias_time_constant_s = 300.0;
   MovingChair chair(options, 4.0);
   filter::FusionScheduler& scheduler = chair.scheduler;
   const ChairModel& model = chair.model;
@@ -261,14 +261,15 @@ TEST(ChairBiasStates, TheFirstCompassSampleStartsTheHeadingAsUncertainAsTheModel
   for (const bool indoors : { true, false })
   {
     ChairModelOptions options = biasStatesOn();
-    options.compass_std_floor_rad = indoors ? 0.15 : 0.0;
-    options.compass_correlation_length_m = indoors ? 0.0 : 2.0;
+    options.compass.compass_std_floor_rad = indoors ? 0.15 : 0.0;
+    options.compass.compass_correlation_length_m = indoors ? 0.0 : 2.0;
     filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
     ChairModel model(options);
     scheduler.setAdjuster(&model);
     scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.3, 1e-4, 0.01, kImu));
     scheduler.integrateUpTo(0.01);
-    const double expected = indoors ? 0.15 * 0.15 : 1e-4 + std::pow(options.compass_local_deviation_std_rad, 2);
+    const double deviation_rad = options.compass.compass_local_deviation_std_rad;
+    const double expected = indoors ? 0.15 * 0.15 : 1e-4 + deviation_rad * deviation_rad;
     EXPECT_NEAR(scheduler.filter().state()(filter::kYaw), 0.3, 1e-9) << indoors;
     EXPECT_NEAR(scheduler.filter().covariance()(filter::kYaw, filter::kYaw), expected, 1e-9) << indoors;
   }
@@ -278,8 +279,8 @@ TEST(ChairBiasStates, AGpsOffsetBecomesBiasAndAJumpIsGated)
 {
   // A parked chair (wheels still), its GPS offset by 1.5 m east for ten minutes, then one fix 30 m off.
   ChairModelOptions options = biasStatesOn();
-  options.gps_bias_time_constant_s = 300.0;
-  options.gps_bias_std_m = 2.0;
+  options.gps.gps_bias_time_constant_s = 300.0;
+  options.gps.gps_bias_std_m = 2.0;
   filter::EkfOptions filter_options = filterFor(options);
   // A parked chair's position does not wander: the offset can only be the GPS'.
   filter_options.process_noise.covariance_per_s(filter::kX, filter::kX) = 1e-8;

@@ -19,7 +19,7 @@ namespace
 ChairModelOptions preferGyro()
 {
   ChairModelOptions options = allOn();
-  options.prefer_gyro_yaw_rate = true;
+  options.wheels.prefer_gyro_yaw_rate = true;
   options.imu_timeout_s = 0.25;  // the times below are chosen around it
   return options;
 }
@@ -73,7 +73,7 @@ TEST(ChairModelDegrade, WithoutAGyroTheWheelsYawRateIsFusedDespitePreferGyroYawR
 TEST(ChairModelDegrade, WithoutWheelOdometryTheChairIsNotKnownStillAndTheGyroBiasIsNotLearnt)
 {
   ChairModelOptions options = allOn();
-  options.magnetic_disturbance_rejection = options.gps_bias_estimation = false;
+  options.compass.magnetic_disturbance_rejection = options.gps.gps_bias_estimation = false;
   ChairModel model(options);
   filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
   scheduler.setAdjuster(&model);

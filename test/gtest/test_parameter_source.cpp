@@ -137,6 +137,24 @@ TEST(EkfParametersWithoutMaster, UnknownNamesAreReported)
   EXPECT_NE(ignored[0].find("frequncy"), std::string::npos);
 }
 
+TEST(EkfParametersWithoutMaster, WhatTheLoadersReadIsKnownAndNothingElse)
+{
+  // No list of names: what robot_localization's, the sensors' and the wheelchair model's loaders asked for is
+  // known; a misspelt option, an unknown sensor suffix and a gap in the sensor numbering are reported.
+  std::vector<std::string> ignored;
+  load(std::string(kWheelsAndImu) + "zero_velocity_updates: true\nzero_velocity_update: true\n"
+                                    "odom0_nodelay: true\nodom0_bogus: 1\nodom2: other/odom\n"
+                                    "use_control: true\ndisabled_at_startup: false\n",
+       &ignored);
+  std::sort(ignored.begin(), ignored.end());
+  ASSERT_EQ(ignored.size(), 4u);
+  EXPECT_EQ(ignored[0].rfind("odom0_bogus: not a parameter", 0), 0u) << ignored[0];
+  EXPECT_EQ(ignored[1].rfind("odom2: sensor numbering must be contiguous", 0), 0u) << ignored[1];
+  EXPECT_EQ(ignored[2].rfind("use_control: a robot_localization parameter ekf_node does not support", 0), 0u)
+      << ignored[2];
+  EXPECT_EQ(ignored[3].rfind("zero_velocity_update: not a parameter", 0), 0u) << ignored[3];
+}
+
 TEST(EkfParametersWithoutMaster, TheShippedConfigurationsLoad)
 {
   const std::string config = std::string(WHEELCHAIR_CONFIG_DIR) + "/";

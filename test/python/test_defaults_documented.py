@@ -13,7 +13,8 @@ ROOT = os.path.join(os.path.dirname(__file__), '..', '..')
 DOC = os.path.join(ROOT, 'docs', 'defaults.md')
 CHAIR_PARAMETERS = os.path.join(ROOT, 'src', 'ros', 'chair_model_parameters.cpp')
 CHAIR_HEADERS = [os.path.join(ROOT, 'include', 'wheelchair_localization', 'chair', name)
-                 for name in ('chair_model.h', 'magnetic_field_check.h', 'odometry_scale_options.h')]
+                 for name in ('chair_model.h', 'compass_model.h', 'gps_fix_model.h', 'gyro_bias_options.h',
+                              'magnetic_field_check.h', 'odometry_scale_options.h', 'wheel_odometry_model.h')]
 
 
 def read(path):
@@ -52,7 +53,7 @@ def chair_code_defaults():
         for member, value in re.findall(r'double (\w+) = ([-+0-9.e]+);', read(header)):
             initialisers.setdefault(member, float(value))
     defaults = {}
-    for name, expression in re.findall(r'readDouble\(source, "(\w+)", ([^,]+),', read(CHAIR_PARAMETERS)):
+    for name, expression in re.findall(r'readDouble\(source, "(\w+)",\s*([^,]+),', read(CHAIR_PARAMETERS)):
         expression = expression.strip()
         if re.match(r'^[-+0-9.e]+$', expression):
             defaults[name] = float(expression)
@@ -62,8 +63,8 @@ def chair_code_defaults():
 
 
 def chair_parameter_names():
-    block = read(CHAIR_PARAMETERS).split('kChairModelParameterNames = {', 1)[1].split('};', 1)[0]
-    return re.findall(r'"(\w+)"', block)
+    """Every name the wheelchair model's loader reads (readDouble(source, "name", ...) and the like)."""
+    return sorted(set(re.findall(r'read\w+\(source, "(\w+)"', read(CHAIR_PARAMETERS))))
 
 
 def test_every_wheelchair_model_parameter_has_a_row_with_its_source():

@@ -12,10 +12,19 @@ namespace chair
 
 struct OdometryScaleOptions
 {
+  // The odometry's common scale (and the wheels' yaw-rate scale) as states of the filter, learnt from
+  // the GPS fixes and Doppler speeds where there are any; unobserved, they still make the position's
+  // covariance grow with the distance driven as a scale error makes the position's error grow.
+  bool odometry_scale_estimation = false;
   // The encoders measure tyre-surface travel, and a tyre's rolling radius moves by a percent or so
   // with load and pressure: UMBmark calibrates the wheels' ratio and the wheelbase, not this scale.
   double initial_std = 0.02;             // of the scale (1 = the calibration is right)
   double random_walk_per_sqrt_s = 1e-5;  // tyre pressure and load change slowly
+  // The wheels' yaw rate errs beyond the common scale by the wheelbase's error and tyre scrub: the
+  // contact patches of the chair's drive tyres are some 5 cm wide against a track of about 0.55 m, so
+  // the effective wheelbase is uncertain by a few percent. Learnt only where the wheels' yaw rate is
+  // fused.
+  double odometry_yaw_rate_scale_initial_std = 0.03;
   double speed_gate_chi_square = 10.83;  // ground speeds: 1 dof, 99.9%
   // Ground speeds are fused while the chair drives steadily straight (SteadyDrivingDetector).
   SteadyDrivingOptions steady;

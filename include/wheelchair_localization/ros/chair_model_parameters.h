@@ -3,7 +3,6 @@
 #ifndef WHEELCHAIR_LOCALIZATION_ROS_CHAIR_MODEL_PARAMETERS_H
 #define WHEELCHAIR_LOCALIZATION_ROS_CHAIR_MODEL_PARAMETERS_H
 
-#include <set>
 #include <string>
 #include <vector>
 
@@ -18,9 +17,8 @@ namespace ros_interface
 
 struct SensorParameters;
 
-// The parameter names, so that the unused-parameter report knows them.
-extern const std::set<std::string> kChairModelParameterNames;
-
+// Each option's default is its options struct's; a name read here is known to the unused-parameter
+// report (RecordingParameterSource) without being listed again.
 chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
                                                const std::vector<SensorParameters>& sensors, bool smooth_lagged_data);
 

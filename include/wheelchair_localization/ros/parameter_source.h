@@ -5,6 +5,7 @@
 #ifndef WHEELCHAIR_LOCALIZATION_ROS_PARAMETER_SOURCE_H
 #define WHEELCHAIR_LOCALIZATION_ROS_PARAMETER_SOURCE_H
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,30 @@ public:
 private:
   const XmlRpc::XmlRpcValue* find(const std::string& name) const;
   XmlRpc::XmlRpcValue root_;
+};
+
+// Passes every question on to another source and remembers the names asked about: what a loader read,
+// so that the parameters it did not read are reported without a second list of the names it knows.
+class RecordingParameterSource : public ParameterSource
+{
+public:
+  explicit RecordingParameterSource(const ParameterSource& inner) : inner_(inner) {}
+  bool fetch(const std::string& name, XmlRpc::XmlRpcValue& value) const override
+  {
+    asked_.insert(name);
+    return inner_.fetch(name, value);
+  }
+  bool has(const std::string& name) const override
+  {
+    asked_.insert(name);
+    return inner_.has(name);
+  }
+  std::vector<std::string> names() const override { return inner_.names(); }
+  bool asked(const std::string& name) const { return asked_.count(name) > 0; }
+
+private:
+  const ParameterSource& inner_;
+  mutable std::set<std::string> asked_;
 };
 
 }  // namespace ros_interface
