@@ -58,7 +58,7 @@ twist0_config: [false, false, false,
                 false, false, false]
 twist0_queue_size: 10
 
-# The wheelchair model (ekf_node options beyond robot_localization; see the README).
+# The wheelchair model (ekf_node options beyond robot_localization; see docs/wheelchair_model.md).
 diff_drive_constraint: true
 diff_drive_lateral_velocity_variance: 0.0001
 prefer_gyro_yaw_rate: true

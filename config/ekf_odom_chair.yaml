@@ -37,7 +37,7 @@ imu0_differential: false
 imu0_relative: false
 imu0_remove_gravitational_acceleration: true
 
-# The wheelchair model (ekf_node options beyond robot_localization; see the README).
+# The wheelchair model (ekf_node options beyond robot_localization; see docs/wheelchair_model.md).
 diff_drive_constraint: true
 diff_drive_lateral_velocity_variance: 0.0001
 prefer_gyro_yaw_rate: true

@@ -3,7 +3,7 @@
 rospy's queued publishing (queue_size=N) hands each message to a sending thread per subscriber and then
 calls time.sleep(0) to let it run: per message and subscriber a thread switch and a system call. For a
 driver that publishes at 50 Hz to 1 kHz that was most of its CPU (bench/publish: 278 against 149 us per IMU
-message with two C++ subscribers at 100 Hz, 147 against 69 us at 1 kHz; README). Synchronous publishing
+message with two C++ subscribers at 100 Hz, 147 against 69 us at 1 kHz; docs/results.md). Synchronous publishing
 (queue_size=None) writes to each subscriber's socket in the caller's thread.
 
 Its risk is a subscriber that stops reading (a process stopped in a debugger, a laptop's rviz on a

@@ -3,7 +3,7 @@ one wake-up reads several samples. ROS-free.
 
 On a small computer a wake-up is most of what a message costs a Python driver: here, waking a process
 from a sleep takes ~75 us of a core before any of its code runs, and that code then runs from cold
-caches at several times its speed in a loop (README, "The whole stack"). A sample that waits in the port
+caches at several times its speed in a loop (docs/results.md, "The whole stack"). A sample that waits in the port
 for the next ones costs the filters nothing while the wait stays under their cycle (1/30 s at
 robot_localization's default `frequency`, ours too) and its stamp stays the time it left the device:
 the driver stamps the last sample of a read with the read's time and the earlier ones from the

@@ -1,6 +1,6 @@
 """Messages a driver publishes already laid out as TCPROS bytes, built from their values in one struct.pack.
 
-A driver wakes for a few samples and runs from cold caches (README, "The whole stack"; bench/wakeup): there a
+A driver wakes for a few samples and runs from cold caches (docs/results.md, "The whole stack"; bench/wakeup): there a
 genpy message costs more than its values do. nav_msgs/Odometry is ten Python objects (header, pose, twist and
 their parts) made one by one and then serialised by some twenty calls; at the encoder's rate that was about
 a sixth of the driver's CPU. A WireMessage is the same bytes from one pack of the values into a layout fixed
