@@ -58,6 +58,7 @@ soak: build
 
 lint: deps
 	catkin_lint --strict -W2 $(ROOT)
+	$(ROOT)/tools/check-style
 
 clean:
 	rm -rf $(WS)

@@ -101,9 +101,8 @@ private:
     std::string topic;
     if (private_nh.getParam(kind + std::to_string(index), topic))
     {
-      subscribers_.push_back(nh.subscribe<Message>(topic, 10, [this](const typename Message::ConstPtr&) {
-        ++received_since_cycle_;
-      }));
+      subscribers_.push_back(
+          nh.subscribe<Message>(topic, 10, [this](const typename Message::ConstPtr&) { ++received_since_cycle_; }));
     }
   }
 
@@ -141,8 +140,9 @@ int main(int argc, char** argv)
   if (!(frequency_hz > 0.0) || (design != "conventional" && design != "network_thread") ||
       (tf != "none" && tf != "broadcast" && tf != "listen"))
   {
-    ROS_FATAL("roscpp_floor_node: frequency must be > 0, design one of conventional, network_thread, and tf one "
-              "of none, broadcast, listen");
+    ROS_FATAL(
+        "roscpp_floor_node: frequency must be > 0, design one of conventional, network_thread, and tf one "
+        "of none, broadcast, listen");
     return 2;
   }
   if (design == "network_thread")

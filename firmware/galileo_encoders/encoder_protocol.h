@@ -15,6 +15,8 @@ namespace wcenc
 // kQuadratureStep[(previous << 2) | current] is the count change; both channels
 // changing at once cannot be decoded (a missed edge) and is flagged invalid.
 const int8_t kInvalidStep = 2;
+// The table's rows and columns are the channel states: kept as a table.
+// clang-format off
 const int8_t kQuadratureStep[16] = {
   //        to: 00            01            10            11
   /* 00 */ 0,            -1,           +1,           kInvalidStep,
@@ -22,6 +24,7 @@ const int8_t kQuadratureStep[16] = {
   /* 10 */ -1,           kInvalidStep, 0,            +1,
   /* 11 */ kInvalidStep, +1,           -1,           0,
 };
+// clang-format on
 
 class QuadratureDecoder
 {

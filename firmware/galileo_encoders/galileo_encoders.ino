@@ -21,8 +21,14 @@ wcenc::QuadratureDecoder right_decoder;
 uint32_t sequence = 0;
 uint32_t next_frame_us = 0;
 
-void onLeftEdge() { left_decoder.update(digitalRead(kLeftA), digitalRead(kLeftB)); }
-void onRightEdge() { right_decoder.update(digitalRead(kRightA), digitalRead(kRightB)); }
+void onLeftEdge()
+{
+  left_decoder.update(digitalRead(kLeftA), digitalRead(kLeftB));
+}
+void onRightEdge()
+{
+  right_decoder.update(digitalRead(kRightA), digitalRead(kRightB));
+}
 }  // namespace
 
 void setup()

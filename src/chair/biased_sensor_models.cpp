@@ -87,8 +87,7 @@ void linearizeGpsFix(const filter::Ekf& predicted, const Measurement& measuremen
   }
 }
 
-void linearizeGroundSpeed(const filter::Ekf& predicted, const Measurement& measurement,
-                          MeasurementJacobian& jacobian)
+void linearizeGroundSpeed(const filter::Ekf& predicted, const Measurement& measurement, MeasurementJacobian& jacobian)
 {
   const double vx = predicted.state()(filter::kVx), vy = predicted.state()(filter::kVy);
   const double speed = std::max(std::hypot(vx, vy), kMinSpeedForJacobian_mps);

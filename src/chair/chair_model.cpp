@@ -127,8 +127,7 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
     const int rate_row = findRow(measurement, filter::kVyaw);
     if (rate_row >= 0)
     {
-      const double bias =
-          options_.gyro_bias.gyro_bias_estimation ? predicted.biasState()(filter::kGyroBiasYaw) : 0.0;
+      const double bias = options_.gyro_bias.gyro_bias_estimation ? predicted.biasState()(filter::kGyroBiasYaw) : 0.0;
       compass_.addRate(time_s, measurement.values(rate_row) - bias);
     }
     const int yaw_row = findRow(measurement, filter::kYaw);

@@ -40,8 +40,8 @@ bool ChairModel::bringImuForward(const filter::Ekf& filter, Measurement& measure
   const int yaw_row = findRow(measurement, filter::kYaw);
   if (yaw_row >= 0)
   {
-    measurement.values(yaw_row) = filter::wrapAngle(measurement.values(yaw_row) +
-                                                    filter.state()(filter::kVyaw) * lag_s);
+    measurement.values(yaw_row) =
+        filter::wrapAngle(measurement.values(yaw_row) + filter.state()(filter::kVyaw) * lag_s);
   }
   ++imu_restated_;
   return true;

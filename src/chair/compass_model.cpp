@@ -20,13 +20,11 @@ constexpr double kMinCompassTravel_m = 1e-6;
 
 CompassModel::CompassModel(const CompassOptions& options)
   : options_(options)
-  , yaw_gate_(options.magnetic_disturbance_window_s, options.magnetic_disturbance_threshold,
-              options.gyro_noise_density,
+  , yaw_gate_(options.magnetic_disturbance_window_s, options.magnetic_disturbance_threshold, options.gyro_noise_density,
               options.compass_local_deviation_std_rad * options.compass_local_deviation_std_rad,
               options.magnetic_disturbance_recovery_s)
   , magnetic_field_(options.magnetic_field)
-{
-}
+{}
 
 void CompassModel::restartClock()
 {

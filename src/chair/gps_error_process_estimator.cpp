@@ -23,8 +23,7 @@ GpsErrorProcessEstimator::GpsErrorProcessEstimator(const GpsErrorProcessOptions&
   , white_variance_(white_std_m * white_std_m)
   , configured_rate_(2.0 * bias_std_m * bias_std_m / bias_time_constant_s)
   , forgetting_(1.0 - 1.0 / options.memory_fixes)
-{
-}
+{}
 
 void GpsErrorProcessEstimator::restartClock()
 {

@@ -18,8 +18,7 @@ GpsFixModel::GpsFixModel(const GpsFixOptions& options)
   , error_process_(GpsErrorProcessOptions(), options.gps_white_noise_std_m, options.gps_bias_std_m,
                    options.gps_bias_time_constant_s)
   , process_std_m_(options.gps_bias_std_m)
-{
-}
+{}
 
 void GpsFixModel::restartClock()
 {

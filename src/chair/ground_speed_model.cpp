@@ -23,9 +23,10 @@ constexpr double kStaticNavigationZeroMps = 0.01;
 }  // namespace
 
 GroundSpeedModel::GroundSpeedModel(const OdometryScaleOptions& options)
-  : options_(options), steady_driving_(options.steady), last_time_s_(kNever)
-{
-}
+  : options_(options)
+  , steady_driving_(options.steady)
+  , last_time_s_(kNever)
+{}
 
 void GroundSpeedModel::restartClock()
 {

@@ -15,16 +15,14 @@ WheelOdometryModel::WheelOdometryModel(const WheelOdometryOptions& options)
   : options_(options)
   , zero_velocity_(options.zero_velocity_window_s, options.zero_velocity_speed_mps,
                    options.zero_velocity_yaw_rate_radps)
-{
-}
+{}
 
 bool WheelOdometryModel::adjust(Measurement& measurement, bool gyro_heard, double still_gate_sigma)
 {
   const int vx_row = findRow(measurement, filter::kVx);
   const int yaw_rate_row = findRow(measurement, filter::kVyaw);
   const double yaw_rate = yaw_rate_row >= 0 ? measurement.values(yaw_rate_row) : 0.0;
-  if (options_.zero_velocity_updates &&
-      zero_velocity_.update(measurement.time_s, measurement.values(vx_row), yaw_rate))
+  if (options_.zero_velocity_updates && zero_velocity_.update(measurement.time_s, measurement.values(vx_row), yaw_rate))
   {
     for (int index : { filter::kVx, filter::kVy, filter::kVz, filter::kVyaw })
     {

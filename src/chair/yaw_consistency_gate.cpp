@@ -16,8 +16,7 @@ YawConsistencyGate::YawConsistencyGate(double window_s, double threshold, double
   , rate_noise_density_(rate_noise_density_rad2ps)
   , local_deviation_variance_(local_deviation_variance_rad2)
   , recovery_s_(recovery_s)
-{
-}
+{}
 
 namespace
 {
@@ -67,8 +66,7 @@ bool YawConsistencyGate::accept(double time_s, double yaw_rad, double yaw_varian
   bool consistent = true;
   if (span_s >= 0.5 * window_s_)
   {
-    const double difference =
-        filter::wrapAngle((yaw_rad - oldest.yaw_rad) - (integrated_rad_ - oldest.integrated_rad));
+    const double difference = filter::wrapAngle((yaw_rad - oldest.yaw_rad) - (integrated_rad_ - oldest.integrated_rad));
     // Two yaw samples' noise, each end's place-to-place deviation of an undisturbed field, and the
     // integrated gyro's noise and remaining bias over the span.
     const double variance = 2.0 * (jitter_variance + local_deviation_variance_) + rate_noise_density_ * span_s +

@@ -9,7 +9,8 @@ namespace chair
 
 bool ZeroVelocityDetector::update(double time_s, double speed_mps, double yaw_rate_radps)
 {
-  const bool still = std::abs(speed_mps) <= speed_threshold_mps_ && std::abs(yaw_rate_radps) <= yaw_rate_threshold_radps_;
+  const bool still =
+      std::abs(speed_mps) <= speed_threshold_mps_ && std::abs(yaw_rate_radps) <= yaw_rate_threshold_radps_;
   if (!still)
   {
     still_ = stationary_ = false;

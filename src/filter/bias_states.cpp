@@ -13,8 +13,8 @@ BiasMatrix initialBiasCovariance(const BiasStateOptions& options)
   for (int i = 0; i < kBiasStateSize; ++i)
   {
     const BiasStateModel& model = options.models[i];
-    covariance(i, i) = model.enabled ? std::max(model.initial_std * model.initial_std, kDisabledBiasVariance)
-                                     : kDisabledBiasVariance;
+    covariance(i, i) =
+        model.enabled ? std::max(model.initial_std * model.initial_std, kDisabledBiasVariance) : kDisabledBiasVariance;
   }
   return covariance;
 }

@@ -102,8 +102,7 @@ void Ekf::predictAugmented(double dt_s)
   BiasVector bias_transition, bias_noise;
   biasTransition(options_.bias_states, dt_s, bias_transition, bias_noise);
   const Eigen::Matrix<double, kStateSize, kBiasStateSize> cross =
-      transition * augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>() *
-      bias_transition.asDiagonal();
+      transition * augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>() * bias_transition.asDiagonal();
   BiasMatrix bias_covariance = bias_transition.asDiagonal() *
                                augmented_covariance_.bottomRightCorner<kBiasStateSize, kBiasStateSize>() *
                                bias_transition.asDiagonal();
@@ -143,8 +142,8 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
 {
   UpdateResult result;
   const int m = measurement.size();
-  Eigen::Matrix<double, Eigen::Dynamic, kAugmentedStateSize, 0, kStateSize, kAugmentedStateSize> h(
-      m, kAugmentedStateSize);
+  Eigen::Matrix<double, Eigen::Dynamic, kAugmentedStateSize, 0, kStateSize, kAugmentedStateSize> h(m,
+                                                                                                   kAugmentedStateSize);
   h.leftCols<kStateSize>() = jacobian.state_jacobian;
   h.rightCols<kBiasStateSize>() = jacobian.bias_jacobian;
   MeasurementVector residual(m);

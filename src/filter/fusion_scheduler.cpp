@@ -39,9 +39,12 @@ constexpr double kFutureStampMargin_s = 0.5;
 }  // namespace
 
 FusionScheduler::FusionScheduler(const EkfOptions& ekf_options, const SchedulerOptions& options)
-  : ekf_(ekf_options), options_(options), set_pose_time_s_(kNever), now_s_(kNever), jumped_from_s_(kNever)
-{
-}
+  : ekf_(ekf_options)
+  , options_(options)
+  , set_pose_time_s_(kNever)
+  , now_s_(kNever)
+  , jumped_from_s_(kNever)
+{}
 
 SensorCounters& FusionScheduler::countersFor(int sensor_id)
 {
@@ -134,9 +137,8 @@ int FusionScheduler::integrateUpTo(double now_s)
   {
     if (options_.smooth_lagged_data)
     {
-      history_.push_back(
-          HistoryEntry{ now_s, false, Measurement(), UpdateOutcome::kFused, ekf_.state(), ekf_.covariance(),
-                        state_time_s_, true });
+      history_.push_back(HistoryEntry{ now_s, false, Measurement(), UpdateOutcome::kFused, ekf_.state(),
+                                       ekf_.covariance(), state_time_s_, true });
     }
     ekf_.predict(now_s - state_time_s_);
     state_time_s_ = now_s;
@@ -150,8 +152,8 @@ int FusionScheduler::integrateUpTo(double now_s)
 bool FusionScheduler::process(const Measurement& measurement)
 {
   ++revision_;
-  HistoryEntry entry{ measurement.time_s, true, measurement, UpdateOutcome::kFused, ekf_.state(),
-                      ekf_.covariance(), state_time_s_, ekf_.isInitialized() };
+  HistoryEntry entry{ measurement.time_s, true,          measurement,         UpdateOutcome::kFused, ekf_.state(),
+                      ekf_.covariance(),  state_time_s_, ekf_.isInitialized() };
   if (adjuster_ != nullptr && ekf_.hasBiasStates())
   {
     BiasStateOptions process = ekf_.biasProcess();

@@ -7,8 +7,8 @@ namespace filter
 
 Measurement selectMeasurement(double time_s, int sensor_id, int state_offset,
                               const Eigen::Ref<const Eigen::VectorXd>& values,
-                              const Eigen::Ref<const Eigen::MatrixXd>& covariance,
-                              const UpdateVector& update_vector, double mahalanobis_threshold)
+                              const Eigen::Ref<const Eigen::MatrixXd>& covariance, const UpdateVector& update_vector,
+                              double mahalanobis_threshold)
 {
   Measurement m;
   m.time_s = time_s;

@@ -95,8 +95,7 @@ TransitionBlocks transitionBlocks(const StateVector& state, double dt_s)
   const Eigen::Matrix3d ry = rotY(t.sp, t.cp);
   const Eigen::Matrix3d rz = rotZ(t.sy, t.cy);
   const Eigen::Matrix3d rotation = rz * ry * rx;
-  const Eigen::Vector3d displacement_body =
-      state.segment<3>(kVx) * dt_s + 0.5 * state.segment<3>(kAx) * dt_s * dt_s;
+  const Eigen::Vector3d displacement_body = state.segment<3>(kVx) * dt_s + 0.5 * state.segment<3>(kAx) * dt_s * dt_s;
   const double wy = state(kVpitch);
   const double wz = state(kVyaw);
 

@@ -17,9 +17,8 @@ constexpr double kDegToRad = M_PI / 180.0;
 
 bool isValid(const GeoPoint& point)
 {
-  return std::isfinite(point.latitude_deg) && std::isfinite(point.longitude_deg) &&
-         std::isfinite(point.altitude_m) && std::abs(point.latitude_deg) <= 90.0 &&
-         std::abs(point.longitude_deg) <= 180.0;
+  return std::isfinite(point.latitude_deg) && std::isfinite(point.longitude_deg) && std::isfinite(point.altitude_m) &&
+         std::abs(point.latitude_deg) <= 90.0 && std::abs(point.longitude_deg) <= 180.0;
 }
 
 UtmPoint toUtm(const GeoPoint& point, int zone)
@@ -44,7 +43,8 @@ GeoPoint fromUtm(const UtmPoint& utm)
 }
 
 LocalTangentPlane::LocalTangentPlane(const GeoPoint& origin)
-  : origin_(origin), plane_(origin.latitude_deg, origin.longitude_deg, origin.altitude_m)
+  : origin_(origin)
+  , plane_(origin.latitude_deg, origin.longitude_deg, origin.altitude_m)
 {
   if (!isValid(origin))
   {

@@ -85,8 +85,8 @@ void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
           << ", \"gyro_bias_z_radps\": " << status.gyro_bias_radps[2]
           << ", \"gyro_bias_z_std_radps\": " << status.gyro_bias_std_radps[2]
           << ", \"odometry_scale\": " << status.odometry_scale
-          << ", \"odometry_scale_std\": " << status.odometry_scale_std
-          << ", \"gps_bias_m\": [" << status.gps_bias_m[0] << ", " << status.gps_bias_m[1] << "]"
+          << ", \"odometry_scale_std\": " << status.odometry_scale_std << ", \"gps_bias_m\": [" << status.gps_bias_m[0]
+          << ", " << status.gps_bias_m[1] << "]"
           << ", \"ground_speeds_fused\": " << status.ground_speeds_fused
           << ", \"doppler_std_mps\": " << status.doppler_std_mps
           << ", \"gps_bias_process_std_m\": " << status.gps_bias_process_std_m

@@ -93,8 +93,8 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   scale.initial_std = readDouble(source, "odometry_scale_initial_std", scale.initial_std, 1e-6, 0.5);
   scale.random_walk_per_sqrt_s =
       readDouble(source, "odometry_scale_random_walk", scale.random_walk_per_sqrt_s, 0.0, 0.1);
-  scale.odometry_yaw_rate_scale_initial_std = readDouble(source, "odometry_yaw_rate_scale_initial_std",
-                                                         scale.odometry_yaw_rate_scale_initial_std, 1e-6, 0.5);
+  scale.odometry_yaw_rate_scale_initial_std =
+      readDouble(source, "odometry_yaw_rate_scale_initial_std", scale.odometry_yaw_rate_scale_initial_std, 1e-6, 0.5);
   compass.magnetic_field_check = !readString(source, "chair_magnetic_field_topic", "").empty();
   MagneticFieldCheckOptions& field = compass.magnetic_field;
   field.magnitude_tolerance =
@@ -103,8 +103,9 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   field.learning_time_s = readDouble(source, "magnetic_field_learning_time", field.learning_time_s, 0.1, 86400.0);
   if (compass.magnetic_field_check && !compass.magnetic_disturbance_rejection)
   {
-    throw ParameterError("chair_magnetic_field_topic", "needs magnetic_disturbance_rejection (the field check is "
-                                                       "part of the compass' disturbance test)");
+    throw ParameterError("chair_magnetic_field_topic",
+                         "needs magnetic_disturbance_rejection (the field check is "
+                         "part of the compass' disturbance test)");
   }
   o.imu_timeout_s = readDouble(source, "chair_imu_timeout", o.imu_timeout_s, 1e-3, 60.0);
   o.odometry_timeout_s = readDouble(source, "chair_odometry_timeout", o.odometry_timeout_s, 1e-3, 60.0);
@@ -130,8 +131,9 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
       gps_velocity.empty() ? -1 : sensorId(sensors, "chair_gps_velocity_sensor", gps_velocity, true);
   if (o.any() && smooth_lagged_data)
   {
-    throw ParameterError("smooth_lagged_data", "cannot be combined with the wheelchair options (a rewind would "
-                                               "re-apply their stateful models)");
+    throw ParameterError("smooth_lagged_data",
+                         "cannot be combined with the wheelchair options (a rewind would "
+                         "re-apply their stateful models)");
   }
   return o;
 }

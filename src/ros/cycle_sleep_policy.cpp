@@ -29,7 +29,8 @@ constexpr double kPauseFactor = 4.0;
 }  // namespace
 
 CycleSleepPolicy::CycleSleepPolicy(double period_s, double maximum_sleep_s)
-  : period_s_(period_s), maximum_sleep_s_(maximum_sleep_s)
+  : period_s_(period_s)
+  , maximum_sleep_s_(maximum_sleep_s)
 {
   if (!(period_s > 0.0) || !(maximum_sleep_s >= 0.0))
   {

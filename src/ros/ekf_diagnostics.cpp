@@ -145,8 +145,7 @@ void EkfDiagnostics::sensorStatus(std::size_t index, diagnostic_updater::Diagnos
 {
   const SensorSubscriber& sensor = *sensors_[index];
   const auto& all = scheduler_.sensorCounters();
-  const filter::SensorCounters counters =
-      index < all.size() ? all[index] : filter::SensorCounters();
+  const filter::SensorCounters counters = index < all.size() ? all[index] : filter::SensorCounters();
   const double silence_s = sensor.secondsSinceLastMessage(ros::Time::now());
   const std::uint64_t rejected = totalRejected(counters);
   const std::uint64_t no_transform = sensor.dropped_no_transform();

@@ -77,7 +77,7 @@ void EkfEngine::onTimeJumpedBack(const ros::Time& now, const ros::Time& previous
   // robot_localization would now ignore every message until the clock caught up again (each older
   // than its sensor's last): the chair has not moved with the clock, so its estimate is kept.
   ROS_WARN_STREAM("ekf_node: time jumped back by " << jump_s << " s; the estimate is kept and now holds at "
-                                                    << now.toSec() << " (reset_on_time_jump would reset it)");
+                                                   << now.toSec() << " (reset_on_time_jump would reset it)");
   scheduler_.restampState(now.toSec(), previous_cycle.toSec());
   for (auto& sensor : sensors_)
   {
@@ -106,8 +106,10 @@ void EkfEngine::reportChairFallbacks(const ros::Time& now)
       }
       else
       {
-        ROS_INFO_STREAM("ekf_node: wheelchair model: " << (i == 0 ? "gyro" : i == 1 ? "wheel odometry" : "GPS")
-                                                        << " back");
+        ROS_INFO_STREAM("ekf_node: wheelchair model: " << (i == 0   ? "gyro"
+                                                           : i == 1 ? "wheel odometry"
+                                                                    : "GPS")
+                                                       << " back");
       }
     }
   }
@@ -157,8 +159,8 @@ bool EkfEngine::makeTransform(const filter::StateVector& state, const ros::Time&
   const Eigen::Isometry3d world_from_base = statePose(state);
   if (parameters_.world_frame == parameters_.odom_frame)
   {
-    transform = ros_interface::makeTransform(world_from_base, tf_stamp, parameters_.odom_frame,
-                                             parameters_.base_link_frame);
+    transform =
+        ros_interface::makeTransform(world_from_base, tf_stamp, parameters_.odom_frame, parameters_.base_link_frame);
     return true;
   }
   // world is map: publish map -> odom so that map -> odom -> base_link equals our estimate.
@@ -166,13 +168,12 @@ bool EkfEngine::makeTransform(const filter::StateVector& state, const ros::Time&
   if (!transforms_->lookup(parameters_.odom_frame, parameters_.base_link_frame, stamp, odom_from_base))
   {
     ROS_WARN_STREAM_THROTTLE(5.0, "ekf_node: no transform " << parameters_.base_link_frame << " -> "
-                                                           << parameters_.odom_frame << ": "
-                                                           << parameters_.map_frame << " -> "
-                                                           << parameters_.odom_frame << " not published");
+                                                            << parameters_.odom_frame << ": " << parameters_.map_frame
+                                                            << " -> " << parameters_.odom_frame << " not published");
     return false;
   }
-  transform = ros_interface::makeTransform(world_from_base * odom_from_base.inverse(), tf_stamp,
-                                           parameters_.map_frame, parameters_.odom_frame);
+  transform = ros_interface::makeTransform(world_from_base * odom_from_base.inverse(), tf_stamp, parameters_.map_frame,
+                                           parameters_.odom_frame);
   return true;
 }
 
@@ -181,20 +182,20 @@ bool EkfEngine::applyPose(const geometry_msgs::PoseWithCovarianceStamped& pose)
   Eigen::Isometry3d pose_frame;
   tf2::fromMsg(pose.pose.pose, pose_frame);
   Eigen::Isometry3d world_from_frame;
-  const std::string frame = pose.header.frame_id.empty() ? parameters_.world_frame
-                                                         : stripLeadingSlash(pose.header.frame_id);
+  const std::string frame =
+      pose.header.frame_id.empty() ? parameters_.world_frame : stripLeadingSlash(pose.header.frame_id);
   if (!transforms_->lookup(parameters_.world_frame, frame, pose.header.stamp, world_from_frame))
   {
-    ROS_ERROR_STREAM("ekf_node: set_pose in frame '" << frame << "' cannot be brought into '"
-                                                      << parameters_.world_frame << "'; ignored");
+    ROS_ERROR_STREAM("ekf_node: set_pose in frame '" << frame << "' cannot be brought into '" << parameters_.world_frame
+                                                     << "'; ignored");
     return false;
   }
   filter::StateVector state = filter::StateVector::Zero();
   state.head<6>() = poseVector(world_from_frame * pose_frame);
   filter::StateMatrix covariance = parameters_.initial_estimate_covariance;
-  covariance.topLeftCorner<6, 6>() = rotateCovariance(
-      Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(pose.pose.covariance.data()),
-      world_from_frame.rotation());
+  covariance.topLeftCorner<6, 6>() =
+      rotateCovariance(Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(pose.pose.covariance.data()),
+                       world_from_frame.rotation());
   const double time_s = pose.header.stamp.isZero() ? ros::Time::now().toSec() : pose.header.stamp.toSec();
   for (auto& sensor : sensors_)
   {

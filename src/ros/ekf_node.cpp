@@ -26,7 +26,8 @@ ros::ServiceServer checked(ros::ServiceServer server, const ros::NodeHandle& nh,
 
 EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters,
                  NetworkThreadCycles& cycles, const SharedByProcess& shared)
-  : engine_(parameters, shared.transforms), transform_batch_(shared.transform_batch)
+  : engine_(parameters, shared.transforms)
+  , transform_batch_(shared.transform_batch)
 {
   if (transform_batch_ == nullptr)
   {

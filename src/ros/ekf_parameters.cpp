@@ -24,13 +24,21 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // robot_localization's defaults (its template YAML) for the two covariances.
 const double kDefaultProcessNoiseDiagonal[filter::kStateSize] = { 0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025,
-                                                                 0.04, 0.01, 0.01, 0.02, 0.01, 0.01, 0.015 };
+                                                                  0.04, 0.01, 0.01, 0.02, 0.01, 0.01, 0.015 };
 constexpr double kDefaultInitialVariance = 1e-9;
 
 // robot_localization parameters we know and deliberately do not implement.
 const std::set<std::string> kUnsupported = {
-  "use_control",        "stamped_control",     "control_timeout",     "control_config",  "acceleration_limits",
-  "deceleration_limits", "acceleration_gains", "deceleration_gains",  "debug",           "debug_out_file",
+  "use_control",
+  "stamped_control",
+  "control_timeout",
+  "control_config",
+  "acceleration_limits",
+  "deceleration_limits",
+  "acceleration_gains",
+  "deceleration_gains",
+  "debug",
+  "debug_out_file",
   "permit_corrected_publication",
 };
 
@@ -63,8 +71,8 @@ bool readStateMatrix(const ParameterSource& source, const std::string& name, fil
   {
     if (matrix(i, i) < 0.0)
     {
-      throw ParameterError(name, "has a negative variance on diagonal element " + std::to_string(i) +
-                                     "; variances must be >= 0");
+      throw ParameterError(
+          name, "has a negative variance on diagonal element " + std::to_string(i) + "; variances must be >= 0");
     }
   }
   if ((matrix - matrix.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, matrix.cwiseAbs().maxCoeff()))
@@ -145,8 +153,8 @@ void findIgnored(const RecordingParameterSource& source, const EkfNodeParameters
       }
       else
       {
-        ignored.push_back(name + ": sensor numbering must be contiguous from 0 (as in robot_localization); " +
-                          sensor + " is not loaded");
+        ignored.push_back(name + ": sensor numbering must be contiguous from 0 (as in robot_localization); " + sensor +
+                          " is not loaded");
       }
     }
     else
@@ -226,9 +234,10 @@ EkfNodeParameters loadEkfNodeParameters(const ParameterSource& all, std::vector<
   p.odom_frame = readString(source, "odom_frame", "odom");
   p.base_link_frame = readString(source, "base_link_frame", "base_link");
   p.world_frame = readString(source, "world_frame", p.odom_frame);
-  const std::pair<const char*, const std::string*> frames[] = {
-    { "map_frame", &p.map_frame }, { "odom_frame", &p.odom_frame },
-    { "base_link_frame", &p.base_link_frame }, { "world_frame", &p.world_frame } };
+  const std::pair<const char*, const std::string*> frames[] = { { "map_frame", &p.map_frame },
+                                                                { "odom_frame", &p.odom_frame },
+                                                                { "base_link_frame", &p.base_link_frame },
+                                                                { "world_frame", &p.world_frame } };
   for (const auto& frame : frames)
   {
     if (frame.second->empty())
@@ -261,8 +270,8 @@ EkfNodeParameters loadEkfNodeParameters(const ParameterSource& all, std::vector<
   {
     if (initial_state.size() != static_cast<std::size_t>(filter::kStateSize))
     {
-      throw ParameterError("initial_state", "has " + std::to_string(initial_state.size()) +
-                                                " elements, must have 15 (the full state)");
+      throw ParameterError("initial_state",
+                           "has " + std::to_string(initial_state.size()) + " elements, must have 15 (the full state)");
     }
     p.initial_state = Eigen::Map<const filter::StateVector>(initial_state.data());
   }

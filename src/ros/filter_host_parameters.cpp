@@ -44,14 +44,16 @@ std::map<std::string, std::string> remappings(XmlRpc::XmlRpcValue& entry, const 
   }
   for (int i = 0; i < list.size(); ++i)
   {
-    const std::string text = list[i].getType() == XmlRpc::XmlRpcValue::TypeString ? static_cast<std::string>(list[i]) : "";
+    const std::string text =
+        list[i].getType() == XmlRpc::XmlRpcValue::TypeString ? static_cast<std::string>(list[i]) : "";
     const std::size_t separator = text.find(":=");
     std::string error;
     if (separator == std::string::npos || separator == 0 || separator + 2 == text.size() ||
-        !ros::names::validate(text.substr(0, separator), error) || !ros::names::validate(text.substr(separator + 2), error))
+        !ros::names::validate(text.substr(0, separator), error) ||
+        !ros::names::validate(text.substr(separator + 2), error))
     {
-      throw ParameterError(kName, where + ": remap entry " + std::to_string(i) +
-                                      " must be \"from:=to\" with two valid ROS names");
+      throw ParameterError(
+          kName, where + ": remap entry " + std::to_string(i) + " must be \"from:=to\" with two valid ROS names");
     }
     result[text.substr(0, separator)] = text.substr(separator + 2);
   }
@@ -64,8 +66,9 @@ std::vector<HostedNodeParameters> loadFilterHostParameters(const ParameterSource
   XmlRpc::XmlRpcValue list;
   if (!source.fetch(kName, list) || list.getType() != XmlRpc::XmlRpcValue::TypeArray || list.size() == 0)
   {
-    throw ParameterError(kName, "must be a non-empty list of {type: ekf_node | navsat_transform_node, name: NAME, "
-                                "remap: [\"from:=to\", ...]}");
+    throw ParameterError(kName,
+                         "must be a non-empty list of {type: ekf_node | navsat_transform_node, name: NAME, "
+                         "remap: [\"from:=to\", ...]}");
   }
   std::vector<HostedNodeParameters> nodes;
   std::set<std::string> names;

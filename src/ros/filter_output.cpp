@@ -56,8 +56,7 @@ nav_msgs::Odometry makeOdometry(const filter::StateVector& state, const filter::
 
 geometry_msgs::AccelWithCovarianceStamped makeAcceleration(const filter::StateVector& state,
                                                            const filter::StateMatrix& covariance,
-                                                           const ros::Time& stamp,
-                                                           const std::string& base_link_frame)
+                                                           const ros::Time& stamp, const std::string& base_link_frame)
 {
   geometry_msgs::AccelWithCovarianceStamped accel;
   accel.header.stamp = stamp;
@@ -70,8 +69,7 @@ geometry_msgs::AccelWithCovarianceStamped makeAcceleration(const filter::StateVe
   {
     for (int c = 0; c < 6; ++c)
     {
-      accel.accel.covariance[r * 6 + c] =
-          r < 3 && c < 3 ? covariance(filter::kAx + r, filter::kAx + c) : 0.0;
+      accel.accel.covariance[r * 6 + c] = r < 3 && c < 3 ? covariance(filter::kAx + r, filter::kAx + c) : 0.0;
     }
   }
   return accel;

@@ -43,8 +43,8 @@ void twistInBaseFrame(const Eigen::Isometry3d& base_from_sensor, const Vector6d&
   covariance_base = rotateCovariance(covariance_sensor, r);
 }
 
-Eigen::Vector3d removeGravity(const Eigen::Vector3d& specific_force_sensor,
-                              const Eigen::Quaterniond& world_from_sensor, double gravity_mps2)
+Eigen::Vector3d removeGravity(const Eigen::Vector3d& specific_force_sensor, const Eigen::Quaterniond& world_from_sensor,
+                              double gravity_mps2)
 {
   return specific_force_sensor - world_from_sensor.conjugate() * Eigen::Vector3d(0.0, 0.0, gravity_mps2);
 }
@@ -60,8 +60,7 @@ Eigen::Isometry3d PoseSensorState::makeRelative(const Eigen::Isometry3d& pose_wo
 }
 
 bool PoseSensorState::differentiate(double time_s, const Eigen::Isometry3d& pose_world,
-                                    const Matrix6d& covariance_world, Vector6d& twist_base,
-                                    Matrix6d& covariance_base)
+                                    const Matrix6d& covariance_world, Vector6d& twist_base, Matrix6d& covariance_base)
 {
   const bool have_delta = has_previous_ && time_s > previous_time_s_;
   if (have_delta)

@@ -40,7 +40,8 @@ Eigen::Isometry3d poseOf(const nav_msgs::Odometry& odometry)
 }  // namespace
 
 NavSatEngine::NavSatEngine(const NavSatParameters& parameters, std::shared_ptr<TransformLookup> transforms)
-  : parameters_(parameters), transforms_(transforms ? std::move(transforms) : std::make_shared<TransformLookup>())
+  : parameters_(parameters)
+  , transforms_(transforms ? std::move(transforms) : std::make_shared<TransformLookup>())
 {
   start_time_ = ros::Time::now();
   if (parameters_.has_datum)
@@ -75,8 +76,8 @@ void NavSatEngine::onImu(const sensor_msgs::Imu& imu)
   const std::string imu_frame = stripLeadingSlash(imu.header.frame_id);
   if (!imu_frame.empty() && !transforms_->lookup(base_frame_, imu_frame, imu.header.stamp, base_from_imu))
   {
-    ROS_WARN_THROTTLE(10.0, "navsat_transform: no transform %s -> %s yet; IMU heading not used",
-                      base_frame_.c_str(), imu_frame.c_str());
+    ROS_WARN_THROTTLE(10.0, "navsat_transform: no transform %s -> %s yet; IMU heading not used", base_frame_.c_str(),
+                      imu_frame.c_str());
     return;
   }
   const Eigen::Quaterniond enu_from_base = enu_from_imu * Eigen::Quaterniond(base_from_imu.rotation()).inverse();
@@ -175,8 +176,8 @@ Eigen::Vector3d NavSatEngine::antennaOffset(const std::string& gps_frame, const 
   }
   if (!transforms_->lookup(base_frame_, frame, stamp, base_from_gps))
   {
-    ROS_WARN_THROTTLE(10.0, "navsat_transform: no transform %s -> %s; antenna taken to be at %s",
-                      base_frame_.c_str(), frame.c_str(), base_frame_.c_str());
+    ROS_WARN_THROTTLE(10.0, "navsat_transform: no transform %s -> %s; antenna taken to be at %s", base_frame_.c_str(),
+                      frame.c_str(), base_frame_.c_str());
     return Eigen::Vector3d::Zero();
   }
   return base_from_gps.translation();
@@ -199,8 +200,8 @@ bool NavSatEngine::tryDatum(const sensor_msgs::NavSatFix& fix)
   return true;
 }
 
-void NavSatEngine::setDatum(const navsat::GeoPoint& fix, const Eigen::Isometry3d& world_from_base,
-                                   double yaw_enu_rad, const Eigen::Vector3d& antenna_in_base_m, const ros::Time& stamp)
+void NavSatEngine::setDatum(const navsat::GeoPoint& fix, const Eigen::Isometry3d& world_from_base, double yaw_enu_rad,
+                            const Eigen::Vector3d& antenna_in_base_m, const ros::Time& stamp)
 {
   transform_.setDatum(fix, world_from_base, yaw_enu_rad, antenna_in_base_m);
   ROS_INFO("navsat_transform: datum %.8f, %.8f (UTM zone %d%s), heading %.1f deg ENU", fix.latitude_deg,
@@ -272,8 +273,8 @@ void NavSatEngine::gpsOdometry(const sensor_msgs::NavSatFix& fix, nav_msgs::Odom
 void NavSatEngine::filteredGps(sensor_msgs::NavSatFix& message)
 {
   const Eigen::Isometry3d world_from_base = poseOf(odometry_);
-  const navsat::GeoPoint point = transform_.antennaFix(
-      world_from_base, antennaOffset(latest_fix_.header.frame_id, odometry_.header.stamp));
+  const navsat::GeoPoint point =
+      transform_.antennaFix(world_from_base, antennaOffset(latest_fix_.header.frame_id, odometry_.header.stamp));
   message = sensor_msgs::NavSatFix();
   message.header.stamp = odometry_.header.stamp;
   message.header.frame_id = latest_fix_.header.frame_id.empty() ? base_frame_ : latest_fix_.header.frame_id;

@@ -10,7 +10,8 @@ namespace ros_interface
 NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
                                          const NavSatParameters& parameters, NetworkThreadCycles& cycles,
                                          const SharedByProcess& shared)
-  : engine_(parameters, shared.transforms), updater_(nh, private_nh, private_nh.getNamespace())
+  : engine_(parameters, shared.transforms)
+  , updater_(nh, private_nh, private_nh.getNamespace())
 {
   cycles.add(parameters.frequency_hz, [this](const ros::Time&, const ros::Time&) { cycle(); });
   // Every callback of ours runs in the network thread, between its reads.
@@ -30,9 +31,8 @@ NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& p
   from_ll_service_ = node_private_nh.advertiseService("fromLL", &NavSatTransformNode::onFromLL, this);
   to_ll_service_ = node_private_nh.advertiseService("toLL", &NavSatTransformNode::onToLL, this);
   updater_.setHardwareID("navsat_transform");
-  updater_.add("navsat_transform", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
-    engine_.diagnose(status);
-  });
+  updater_.add("navsat_transform",
+               [this](diagnostic_updater::DiagnosticStatusWrapper& status) { engine_.diagnose(status); });
   engine_.transforms().listen(&cycles.queue());
   broadcastUtmTransform();
 }

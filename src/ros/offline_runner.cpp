@@ -48,9 +48,9 @@ private:
 struct OfflineRunner::Node
 {
   Node(const OfflineNodeSetup& node_setup, double frequency_hz)
-    : setup(node_setup), schedule(ros::Duration(1.0 / frequency_hz))
-  {
-  }
+    : setup(node_setup)
+    , schedule(ros::Duration(1.0 / frequency_hz))
+  {}
   OfflineNodeSetup setup;
   CycleSchedule schedule;
   std::unique_ptr<EkfEngine> ekf;
@@ -168,8 +168,8 @@ void OfflineRunner::publish(const std::string& topic, const Message& message, co
   }
 }
 
-void OfflineRunner::publishTransform(const geometry_msgs::TransformStamped& transform, bool is_static,
-                                     const Node* from, const ros::Time& now)
+void OfflineRunner::publishTransform(const geometry_msgs::TransformStamped& transform, bool is_static, const Node* from,
+                                     const ros::Time& now)
 {
   tf2_msgs::TFMessage message;
   message.transforms.push_back(transform);

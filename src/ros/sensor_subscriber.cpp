@@ -78,8 +78,7 @@ SensorSubscriber::SensorSubscriber(const SensorParameters& sensor, int sensor_id
   , transforms_(transforms)
   , ekf_(ekf)
   , sink_(std::move(sink))
-{
-}
+{}
 
 ros::Subscriber SensorSubscriber::subscribe(ros::NodeHandle& nh)
 {
@@ -187,8 +186,8 @@ void SensorSubscriber::dropWaiting(const ros::Time& now)
     last_drop_warning_ = wall_now;
     ROS_WARN_STREAM("ekf_node: " << sensor_.name << " (" << sensor_.topic << "): no transform " << missing_transform_
                                  << " after waiting " << waited_s << " s (transform_timeout "
-                                 << transform_timeout_.toSec() << " s): measurement dropped ("
-                                 << dropped_no_transform_ << " so far)");
+                                 << transform_timeout_.toSec() << " s): measurement dropped (" << dropped_no_transform_
+                                 << " so far)");
   }
 }
 
@@ -323,8 +322,8 @@ bool SensorSubscriber::convertImu(const sensor_msgs::Imu& message, double time_s
   const Eigen::Matrix3d r = base_from_imu.rotation();
   const Eigen::Quaterniond base_from_imu_q(r);
   Eigen::Quaterniond world_from_imu;
-  const bool orientation_valid = imuQuantityPresent(message.orientation_covariance) &&
-                                 orientationFromMessage(message.orientation, world_from_imu);
+  const bool orientation_valid =
+      imuQuantityPresent(message.orientation_covariance) && orientationFromMessage(message.orientation, world_from_imu);
 
   if (wantsAny(kOrientationOffset, 3) && imuQuantityPresent(message.orientation_covariance))
   {

@@ -113,8 +113,7 @@ bool TransformLookup::lookup(const std::string& target, const std::string& sourc
     return true;
   }
   catch (const tf2::TransformException&)
-  {
-  }
+  {}
   try
   {
     target_from_source = tf2::transformToEigen(buffer_.lookupTransform(target, source, ros::Time(0)));

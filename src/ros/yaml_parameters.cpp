@@ -74,8 +74,8 @@ XmlRpc::XmlRpcValue yamlScalar(const std::string& text, bool quoted)
   if (std::regex_match(text, kBool))
   {
     const char first = text[0];
-    const bool on = first == 'y' || first == 'Y' || first == 't' || first == 'T' || text == "on" || text == "On" ||
-                    text == "ON";
+    const bool on =
+        first == 'y' || first == 'Y' || first == 't' || first == 'T' || text == "on" || text == "On" || text == "ON";
     return XmlRpc::XmlRpcValue(on);
   }
   if (std::regex_match(text, kInt))

@@ -17,7 +17,8 @@ constexpr int kImu = 1;
 constexpr int kGps = 2;
 constexpr int kGpsVelocity = 3;
 
-inline filter::Measurement twoRows(int index_a, double a, int index_b, double b, double variance, double time_s, int sensor)
+inline filter::Measurement twoRows(int index_a, double a, int index_b, double b, double variance, double time_s,
+                                   int sensor)
 {
   filter::Measurement m = scalarMeasurement(index_a, a, variance, time_s, sensor);
   chair::setRow(m, index_b, b, variance);

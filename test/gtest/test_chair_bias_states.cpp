@@ -133,8 +133,8 @@ chair::ChairModelStatus driveWithDoppler(MovingChair& chair, const DopplerDrive&
       const double east = std::cos(drive.yaw_rad) + doppler_noise(random);
       const double north = std::sin(drive.yaw_rad) + doppler_noise(random);
       chair.scheduler.enqueue(scalarMeasurement(filter::kYaw, drive.yaw_rad, 1e-4, t, kImu));
-      chair.scheduler.enqueue(twoRows(filter::kVx, zeroed ? 0.0 : east, filter::kVy, zeroed ? 0.0 : north, 0.01, t,
-                                      kGpsVelocity));
+      chair.scheduler.enqueue(
+          twoRows(filter::kVx, zeroed ? 0.0 : east, filter::kVy, zeroed ? 0.0 : north, 0.01, t, kGpsVelocity));
     }
     chair.scheduler.integrateUpTo(t);
   }

@@ -18,8 +18,14 @@ constexpr double kMaximumSleepS = 0.05;
 constexpr double kLateMarginS = 0.1 * kWallPeriodS;
 
 // Cycles on the grid 1.00, 1.02, ... whose ticks arrive at 100.003 + 0.01 k wall seconds.
-double dueS(int k) { return 1.0 + kPeriodS * k; }
-double arrivalS(int k) { return 100.003 + kWallPeriodS * k; }
+double dueS(int k)
+{
+  return 1.0 + kPeriodS * k;
+}
+double arrivalS(int k)
+{
+  return 100.003 + kWallPeriodS * k;
+}
 
 double sleepS(CycleSleepPolicy& policy, double next_due_s, double wall_now_s)
 {
@@ -85,7 +91,7 @@ TEST(CycleSleepPolicy, WallClockSleepsUntilTheCycleWithinTheBound)
 {
   const CycleSleepPolicy policy(kPeriodS, kMaximumSleepS);
   EXPECT_NEAR(policy.sleepUntilCycle(10.0, 10.015), 0.015, 1e-12);
-  EXPECT_DOUBLE_EQ(policy.sleepUntilCycle(10.0, 9.99), 0.0);  // overdue: no sleep
+  EXPECT_DOUBLE_EQ(policy.sleepUntilCycle(10.0, 9.99), 0.0);   // overdue: no sleep
   EXPECT_DOUBLE_EQ(policy.sleepUntilCycle(10.0, 11.0), 0.05);  // a slow filter: bounded
 }
 

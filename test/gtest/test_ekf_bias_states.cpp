@@ -100,8 +100,7 @@ TEST(EkfBiasStates, GaussMarkovDecaysExactlyOverAnyStep)
     many_steps.predict(0.1);
   }
   EXPECT_NEAR(one_step.biasState()(kGpsBiasY), many_steps.biasState()(kGpsBiasY), 1e-12);
-  EXPECT_NEAR(one_step.biasCovariance()(kGpsBiasY, kGpsBiasY), many_steps.biasCovariance()(kGpsBiasY, kGpsBiasY),
-              1e-9);
+  EXPECT_NEAR(one_step.biasCovariance()(kGpsBiasY, kGpsBiasY), many_steps.biasCovariance()(kGpsBiasY, kGpsBiasY), 1e-9);
   EXPECT_GT(one_step.biasState()(kGpsBiasY), 0.0);
 }
 
@@ -282,7 +281,7 @@ TEST(EkfBiasStates, HeadingAndGyroBiasConsistentOverMonteCarloRuns)
   // two-sided 95% bounds (averaging over correlated times only narrows it, so they are conservative),
   // and each checked time within the 99.9% bounds (20 times at 95% would fail one in three by chance).
   const int runs = 200;
-  const double bounds_95[2] = { 346.48 / runs, 457.31 / runs };     // chi-square(400)
+  const double bounds_95[2] = { 346.48 / runs, 457.31 / runs };  // chi-square(400)
   const double bounds_999[2] = { 313.43 / runs, 499.67 / runs };
   const double bias_std = 0.005, gyro_std = 0.003, compass_std = 0.05, yaw_prior_std = 0.1;
   const double dt_s = 0.01, rate_radps = 0.3, rate_prior_std = 1e-3;

@@ -38,11 +38,12 @@ std::string problem(const std::string& yaml)
 
 TEST(FilterHostParameters, ReadsTheOutdoorLaunchFilesList)
 {
-  const auto nodes = load("nodes:\n"
-                          "  - {type: ekf_node, name: ekf_odom}\n"
-                          "  - {type: ekf_node, name: ekf_map,\n"
-                          "     remap: [\"odometry/filtered:=odometry/filtered_map\", \"gps/vel:=vel\"]}\n"
-                          "  - {type: navsat_transform_node, name: navsat_transform, remap: [\"gps/fix:=fix\"]}\n");
+  const auto nodes = load(
+      "nodes:\n"
+      "  - {type: ekf_node, name: ekf_odom}\n"
+      "  - {type: ekf_node, name: ekf_map,\n"
+      "     remap: [\"odometry/filtered:=odometry/filtered_map\", \"gps/vel:=vel\"]}\n"
+      "  - {type: navsat_transform_node, name: navsat_transform, remap: [\"gps/fix:=fix\"]}\n");
   ASSERT_EQ(nodes.size(), 3u);
   EXPECT_EQ(nodes[0].type, Type::kEkfNode);
   EXPECT_EQ(nodes[0].name, "ekf_odom");

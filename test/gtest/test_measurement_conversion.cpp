@@ -84,8 +84,7 @@ TEST(MeasurementConversion, BlockMeasurementHonoursUpdateVector)
   mask[filter::kVx] = mask[filter::kVyaw] = mask[filter::kX] = true;
   Vector6d twist;
   twist << 1, 2, 3, 4, 5, 6;
-  const filter::Measurement m =
-      filter::selectMeasurement(2.0, 1, filter::kVx, twist, Matrix6d::Identity(), mask, 3.0);
+  const filter::Measurement m = filter::selectMeasurement(2.0, 1, filter::kVx, twist, Matrix6d::Identity(), mask, 3.0);
   ASSERT_EQ(m.size(), 2);  // kX belongs to the pose block, not this one
   EXPECT_EQ(m.state_indices[0], filter::kVx);
   EXPECT_EQ(m.state_indices[1], filter::kVyaw);

@@ -99,9 +99,9 @@ TEST(MeasurementUpdate, JosephEqualsDenseFormWithCorrelations)
   // The Joseph form holds for any gain, not only the optimal one (that is what it is for).
   const GainMatrix k_off = k * 0.7;
   const Eigen::MatrixXd i_kh_off = Eigen::MatrixXd::Identity(kStateSize, kStateSize) - Eigen::MatrixXd(k_off) * h;
-  const Eigen::MatrixXd expected_off = i_kh_off * p * i_kh_off.transpose() +
-                                       Eigen::MatrixXd(k_off) * Eigen::MatrixXd(m.covariance) *
-                                           Eigen::MatrixXd(k_off).transpose();
+  const Eigen::MatrixXd expected_off = i_kh_off * p * i_kh_off.transpose() + Eigen::MatrixXd(k_off) *
+                                                                                 Eigen::MatrixXd(m.covariance) *
+                                                                                 Eigen::MatrixXd(k_off).transpose();
   josephCovarianceUpdate(p, k_off, innovation);
   EXPECT_LT((Eigen::MatrixXd(p) - expected_off).cwiseAbs().maxCoeff(), 1e-10);
 }

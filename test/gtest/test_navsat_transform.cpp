@@ -7,13 +7,13 @@
 #include "wheelchair_localization/navsat/geodetic_conversions.h"
 #include "wheelchair_localization/navsat/navsat_transform.h"
 
+using wheelchair_localization::navsat::fromUtm;
 using wheelchair_localization::navsat::GeoPoint;
+using wheelchair_localization::navsat::isValid;
 using wheelchair_localization::navsat::LocalTangentPlane;
 using wheelchair_localization::navsat::NavSatTransform;
-using wheelchair_localization::navsat::UtmPoint;
-using wheelchair_localization::navsat::fromUtm;
-using wheelchair_localization::navsat::isValid;
 using wheelchair_localization::navsat::toUtm;
+using wheelchair_localization::navsat::UtmPoint;
 
 namespace
 {
@@ -185,8 +185,8 @@ TEST(NavSatTransform, UtmFrameFollowsTheGridConvergence)
   const Eigen::Vector3d via = transform.utmFromWorld() * transform.toWorld(north_point);
   const double direct_angle = std::atan2(direct.northing_m - transform.datumUtm().northing_m,
                                          direct.easting_m - transform.datumUtm().easting_m);
-  const double via_angle = std::atan2(via.y() - transform.datumUtm().northing_m,
-                                      via.x() - transform.datumUtm().easting_m);
+  const double via_angle =
+      std::atan2(via.y() - transform.datumUtm().northing_m, via.x() - transform.datumUtm().easting_m);
   EXPECT_NEAR(via_angle, direct_angle, 1e-5);
   EXPECT_NEAR(via.x(), direct.easting_m, 0.5);  // the grid's scale (0.9996..1.0004) is left out
   EXPECT_NEAR(via.y(), direct.northing_m, 0.5);

@@ -27,7 +27,7 @@ public:
     argc = static_cast<int>(pointers_.size());
   }
   char** argv() { return pointers_.data(); }
-  std::vector<std::string> remaining() const { return {pointers_.begin(), pointers_.begin() + argc}; }
+  std::vector<std::string> remaining() const { return { pointers_.begin(), pointers_.begin() + argc }; }
 
   int argc = 0;
 
@@ -38,9 +38,9 @@ private:
 
 TEST(TakeRemappingArguments, TakesEveryFromToPairOutOfArgvAndKeepsTheRestInOrder)
 {
-  Arguments arguments({"ekf_node", "--verbose", "odom:=wheel/odom", "__name:=ekf", "_frequency:=50", "extra"});
+  Arguments arguments({ "ekf_node", "--verbose", "odom:=wheel/odom", "__name:=ekf", "_frequency:=50", "extra" });
   const ros::M_string remappings = takeRemappingArguments(arguments.argc, arguments.argv());
-  EXPECT_EQ((std::vector<std::string>{"ekf_node", "--verbose", "extra"}), arguments.remaining());
+  EXPECT_EQ((std::vector<std::string>{ "ekf_node", "--verbose", "extra" }), arguments.remaining());
   ASSERT_EQ(3u, remappings.size());
   EXPECT_EQ("wheel/odom", remappings.at("odom"));
   EXPECT_EQ("ekf", remappings.at("__name"));
@@ -49,15 +49,15 @@ TEST(TakeRemappingArguments, TakesEveryFromToPairOutOfArgvAndKeepsTheRestInOrder
 
 TEST(TakeRemappingArguments, LeavesTheProgramNameAloneEvenIfItLooksLikeARemapping)
 {
-  Arguments arguments({"odd:=name", "a:=b"});
+  Arguments arguments({ "odd:=name", "a:=b" });
   const ros::M_string remappings = takeRemappingArguments(arguments.argc, arguments.argv());
-  EXPECT_EQ((std::vector<std::string>{"odd:=name"}), arguments.remaining());
+  EXPECT_EQ((std::vector<std::string>{ "odd:=name" }), arguments.remaining());
   EXPECT_EQ(1u, remappings.size());
 }
 
 TEST(TakeRemappingArguments, AnEmptyTargetIsStillARemapping)
 {
-  Arguments arguments({"node", "topic:="});
+  Arguments arguments({ "node", "topic:=" });
   const ros::M_string remappings = takeRemappingArguments(arguments.argc, arguments.argv());
   EXPECT_EQ(1, arguments.argc);
   EXPECT_EQ("", remappings.at("topic"));
@@ -65,7 +65,7 @@ TEST(TakeRemappingArguments, AnEmptyTargetIsStillARemapping)
 
 TEST(AddNetworkThreadClockRemapping, PointsRoscppsClockAwayWhenTheUserDoesNotRemapIt)
 {
-  ros::M_string remappings{{"odom", "wheel/odom"}};
+  ros::M_string remappings{ { "odom", "wheel/odom" } };
   EXPECT_TRUE(addNetworkThreadClockRemapping(remappings));
   EXPECT_EQ(kUnreadClockTopic, remappings.at("/clock"));
   EXPECT_EQ("wheel/odom", remappings.at("odom"));
@@ -73,9 +73,9 @@ TEST(AddNetworkThreadClockRemapping, PointsRoscppsClockAwayWhenTheUserDoesNotRem
 
 TEST(AddNetworkThreadClockRemapping, LeavesTheClockToRoscppWhenTheUserRemapsIt)
 {
-  for (const char* from : {"/clock", "clock"})
+  for (const char* from : { "/clock", "clock" })
   {
-    ros::M_string remappings{{from, "/simulated_clock"}};
+    ros::M_string remappings{ { from, "/simulated_clock" } };
     EXPECT_FALSE(addNetworkThreadClockRemapping(remappings)) << from;
     EXPECT_EQ(1u, remappings.size()) << from;
     EXPECT_EQ("/simulated_clock", remappings.at(from)) << from;
@@ -84,7 +84,7 @@ TEST(AddNetworkThreadClockRemapping, LeavesTheClockToRoscppWhenTheUserRemapsIt)
 
 TEST(AddNetworkThreadClockRemapping, OtherTopicsNamedLikeTheClockDoNotCount)
 {
-  ros::M_string remappings{{"~clock", "x"}, {"/sim/clock", "y"}, {"clock_hz", "z"}};
+  ros::M_string remappings{ { "~clock", "x" }, { "/sim/clock", "y" }, { "clock_hz", "z" } };
   EXPECT_TRUE(addNetworkThreadClockRemapping(remappings));
   EXPECT_EQ(kUnreadClockTopic, remappings.at("/clock"));
 }

@@ -16,20 +16,20 @@ namespace
 {
 
 // Wheel odometry (vx, vyaw) and an IMU (yaw, yaw rate), as the chair's filters read them.
-const char* const kWheelsAndImu = "odom0: wheel/odom\n"
-                                  "odom0_config: [false, false, false, false, false, false,\n"
-                                  "               true, false, false, false, false, true,\n"
-                                  "               false, false, false]\n"
-                                  "imu0: imu/data\n"
-                                  "imu0_config: [false, false, false, false, false, true,\n"
-                                  "              false, false, false, false, false, true,\n"
-                                  "              false, false, false]\n";
+const char* const kWheelsAndImu =
+    "odom0: wheel/odom\n"
+    "odom0_config: [false, false, false, false, false, false,\n"
+    "               true, false, false, false, false, true,\n"
+    "               false, false, false]\n"
+    "imu0: imu/data\n"
+    "imu0_config: [false, false, false, false, false, true,\n"
+    "              false, false, false, false, false, true,\n"
+    "              false, false, false]\n";
 
 wl::EkfNodeParameters load(const std::string& yaml, std::vector<std::string>* ignored = nullptr)
 {
   std::vector<std::string> unused;
-  return wl::loadEkfNodeParameters(wl::TreeParameterSource(wl::parseYamlParameters(yaml)),
-                                   ignored ? *ignored : unused);
+  return wl::loadEkfNodeParameters(wl::TreeParameterSource(wl::parseYamlParameters(yaml)), ignored ? *ignored : unused);
 }
 
 std::string parameterErrorName(const std::string& yaml)
@@ -142,9 +142,10 @@ TEST(EkfParametersWithoutMaster, WhatTheLoadersReadIsKnownAndNothingElse)
   // No list of names: what robot_localization's, the sensors' and the wheelchair model's loaders asked for is
   // known; a misspelt option, an unknown sensor suffix and a gap in the sensor numbering are reported.
   std::vector<std::string> ignored;
-  load(std::string(kWheelsAndImu) + "zero_velocity_updates: true\nzero_velocity_update: true\n"
-                                    "odom0_nodelay: true\nodom0_bogus: 1\nodom2: other/odom\n"
-                                    "use_control: true\ndisabled_at_startup: false\n",
+  load(std::string(kWheelsAndImu) +
+           "zero_velocity_updates: true\nzero_velocity_update: true\n"
+           "odom0_nodelay: true\nodom0_bogus: 1\nodom2: other/odom\n"
+           "use_control: true\ndisabled_at_startup: false\n",
        &ignored);
   std::sort(ignored.begin(), ignored.end());
   ASSERT_EQ(ignored.size(), 4u);
@@ -162,8 +163,8 @@ TEST(EkfParametersWithoutMaster, TheShippedConfigurationsLoad)
                             "ekf_map_chair.yaml", "jackal_regression.yaml" })
   {
     std::vector<std::string> ignored;
-    EXPECT_NO_THROW(wl::loadEkfNodeParameters(
-        wl::TreeParameterSource(wl::loadYamlParameterFile(config + name)), ignored))
+    EXPECT_NO_THROW(
+        wl::loadEkfNodeParameters(wl::TreeParameterSource(wl::loadYamlParameterFile(config + name)), ignored))
         << name;
     EXPECT_TRUE(ignored.empty()) << name << ": " << (ignored.empty() ? "" : ignored[0]);
   }
@@ -176,18 +177,18 @@ TEST(EkfParametersWithoutMaster, TheChairsBiasesReachTheFilterAsStates)
   EXPECT_EQ(parameterErrorName(sensors + "odometry_scale_initial_std: 0\n"), "odometry_scale_initial_std");
   // The scale needs no GPS: unobserved, it still grows the position's covariance with the distance.
   std::vector<std::string> ignored;
-  const wl::EkfNodeParameters p =
-      load(sensors + "gyro_bias_estimation: true\nodometry_scale_estimation: true\n"
-                     "gyro_bias_initial_std: 0.003\nodometry_yaw_rate_scale_initial_std: 0.04\n"
-                     "bias_states: true\n",
-           &ignored);
+  const wl::EkfNodeParameters p = load(sensors +
+                                           "gyro_bias_estimation: true\nodometry_scale_estimation: true\n"
+                                           "gyro_bias_initial_std: 0.003\nodometry_yaw_rate_scale_initial_std: 0.04\n"
+                                           "bias_states: true\n",
+                                       &ignored);
   // The biases are always states now: the old switch is reported as not a parameter, not obeyed silently.
   ASSERT_EQ(ignored.size(), 1u);
   EXPECT_EQ(ignored[0].rfind("bias_states:", 0), 0u) << ignored[0];
   const wheelchair_localization::filter::EkfOptions options = p.ekfOptions();
+  using wheelchair_localization::filter::kGpsBiasX;
   using wheelchair_localization::filter::kGyroBiasYaw;
   using wheelchair_localization::filter::kOdometryYawRateScale;
-  using wheelchair_localization::filter::kGpsBiasX;
   EXPECT_TRUE(options.bias_states.models[kGyroBiasYaw].enabled);
   EXPECT_DOUBLE_EQ(options.bias_states.models[kGyroBiasYaw].initial_std, 0.003);
   EXPECT_DOUBLE_EQ(options.bias_states.models[kOdometryYawRateScale].initial_std, 0.04);

@@ -10,7 +10,7 @@ from wheelchair_localization.sim.gps_emulator import Bu353Emulator
 from wheelchair_localization.sim.routes import DEFAULT_ORIGIN
 
 STATIC = error_models.DEFAULT_GPS_ERRORS._replace(static_speed_threshold_mps=0.5, static_zero_speed_probability=0.3,
-                                                   velocity_noise_std_mps=0.2)
+                                                  velocity_noise_std_mps=0.2)
 
 
 def epochs(errors, speeds_mps, seed=4):

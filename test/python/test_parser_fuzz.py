@@ -72,7 +72,7 @@ def fuzz(make_decoder, feed, make_frame, is_frame, seed, alphabet=None):
             expected = None
         elif mode == 1:  # a mutated frame between noise
             stream = noise(rng, rng.randrange(0, 20), alphabet) + mutate(rng, frame) + noise(rng, rng.randrange(0, 20),
-                                                                                         alphabet)
+                                                                                             alphabet)
             expected = None
         else:  # a valid frame between noise (and a mutated one before it)
             before = noise(rng, rng.randrange(0, 40), alphabet)

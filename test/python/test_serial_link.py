@@ -51,7 +51,7 @@ def test_unplug_and_replug_recovers_by_itself(tmp_path):
     connects = []
     device = PtyDevice(str(tmp_path / 'ttyTEST'))
     link = SerialLink(device.link_path, 4800, read_timeout_s=0.05, backoff_initial_s=0.05, backoff_max_s=0.2,
-                      on_connect=lambda l: connects.append(time.monotonic()))
+                      on_connect=lambda _link: connects.append(time.monotonic()))
     link.read()
     device.write(b'before')
     assert b'before' in read_until(link, b'before')
@@ -164,7 +164,7 @@ def test_line_mode_wakes_once_a_line_and_passes_every_byte(tmp_path):
         assert link.read() == b'', 'a partial line was delivered'
         device.write(b'2,3*00\r\n$GPRMC,4*00\r\n\xa0\xa2\x00\x02\x84\x00\x00\x84\xb0\xb3$GPV')
         assert read_lines(link, 3) == [b'$GPGGA,1' + awkward + b'2,3*00\r\n', b'$GPRMC,4*00\r\n',
-                         b'\xa0\xa2\x00\x02\x84\x00\x00\x84\xb0\xb3']
+                                       b'\xa0\xa2\x00\x02\x84\x00\x00\x84\xb0\xb3']
         assert link.read() == b''  # '$GPV' waits for its end
         device.write(b'TG*00\r\n')
         assert read_lines(link, 1) == [b'$GPVTG*00\r\n']

@@ -44,6 +44,7 @@ def test_the_cpu_trend_is_judged_against_the_machine_speed_of_the_same_minutes()
     # The host slows down by a quarter over the run: every process, the simulator too, costs more
     # per simulated minute; only the node whose own work grows shows a relative trend.
     slowdown = [1.0 + 0.25 * i / 59.0 for i in range(60)]
+
     def samples(cost_per_minute):
         cpu, out = 0.0, [(0.0, 0.0, 10.0)]
         for minute, cost in enumerate(cost_per_minute):

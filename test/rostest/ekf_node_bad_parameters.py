@@ -60,7 +60,8 @@ class EkfNodeBadParameters(unittest.TestCase):
         self.check_rejected('bad_gps_sensor', {'gps_bias_estimation': True, 'chair_gps_sensor': 'odom7'},
                             'chair_gps_sensor', 'not a configured sensor')
         self.check_rejected('bad_gate', {'gps_bias_estimation': True, 'chair_gps_sensor': 'odom0',
-                                         'gps_innovation_gate': 0.1}, 'gps_innovation_gate', 'must be a finite number in')
+                                         'gps_innovation_gate': 0.1},
+                            'gps_innovation_gate', 'must be a finite number in')
         self.check_rejected('bad_smoothing', {'diff_drive_constraint': True, 'smooth_lagged_data': True},
                             'smooth_lagged_data', 'cannot be combined')
 

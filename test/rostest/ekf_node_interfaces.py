@@ -198,8 +198,8 @@ class EkfNodeInterfaces(unittest.TestCase):
         self.streams.vx = 0.0
 
     def test_4_nan_measurement_is_rejected_and_filter_continues(self):
-        self.assertTrue(self.wait_until(lambda: self.sensor_value('odom0', 'rejected: invalid (NaN/Inf, bad covariance)')
-                                        is not None, 10.0))
+        rejected = 'rejected: invalid (NaN/Inf, bad covariance)'
+        self.assertTrue(self.wait_until(lambda: self.sensor_value('odom0', rejected) is not None, 10.0))
         rejected_before = self.sensor_value('odom0', 'rejected: invalid (NaN/Inf, bad covariance)')
         self.streams.odom_nan = True
         time.sleep(0.5)

@@ -104,7 +104,7 @@ class SimulatedClock(unittest.TestCase):
         self.assertIn(UNREAD_CLOCK_TOPIC, subscriptions)
         stamps = [output.header.stamp.to_sec() for output in self.outputs['/clock']]
         outside = [stamp for stamp in stamps if not (JUMP_BACK_TO_S <= stamp <= LAST_TICK_S['/clock'] or
-                                                      CLOCK_START_S['/clock'] <= stamp <= LAST_TICK_BEFORE_JUMP_S)]
+                                                     CLOCK_START_S['/clock'] <= stamp <= LAST_TICK_BEFORE_JUMP_S)]
         self.assertEqual(outside, [], 'outputs stamped outside the times /clock gave')
         before_jump = self.outputs_stamped('/clock', CLOCK_START_S['/clock'], LAST_TICK_BEFORE_JUMP_S)
         self.check_outputs_follow(before_jump, LAST_TICK_BEFORE_JUMP_S, 'on /clock before it jumped back')

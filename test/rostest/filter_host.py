@@ -145,7 +145,7 @@ class FilterHost(unittest.TestCase):
         code, output = run_host('twice', {
             '/twice/nodes': [{'type': 'ekf_node', 'name': 'twice_a', 'remap': ['odometry/filtered:=twice/a']},
                              {'type': 'ekf_node', 'name': 'twice_b', 'remap': ['odometry/filtered:=twice/b',
-                                                                                'set_pose:=twice/set_pose']}],
+                                                                               'set_pose:=twice/set_pose']}],
             '/twice_a/odom0': 'twice/wheels', '/twice_a/odom0_config': ODOM_CONFIG,
             '/twice_b/odom0': 'twice/wheels', '/twice_b/odom0_config': ODOM_CONFIG})
         self.assertEqual(code, 2, output)

@@ -23,9 +23,11 @@ class JackalBagRegression(unittest.TestCase):
             self.skipTest(reason)
         outputs = []
         rospy.Subscriber('/odometry/filtered', Odometry, outputs.append, queue_size=1000)
-        self.assertTrue(wait_for_subscriptions('/ekf_node', INPUT_TOPICS), 'ekf_node never subscribed to the bag topics')
+        self.assertTrue(wait_for_subscriptions('/ekf_node', INPUT_TOPICS),
+                        'ekf_node never subscribed to the bag topics')
         rate = rospy.get_param('~rate', 1.0)
-        subprocess.run(['rosbag', 'play', '--clock', '--hz', str(clock_hz(rate, rospy.get_param('/ekf_node/frequency', 30.0))), '-q', '-r', str(rate), bag],
+        hz = clock_hz(rate, rospy.get_param('/ekf_node/frequency', 30.0))
+        subprocess.run(['rosbag', 'play', '--clock', '--hz', str(hz), '-q', '-r', str(rate), bag],
                        check=True, timeout=600)
         time.sleep(1.0)  # wall time: the simulated clock stopped with the bag
         self.assertGreater(len(outputs), 1000, 'too few filtered outputs')

@@ -240,6 +240,7 @@ class SimulatedFaults(unittest.TestCase):
         self.assertLess(largest[0], MAX_STEP_M, 'a step of %.2f m at %.2f s, %.2f m more than the chair can drive'
                         % (largest[2], largest[1], largest[0]))
 
+
 if __name__ == '__main__':
     rospy.init_node('fault_test')
     junit_runner.run(SimulatedFaults, 'simulated_faults')

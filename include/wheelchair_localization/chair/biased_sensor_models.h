@@ -23,8 +23,8 @@ void linearizeGyroRates(const filter::Ekf& predicted, const filter::Measurement&
                         filter::MeasurementJacobian& jacobian);
 
 // `yaw_rate_scale`: whether the wheels' yaw rate carries the yaw-rate scale state too.
-void linearizeWheelOdometry(const filter::Ekf& predicted, const filter::Measurement& measurement,
-                            bool yaw_rate_scale, filter::MeasurementJacobian& jacobian);
+void linearizeWheelOdometry(const filter::Ekf& predicted, const filter::Measurement& measurement, bool yaw_rate_scale,
+                            filter::MeasurementJacobian& jacobian);
 
 // The part of a fix's reported variance (m^2, per axis) that is white from fix to fix: what is left
 // after the Gauss-Markov bias' share (bias_std_m^2), and at least a tenth of it however small the

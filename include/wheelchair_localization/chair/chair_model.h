@@ -98,7 +98,7 @@ struct ChairModelStatus
   std::uint64_t yaw_samples_skipped = 0;  // skipped or down-weighted
   // Compass samples stamped with or before the last one (compass_correlation_time_s): not fused.
   std::uint64_t compass_repeats_skipped = 0;
-  std::uint64_t gyro_gaps = 0;            // the compass window restarted after a gap in the gyro's rates
+  std::uint64_t gyro_gaps = 0;  // the compass window restarted after a gap in the gyro's rates
   double gps_bias_m[2] = { 0.0, 0.0 };
   std::uint64_t gps_fixes_gated = 0;
   std::uint64_t gps_fixes_restated = 0;
@@ -109,8 +109,8 @@ struct ChairModelStatus
   double odometry_yaw_rate_scale = 1.0;
   double gyro_bias_std_radps[3] = { 0.0, 0.0, 0.0 };
   double gps_bias_std_m[2] = { 0.0, 0.0 };
-  double gps_bias_process_std_m = 0.0;  // the Gauss-Markov sigma in use (learnt)
-  double doppler_std_mps = 0.0;         // the Doppler velocity's noise in use (learnt)
+  double gps_bias_process_std_m = 0.0;    // the Gauss-Markov sigma in use (learnt)
+  double doppler_std_mps = 0.0;           // the Doppler velocity's noise in use (learnt)
   std::uint64_t ground_speeds_fused = 0;  // Doppler speeds handed to the filter
 };
 

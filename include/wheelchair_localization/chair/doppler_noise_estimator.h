@@ -19,9 +19,9 @@ public:
   // The reported variance counts as prior_samples samples; older samples fade over memory_samples
   // (the receiver's surroundings change as the chair moves on).
   explicit DopplerNoiseEstimator(double prior_samples = 5.0, double memory_samples = 30.0)
-    : prior_samples_(prior_samples), forgetting_(1.0 - 1.0 / memory_samples)
-  {
-  }
+    : prior_samples_(prior_samples)
+    , forgetting_(1.0 - 1.0 / memory_samples)
+  {}
 
   // One velocity across the heading (m/s), taken while driving steadily straight.
   void addCrossTrack(double cross_track_mps);

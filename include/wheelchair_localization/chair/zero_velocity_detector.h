@@ -13,9 +13,10 @@ class ZeroVelocityDetector
 {
 public:
   ZeroVelocityDetector(double window_s, double speed_threshold_mps, double yaw_rate_threshold_radps)
-    : window_s_(window_s), speed_threshold_mps_(speed_threshold_mps), yaw_rate_threshold_radps_(yaw_rate_threshold_radps)
-  {
-  }
+    : window_s_(window_s)
+    , speed_threshold_mps_(speed_threshold_mps)
+    , yaw_rate_threshold_radps_(yaw_rate_threshold_radps)
+  {}
 
   // One odometry twist; returns whether the chair is now known to be still.
   bool update(double time_s, double speed_mps, double yaw_rate_radps);

@@ -41,8 +41,8 @@ struct SensorCounters
   std::uint64_t rejected_invalid = 0;
   std::uint64_t rejected_by_gate = 0;
   std::uint64_t rejected_numerical = 0;
-  std::uint64_t rejected_out_of_order = 0;  // older than this sensor's previous measurement
-  std::uint64_t rejected_before_set_pose = 0;  // older than the last set_pose
+  std::uint64_t rejected_out_of_order = 0;            // older than this sensor's previous measurement
+  std::uint64_t rejected_before_set_pose = 0;         // older than the last set_pose
   std::uint64_t rejected_from_before_clock_jump = 0;  // stamped in the times the clock jumped back over
   // Older than the filter's state: corrected without a prediction (not a rejection).
   std::uint64_t corrected_late = 0;

@@ -42,8 +42,8 @@ using UpdateVector = std::array<bool, kStateSize>;
 // values and their n x n covariance (a pose block, a twist block, ...).
 Measurement selectMeasurement(double time_s, int sensor_id, int state_offset,
                               const Eigen::Ref<const Eigen::VectorXd>& values,
-                              const Eigen::Ref<const Eigen::MatrixXd>& covariance,
-                              const UpdateVector& update_vector, double mahalanobis_threshold);
+                              const Eigen::Ref<const Eigen::MatrixXd>& covariance, const UpdateVector& update_vector,
+                              double mahalanobis_threshold);
 
 }  // namespace filter
 }  // namespace wheelchair_localization

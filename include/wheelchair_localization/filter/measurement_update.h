@@ -46,8 +46,8 @@ using GainMatrix = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, 0, kStateSi
 
 struct Innovation
 {
-  MeasurementVector residual;      // y
-  MeasurementMatrix covariance;    // S
+  MeasurementVector residual;         // y
+  MeasurementMatrix covariance;       // S
   GainMatrix state_cross_covariance;  // P H^T
 };
 

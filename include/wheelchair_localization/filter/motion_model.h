@@ -23,12 +23,12 @@ StateVector predictState(const StateVector& state, double dt_s);
 // other block is 0 or I. Analytic, including dR/d(angles) and dE/d(angles).
 struct TransitionBlocks
 {
-  Eigen::Matrix3d position_by_orientation;    // d position / d rpy
-  Eigen::Matrix3d position_by_velocity;       // R dt
-  Eigen::Matrix3d position_by_acceleration;   // R dt^2 / 2
-  Eigen::Matrix3d orientation_by_orientation; // I + d(E omega)/d rpy dt
-  Eigen::Matrix3d orientation_by_rates;       // E dt
-  double velocity_by_acceleration;            // dt (times I)
+  Eigen::Matrix3d position_by_orientation;     // d position / d rpy
+  Eigen::Matrix3d position_by_velocity;        // R dt
+  Eigen::Matrix3d position_by_acceleration;    // R dt^2 / 2
+  Eigen::Matrix3d orientation_by_orientation;  // I + d(E omega)/d rpy dt
+  Eigen::Matrix3d orientation_by_rates;        // E dt
+  double velocity_by_acceleration;             // dt (times I)
 };
 
 TransitionBlocks transitionBlocks(const StateVector& state, double dt_s);

@@ -49,8 +49,8 @@ inline bool isAngleIndex(int index)
 // States that two_d_mode pins to zero: everything off the ground plane.
 inline bool isOutOfPlaneIndex(int index)
 {
-  return index == kZ || index == kRoll || index == kPitch || index == kVz || index == kVroll ||
-         index == kVpitch || index == kAz;
+  return index == kZ || index == kRoll || index == kPitch || index == kVz || index == kVroll || index == kVpitch ||
+         index == kAz;
 }
 
 }  // namespace filter

@@ -75,7 +75,7 @@ private:
   bool has_arrival_ = false;
   Arrival arrival_{ 0.0, 0.0 };  // the last tick seen arriving, or a correction of it
   int wakes_since_probe_ = 0;
-  bool probing_ = false;          // the current sleep ends early to see the tick arrive
+  bool probing_ = false;  // the current sleep ends early to see the tick arrive
   bool probe_again_ = false;
 };
 

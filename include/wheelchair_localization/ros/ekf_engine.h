@@ -74,7 +74,7 @@ private:
   EkfNodeParameters parameters_;
   filter::FusionScheduler scheduler_;
   std::unique_ptr<chair::ChairModel> chair_model_;  // only when a wheelchair option is on
-  std::shared_ptr<TransformLookup> transforms_;  // shared by the nodes of one process (filter_host)
+  std::shared_ptr<TransformLookup> transforms_;     // shared by the nodes of one process (filter_host)
   std::vector<std::unique_ptr<SensorSubscriber>> sensors_;
   bool enabled_ = true;
   std::uint64_t last_published_revision_ = ~std::uint64_t(0);

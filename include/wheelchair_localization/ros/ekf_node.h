@@ -44,7 +44,7 @@ private:
   bool onEnable(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
 
   EkfEngine engine_;
-  TransformBatch* transform_batch_;  // the process' (filter_host), or null
+  TransformBatch* transform_batch_;                                // the process' (filter_host), or null
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // without a batch
   std::vector<ros::Subscriber> sensor_subscribers_;
   std::unique_ptr<EkfDiagnostics> diagnostics_;

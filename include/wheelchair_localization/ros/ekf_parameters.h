@@ -32,7 +32,7 @@ const char* sensorPrefix(SensorType type);
 struct SensorParameters
 {
   SensorType type = SensorType::kOdometry;
-  std::string name;   // "odom0", "imu1", ...
+  std::string name;  // "odom0", "imu1", ...
   std::string topic;
   filter::UpdateVector update_vector{};
   bool differential = false;
@@ -72,7 +72,7 @@ struct EkfNodeParameters
   filter::StateVector initial_state;
 
   std::vector<SensorParameters> sensors;
-  chair::ChairModelOptions chair_model;  // the wheelchair options (off by default)
+  chair::ChairModelOptions chair_model;    // the wheelchair options (off by default)
   std::string chair_magnetic_field_topic;  // sensor_msgs/MagneticField for chair_model.magnetic_field_check
 
   filter::EkfOptions ekfOptions() const;

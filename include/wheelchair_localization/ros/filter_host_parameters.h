@@ -25,7 +25,7 @@ struct HostedNodeParameters
     kNavSatTransformNode,
   };
   Type type = Type::kEkfNode;
-  std::string name;                              // relative: resolved in the host's namespace
+  std::string name;                               // relative: resolved in the host's namespace
   std::map<std::string, std::string> remappings;  // from -> to, as <remap> or from:=to would give them
 };
 

@@ -23,8 +23,7 @@ nav_msgs::Odometry makeOdometry(const filter::StateVector& state, const filter::
 
 geometry_msgs::AccelWithCovarianceStamped makeAcceleration(const filter::StateVector& state,
                                                            const filter::StateMatrix& covariance,
-                                                           const ros::Time& stamp,
-                                                           const std::string& base_link_frame);
+                                                           const ros::Time& stamp, const std::string& base_link_frame);
 
 // world_from_base of the state.
 Eigen::Isometry3d statePose(const filter::StateVector& state);

@@ -33,8 +33,8 @@ void twistInBaseFrame(const Eigen::Isometry3d& base_from_sensor, const Vector6d&
                       const Matrix6d& covariance_sensor, Vector6d& twist_base, Matrix6d& covariance_base);
 
 // Body-frame specific force minus gravity: a - R_world_sensor^T (0, 0, g).
-Eigen::Vector3d removeGravity(const Eigen::Vector3d& specific_force_sensor,
-                              const Eigen::Quaterniond& world_from_sensor, double gravity_mps2);
+Eigen::Vector3d removeGravity(const Eigen::Vector3d& specific_force_sensor, const Eigen::Quaterniond& world_from_sensor,
+                              double gravity_mps2);
 
 // Remembers what a pose sensor's `_relative` and `_differential` options need.
 class PoseSensorState

@@ -85,8 +85,7 @@ private:
   bool utm_transform_pending_ = false;
   geometry_msgs::TransformStamped utm_transform_;
 
-  std::uint64_t fixes_ = 0, published_ = 0, rejected_no_fix_ = 0, rejected_invalid_ = 0,
-                unknown_covariance_ = 0;
+  std::uint64_t fixes_ = 0, published_ = 0, rejected_no_fix_ = 0, rejected_invalid_ = 0, unknown_covariance_ = 0;
 };
 
 }  // namespace ros_interface

@@ -54,7 +54,7 @@ private:
   void onTick(const rosgraph_msgs::Clock::ConstPtr& tick);
 
   ros::Time latest_;
-  ros::Subscriber subscriber_;  // where roscpp also reads the clock
+  ros::Subscriber subscriber_;                           // where roscpp also reads the clock
   ros::SubscriptionCallbackHelperPtr own_subscription_;  // where we read /clock for roscpp
 };
 

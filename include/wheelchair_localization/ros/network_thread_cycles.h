@@ -77,8 +77,8 @@ private:
   std::size_t lead_ = 0;  // the node with the shortest period: the sleep under simulated time follows it
   std::unique_ptr<CycleSleepPolicy> sleep_policy_;  // for the lead's period
   std::function<void()> after_cycles_;
-  std::unique_ptr<NetworkThreadClock> clock_;  // under simulated time only
-  ros::WallTime sleep_until_;  // under simulated time: the sleep after a cycle
+  std::unique_ptr<NetworkThreadClock> clock_;     // under simulated time only
+  ros::WallTime sleep_until_;                     // under simulated time: the sleep after a cycle
   TickSeen tick_seen_ = TickSeen::kWithoutSleep;  // how the next due tick is being looked for
 };
 

@@ -18,9 +18,9 @@ class ParameterError : public std::runtime_error
 {
 public:
   ParameterError(const std::string& name, const std::string& problem)
-    : std::runtime_error("parameter '" + name + "' " + problem), name_(name)
-  {
-  }
+    : std::runtime_error("parameter '" + name + "' " + problem)
+    , name_(name)
+  {}
   const std::string& name() const { return name_; }
 
 private:

@@ -115,8 +115,8 @@ private:
   std::uint64_t dropped_no_transform_ = 0;
   ros::Time last_message_time_;
   std::deque<Waiting> waiting_;
-  std::string missing_transform_;     // of the last failed lookup
-  ros::WallTime last_drop_warning_;   // drops are logged at most every kDropWarningInterval
+  std::string missing_transform_;    // of the last failed lookup
+  ros::WallTime last_drop_warning_;  // drops are logged at most every kDropWarningInterval
 };
 
 }  // namespace ros_interface

@@ -218,7 +218,7 @@ def calibrate(samples, planar=False, min_coverage=None,
             100 * error)
         warnings.append('the samples cover %s, less than the %s asked for; %s (at most %.1f%% accepted), so the '
                         'calibration is kept: check it, or %s' % (covered, wanted, residual,
-                                                                 100 * max_residual_spread_below_coverage, advice))
+                                                                  100 * max_residual_spread_below_coverage, advice))
     result = OrderedDict()
     result['planar'] = planar
     result['hard_iron'] = [float(v) for v in centre]

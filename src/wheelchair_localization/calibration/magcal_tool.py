@@ -50,7 +50,8 @@ def read_bag(path, topic):
 
 def write_yaml(path, result):
     with open(path, 'w') as out:
-        out.write('# Magnetometer calibration (wheelchair_localization magcal): corrected = soft_iron (raw - hard_iron).\n'
+        out.write('# Magnetometer calibration (wheelchair_localization magcal): '
+                  'corrected = soft_iron (raw - hard_iron).\n'
                   '# orientus_driver applies it to imu/mag (~magnetic_calibration_file); unit is the samples\' unit,\n'
                   '# frame the samples\' frame (imu/mag: FLU).\n')
         yaml.safe_dump(dict(result), out, default_flow_style=None, sort_keys=False)

@@ -26,7 +26,7 @@ def _rows(path, columns):
         missing = [c for c in columns if c not in (reader.fieldnames or [])]
         if missing:
             raise UmbmarkError('%s: missing columns %s (header must be %s)' % (path, ', '.join(missing),
-                                                                             ','.join(columns)))
+                                                                               ','.join(columns)))
         return list(reader)
 
 

@@ -83,7 +83,8 @@ class EncoderOdometryDriver(object):
         if parameters.publish_tf:
             import tf2_ros  # only then: it costs every driver 5 MB (issue 17)
             self.tf_broadcaster = tf2_ros.TransformBroadcaster()
-        self.updater = node_support.diagnostics_updater('galileo_encoders@%s' % parameters.port, 'encoder board', self._diagnose)
+        self.updater = node_support.diagnostics_updater('galileo_encoders@%s' % parameters.port, 'encoder board',
+                                                        self._diagnose)
         self.published = 0
         self.clock = node_support.ClockGate('encoder_odometry')
 
@@ -99,7 +100,7 @@ class EncoderOdometryDriver(object):
             for message in messages:
                 self._broadcast(message.to_message())
         self.link.wake_after(*read_batching.wake_bytes(self.parameters.batch_delay_s, converter.frame_period_s,
-                                                      galileo.COUNTS_FRAME_SIZE, converter.bytes_into_next_frame))
+                                                       galileo.COUNTS_FRAME_SIZE, converter.bytes_into_next_frame))
 
     def _check_boot(self, boot):
         rospy.loginfo('encoder board booted: protocol %d, %d counts/rev, %d us period', boot.protocol_version,
@@ -123,12 +124,14 @@ class EncoderOdometryDriver(object):
             if self.converter.tracker.implausible or self.converter.decoder.crc_errors:
                 stat.summary(DiagnosticStatus.WARN, 'rejected frames or deltas (see counts)')
         tracker, decoder = self.converter.tracker, self.converter.decoder
-        node_support.add_counts(stat, (('frames decoded', decoder.frames_decoded), ('crc errors', decoder.crc_errors),
-                            ('bytes skipped', decoder.bytes_skipped), ('missed frames', tracker.missed_frames),
-                            ('duplicate frames', tracker.duplicates), ('board resets', tracker.resets),
-                            ('implausible deltas', tracker.implausible), ('long gaps', tracker.long_gaps),
-                            ('odometry published', self.published),
-                            ('distance travelled (m)', '%.3f' % self.converter.odometry.distance_m)))
+        node_support.add_counts(stat, (
+            ('frames decoded', decoder.frames_decoded), ('crc errors', decoder.crc_errors),
+            ('bytes skipped', decoder.bytes_skipped), ('missed frames', tracker.missed_frames),
+            ('duplicate frames', tracker.duplicates), ('board resets', tracker.resets),
+            ('implausible deltas', tracker.implausible), ('long gaps', tracker.long_gaps),
+            ('odometry published', self.published),
+            ('distance travelled (m)', '%.3f' % self.converter.odometry.distance_m)
+        ))
         node_support.add_counts(stat, skipped_counts((self.publisher,)))
         return stat
 

@@ -104,17 +104,19 @@ class NmeaGpsDriver(object):
         else:
             stat.summary(DiagnosticStatus.OK, 'fix')
         node_support.report_link(stat, self.link, self.clock)
-        node_support.add_counts(stat, (('sentences', parser.sentences), ('bad checksums', parser.bad_checksums),
-                            ('parse errors', parser.parse_errors), ('garbage lines', parser.garbage_lines),
-                            ('non-ASCII lines', parser.non_ascii_lines), ('spliced lines', parser.spliced_lines),
-                            ('overlong lines', parser.overlong_lines), ('proprietary sentences', parser.proprietary),
-                            ('other talkers', parser.other_talkers), ('unused sentences', parser.ignored),
-                            ('SiRF binary messages', parser.sirf_binary),
-                            ('switch-to-NMEA commands sent', self.sirf_switch_commands),
-                            ('fixes', assembler.fixes), ('no-fix epochs', assembler.no_fixes),
-                            ('invalid fixes', assembler.invalid_fixes),
-                            ('fixes from RMC/GLL (epoch without a good GGA)', assembler.fixes_without_gga),
-                            ('fix messages', self.published_fixes)))
+        node_support.add_counts(stat, (
+            ('sentences', parser.sentences), ('bad checksums', parser.bad_checksums),
+            ('parse errors', parser.parse_errors), ('garbage lines', parser.garbage_lines),
+            ('non-ASCII lines', parser.non_ascii_lines), ('spliced lines', parser.spliced_lines),
+            ('overlong lines', parser.overlong_lines), ('proprietary sentences', parser.proprietary),
+            ('other talkers', parser.other_talkers), ('unused sentences', parser.ignored),
+            ('SiRF binary messages', parser.sirf_binary),
+            ('switch-to-NMEA commands sent', self.sirf_switch_commands),
+            ('fixes', assembler.fixes), ('no-fix epochs', assembler.no_fixes),
+            ('invalid fixes', assembler.invalid_fixes),
+            ('fixes from RMC/GLL (epoch without a good GGA)', assembler.fixes_without_gga),
+            ('fix messages', self.published_fixes)
+        ))
         node_support.add_counts(stat, skipped_counts((self.fix_publisher, self.velocity_publisher,
                                                       self.time_publisher)))
         return stat

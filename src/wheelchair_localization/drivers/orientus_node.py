@@ -124,7 +124,7 @@ class OrientusDriver(object):
         publish_together(self.mag_publisher, magnetic_messages)
         converter = self.converter
         self.link.wake_after(*read_batching.wake_bytes(self.parameters.batch_delay_s, converter.sample_period_s,
-                                                      converter.bytes_per_sample, converter.bytes_into_next_sample))
+                                                       converter.bytes_per_sample, converter.bytes_into_next_sample))
 
     def _diagnose(self, stat):
         converter = self.converter
@@ -145,15 +145,17 @@ class OrientusDriver(object):
         if converter.device_information is not None:
             stat.add('device id', converter.device_information.device_id)
             stat.add('serial number', converter.device_information.serial_number.hex())
-        node_support.add_counts(stat, (('packets', decoder.packets), ('crc errors', decoder.crc_errors),
-                            ('header lrc errors', decoder.lrc_errors), ('bytes skipped', decoder.bytes_skipped),
-                            ('unknown packet ids', interpreter.unknown_ids), ('bad packet lengths', interpreter.bad_lengths),
-                            ('imu published', self.published),
-                            ('dropped: sensor failure', assembler.dropped_failure),
-                            ('dropped: over range', assembler.dropped_over_range),
-                            ('dropped: orientation not initialised', assembler.dropped_not_initialised),
-                            ('dropped: not finite', assembler.dropped_not_finite),
-                            ('magnetometer samples dropped', assembler.magnetic_dropped)))
+        node_support.add_counts(stat, (
+            ('packets', decoder.packets), ('crc errors', decoder.crc_errors),
+            ('header lrc errors', decoder.lrc_errors), ('bytes skipped', decoder.bytes_skipped),
+            ('unknown packet ids', interpreter.unknown_ids), ('bad packet lengths', interpreter.bad_lengths),
+            ('imu published', self.published),
+            ('dropped: sensor failure', assembler.dropped_failure),
+            ('dropped: over range', assembler.dropped_over_range),
+            ('dropped: orientation not initialised', assembler.dropped_not_initialised),
+            ('dropped: not finite', assembler.dropped_not_finite),
+            ('magnetometer samples dropped', assembler.magnetic_dropped)
+        ))
         node_support.add_counts(stat, skipped_counts((self.imu_publisher, self.mag_publisher)))
         return stat
 

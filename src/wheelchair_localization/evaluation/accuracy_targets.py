@@ -74,4 +74,4 @@ def format_check(check):
     else:
         target = '<= %.2f' % check.limit
     return '  %-16s %-58s %6.2f  (target %s) %s' % (check.family, check.text, check.value, target,
-                                                     'met' if check.met else 'NOT MET')
+                                                    'met' if check.met else 'NOT MET')

@@ -85,7 +85,7 @@ def format_csv(results):
 
 def format_trials(results):
     lines = ['%-8s %5s %5s  %-22s %10s %10s %8s  %s' % ('run', 'trial', 'seed', 'sensor set', 'closure m', 'ATE m',
-                                                         'path m', 'note')]
+                                                        'path m', 'note')]
     for result in results:
         for sensor_set, s in result.scores.items():
             lines.append('%-8s %5d %5d  %-22s %10.2f %10s %8.1f  %s' % (

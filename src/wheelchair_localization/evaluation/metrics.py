@@ -62,5 +62,6 @@ def score(estimate, truth=None, period_s=0.1):
     rotation, translation = align_rigid_2d(estimated, true)
     errors = np.linalg.norm(estimated @ rotation.T + translation - true, axis=1)
     closure, length = loop_closure_error_m(estimate, truth), path_length_m(truth)
+    closure_percent = 100.0 * closure / length if length > 0 else float('nan')
     return TrajectoryScore(closure, float(math.sqrt(np.mean(errors ** 2))), float(errors.max()), float(errors[-1]),
-                           len(times), path_length_m(estimate), 100.0 * closure / length if length > 0 else float('nan'))
+                           len(times), path_length_m(estimate), closure_percent)

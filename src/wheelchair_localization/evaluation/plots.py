@@ -21,7 +21,7 @@ def plot_trial(path, title, trajectories, scores=None):
         if scores and label in scores:
             score = scores[label]
             legend += ' (closure %.2f m%s)' % (score.loop_closure_m, '' if score.ate_rms_m != score.ate_rms_m
-                                                 else ', ATE %.2f m' % score.ate_rms_m)
+                                               else ', ATE %.2f m' % score.ate_rms_m)
         if label == 'GPS fixes':
             axes.plot(trajectory.x_m, trajectory.y_m, '.', markersize=3, color=colour, label=legend, alpha=0.6)
             continue

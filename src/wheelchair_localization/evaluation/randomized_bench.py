@@ -45,7 +45,7 @@ def main(argv=None):
     seeds = development_seeds(args.runs) if args.development else held_out_seeds(args.runs)
     print(provenance.line('make bench-accuracy ARGS="%s"' % ' '.join(argv if argv is not None else sys.argv[1:])))
     print('%d %s seeds per family (%d..%d)' % (args.runs, 'development' if args.development else 'held-out',
-                                              seeds[0], seeds[-1]))
+                                               seeds[0], seeds[-1]))
     missed = []
     for family in args.family or list(offline_experiments.FAMILIES):
         started = time.time()
@@ -59,8 +59,8 @@ def main(argv=None):
             closures = [r.filters[summary.filter].closure_m for r in results]
             print('  %-14s ATE median %.3f m, p90 %.3f m, loop closure median %.3f m | position NEES %s | '
                   'heading NEES %s' % (summary.filter, summary.median_ate_m, summary.p90_ate_m,
-                                        float(np.median(closures)), format_judgement(summary.position),
-                                        format_judgement(summary.heading)))
+                                       float(np.median(closures)), format_judgement(summary.position),
+                                       format_judgement(summary.heading)))
             nis = offline_experiments.pooled_nis([r.filters[summary.filter] for r in results])
             if nis:
                 print('  %-14s NIS per degree of freedom (1 when consistent): %s' % (

@@ -351,7 +351,7 @@ def main(argv=None):
     with open(os.path.join(directory, 'soak_host_per_minute.csv'), 'w') as out:
         out.write('minute,busy_cpu_s,stolen_cpu_s\n')
         for minute, (busy_s, stolen_s) in enumerate(zip(per_minute(host_samples, field=1),
-                                                         per_minute(host_samples, field=2))):
+                                                        per_minute(host_samples, field=2))):
             out.write('%d,%.2f,%.2f\n' % (minute, busy_s, stolen_s))
     with open(os.path.join(directory, 'soak_rss.csv'), 'w') as out:
         out.write('node,simulated_s,rss_mb\n')

@@ -99,7 +99,7 @@ def main(argv=None):
         results[label] = measure(arguments.route, rate_hz, baud, step_s, arguments.warm_up, arguments.span,
                                  directory, sim_clock=arguments.sim_clock, one_process=one_process)
     labels = list(results)
-    print('\n| node | ' + ' | '.join('CPU %% of a core, %s | RSS MB' % l for l in labels) + ' |')
+    print('\n| node | ' + ' | '.join('CPU %% of a core, %s | RSS MB' % label for label in labels) + ' |')
     print('|---|' + '---|---|' * len(labels))
     for name in SHOWN:
         cells = []
@@ -107,9 +107,9 @@ def main(argv=None):
             cpu, rss = results[label].get(name, (float('nan'), float('nan')))
             cells += ['%.2f' % cpu, '%.0f' % rss]
         print('| `%s` | %s |' % (name.lstrip('/'), ' | '.join(cells)))
-    totals = [sum(results[l][n][0] for n in ONBOARD if n in results[l]) for l in labels]
+    totals = [sum(results[label][n][0] for n in ONBOARD if n in results[label]) for label in labels]
     print('| onboard total | %s |' % ' | '.join('**%.2f** | ' % t for t in totals))
-    probes = [results[l][PROBE][0] for l in labels]
+    probes = [results[label][PROBE][0] for label in labels]
     print('| host probe (the yardstick) | %s |' % ' | '.join('%.2f | ' % p for p in probes))
     print('| onboard total in probes | %s |' % ' | '.join('%.2f | ' % (t / p) for t, p in zip(totals, probes)))
     thesis, fast, separate = results[labels[0]], results[labels[1]], results[labels[2]]

@@ -2,8 +2,8 @@
 the CPU of a sleep of 20 ms and its wake-up, alone; the encoder driver's conversion of a frame (decode,
 odometry, message, serialisation) back to back; and the same conversion with a 20 ms sleep before each frame,
 as a driver meets it at 50 Hz; and its message alone after such a sleep, made the genpy way or packed from its
-values as the driver does (drivers/wire_messages.py). The conversion back to back is the baseline measured in the same run: the
-ratio says how much a wake-up's cold caches multiply it. Medians of 5 rounds."""
+values as the driver does (drivers/wire_messages.py). The conversion back to back is the baseline measured in
+the same run: the ratio says how much a wake-up's cold caches multiply it. Medians of 5 rounds."""
 import argparse
 import io
 import statistics

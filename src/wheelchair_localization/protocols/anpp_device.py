@@ -16,9 +16,9 @@ def encode_system_state(state):
     return anpp.encode_packet(anpp.ID_SYSTEM_STATE, struct.pack(
         '<HHIIddd16f', state.system_status, state.filter_status, state.unix_time_s, state.microseconds,
         state.latitude_rad, state.longitude_rad, state.height_m, *(
-            tuple(state.velocity_ned_mps) + tuple(state.body_acceleration_mps2) + (state.g_force, state.roll_rad,
-            state.pitch_rad, state.heading_rad) + tuple(state.angular_velocity_radps) +
-            tuple(state.position_std_dev_m))))
+            tuple(state.velocity_ned_mps) + tuple(state.body_acceleration_mps2) +
+            (state.g_force, state.roll_rad, state.pitch_rad, state.heading_rad) +
+            tuple(state.angular_velocity_radps) + tuple(state.position_std_dev_m))))
 
 
 def encode_raw_sensors(raw):

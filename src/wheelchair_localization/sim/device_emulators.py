@@ -16,8 +16,6 @@ from wheelchair_localization.sim.error_models import EventProcess, MagneticDistu
 GRAVITY_MPS2 = 9.80665
 
 
-
-
 class EncoderBoardEmulator(object):
     """The Galileo board: x4 counts of both skate wheels, framed every period."""
 
@@ -174,7 +172,8 @@ class OrientusEmulator(object):
             if self.heading_error_rad is None:
                 self.heading_error_rad = target
             self.heading_error_rad += (target - self.heading_error_rad) * pull
-            heading = wrap_angle_rad(true_heading + self.heading_error_rad + rng.normal(0.0, errors.heading_noise_std_rad))
+            noise_rad = rng.normal(0.0, errors.heading_noise_std_rad)
+            heading = wrap_angle_rad(true_heading + self.heading_error_rad + noise_rad)
             field_heading = heading
         accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
         # Specific force in FRD: forward acceleration, centripetal (to the left, FRD -y), and -g along down.

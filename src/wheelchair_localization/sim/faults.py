@@ -69,14 +69,14 @@ def parse_faults(entries, where='faults'):
         unknown = sorted(set(entry) - set(needed) - {'kind', 'at_s'})
         if unknown:
             raise FaultError('%s: %s takes %s, not %s' % (here, kind, ', '.join(('at_s',) + needed),
-                                                           ', '.join(unknown)))
+                                                          ', '.join(unknown)))
         device = entry.get('device')
         if 'device' in needed and device not in DEVICES:
             raise FaultError('%s: device must be one of %s, got %r' % (here, ', '.join(DEVICES), device))
         faults.append(Fault(
             kind=kind, at_s=_number(entry, 'at_s', here, 0.0),
             device=device if 'device' in needed else {'encoder_reboot': 'encoders', 'gps_cold_start': 'gps',
-                                                       'imu_over_range': 'imu'}.get(kind),
+                                                      'imu_over_range': 'imu'}.get(kind),
             for_s=_number(entry, 'for_s', here, 0.0, exclusive=True) if 'for_s' in needed else 0.0,
             bytes=_number(entry, 'bytes', here, 1, integer=True, maximum=MAX_GARBAGE_BYTES)
             if 'bytes' in needed else 0,

@@ -146,5 +146,5 @@ class Bu353Emulator(object):
                 GEOID_SEPARATION_M),
             'GPGSA,A,3,%s,%.1f,%.1f,%.1f' % (sats, pdop, hdop, vdop),
             'GPRMC,%s,A,%s,%s,%s,%s,%.2f,%.2f,%s,,,A' % (clock, latitude, north_south, longitude, east_west,
-                                                        speed * KNOTS_PER_MPS, course, date),
+                                                         speed * KNOTS_PER_MPS, course, date),
             'GPVTG,%.2f,T,,M,%.2f,N,%.2f,K,A' % (course, speed * KNOTS_PER_MPS, speed * 3.6)))

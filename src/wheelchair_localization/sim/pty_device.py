@@ -16,7 +16,7 @@ import tty
 from wheelchair_localization.sim import uart_line
 
 _BAUD_OF_SPEED = {getattr(termios, 'B%d' % b): b for b in (1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200,
-                                                            230400, 460800, 921600) if hasattr(termios, 'B%d' % b)}
+                                                           230400, 460800, 921600) if hasattr(termios, 'B%d' % b)}
 
 
 class PtyDevice(object):
