@@ -120,7 +120,7 @@ class RecordingReader(object):
     """A ParameterReader that answers every question with its default and writes down what it was asked."""
 
     def __init__(self):
-        from wheelchair_localization.drivers.parameters import ParameterReader
+        from wheelchair_localization.parameters import ParameterReader
         self.reader = ParameterReader(lambda name, default: default)
         self.rows = []
 

@@ -7,7 +7,7 @@ import re
 import pytest
 
 from wheelchair_localization.drivers import encoder_odometry_node, nmea_gps_node, orientus_node
-from wheelchair_localization.drivers.parameters import ParameterReader
+from wheelchair_localization.parameters import ParameterReader
 
 ROOT = os.path.join(os.path.dirname(__file__), '..', '..')
 DOC = os.path.join(ROOT, 'docs', 'defaults.md')

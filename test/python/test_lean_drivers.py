@@ -15,7 +15,7 @@ import sys
 from wheelchair_localization.drivers.lean_imports import decline_numpy
 decline_numpy()
 from wheelchair_localization.drivers import {module} as node
-from wheelchair_localization.drivers.parameters import ParameterReader
+from wheelchair_localization.parameters import ParameterReader
 node.load_parameters(ParameterReader(lambda name, default=None: default))
 print(sorted(m for m in ('numpy', 'tf2_ros') if sys.modules.get(m) is not None))
 # VmRSS, not ru_maxrss: the latter carries the forking parent's peak across exec.

@@ -13,7 +13,7 @@ from wheelchair_localization.calibration import magcal, magcal_tool
 from wheelchair_localization.calibration.calibration_file import apply_to_sample
 from wheelchair_localization.calibration.magcal import CalibrationError, calibrate
 from wheelchair_localization.drivers.orientus_node import load_magnetic_calibration
-from wheelchair_localization.drivers.parameters import ParameterError
+from wheelchair_localization.parameters import ParameterError
 from wheelchair_localization.sim import error_models
 from wheelchair_localization.sim.device_emulators import OrientusEmulator
 from wheelchair_localization.sim.pty_device import PtyDevice

@@ -10,7 +10,7 @@ from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOd
 from wheelchair_localization.drivers.encoder_odometry_node import load_parameters as load_encoder_parameters
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.orientus_node import load_parameters as load_orientus_parameters
-from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.parameters import ParameterError, ParameterReader
 from wheelchair_localization.protocols import anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors
 

@@ -2,7 +2,7 @@
 on the wall clock and only in real time; a ~rate it cannot keep is refused with the parameter named."""
 import pytest
 
-from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.parameters import ParameterError, ParameterReader
 from wheelchair_localization.sim import simulator_node
 from wheelchair_localization.sim.offline_run import dictionary_get_param
 

@@ -14,7 +14,7 @@ from wheelchair_localization.drivers.encoder_odometry_converter import (
 from wheelchair_localization.drivers.encoder_odometry_node import load_parameters as load_encoder_parameters
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.orientus_node import load_parameters as load_orientus_parameters
-from wheelchair_localization.drivers.parameters import ParameterReader
+from wheelchair_localization.parameters import ParameterReader
 from wheelchair_localization.drivers.wire_messages import WireMessage, as_genpy
 from wheelchair_localization.protocols import anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors

@@ -14,6 +14,7 @@ from collections import OrderedDict, namedtuple
 
 import numpy as np
 
+from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.kinematics.diff_drive import DiffDriveGeometry, DiffDriveOdometry
 
 RunEnd = namedtuple('RunEnd', 'direction odom_x odom_y odom_theta true_x true_y true_theta')
@@ -33,7 +34,7 @@ class UmbmarkError(ValueError):
 def end_errors(runs):
     """(direction, dx, dy, dtheta) true minus odometry for each run."""
     return [(run.direction, run.true_x - run.odom_x, run.true_y - run.odom_y,
-             math.atan2(math.sin(run.true_theta - run.odom_theta), math.cos(run.true_theta - run.odom_theta)))
+             wrap_angle_rad(run.true_theta - run.odom_theta))
             for run in runs]
 
 

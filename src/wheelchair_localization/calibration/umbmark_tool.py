@@ -11,6 +11,7 @@ import sys
 
 import yaml
 
+from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.calibration.umbmark import RunEnd, UmbmarkError, analyse, end_errors, thesis_spread
 
 RUN_COLUMNS = ('direction', 'odom_x', 'odom_y', 'odom_theta', 'true_x', 'true_y', 'true_theta')
@@ -61,7 +62,7 @@ def odometry_end_in_start_frame(bag_path, topic):
     dx, dy = last[0] - first[0], last[1] - first[1]
     c, s = math.cos(first[2]), math.sin(first[2])
     dtheta = last[2] - first[2]
-    return c * dx + s * dy, -s * dx + c * dy, math.atan2(math.sin(dtheta), math.cos(dtheta))
+    return c * dx + s * dy, -s * dx + c * dy, wrap_angle_rad(dtheta)
 
 
 def read_bag_runs(path, topic):

@@ -9,7 +9,7 @@ from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 
 from wheelchair_localization.drivers import node_support, read_batching
-from wheelchair_localization.drivers.parameters import ParameterError
+from wheelchair_localization.parameters import ParameterError
 from wheelchair_localization.drivers.publishers import publish_together, skipped_counts, synchronous_publisher
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 from wheelchair_localization.protocols import galileo

@@ -7,7 +7,7 @@ import diagnostic_updater
 import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
 
-from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.parameters import ParameterError, ParameterReader
 from wheelchair_localization.drivers.serial_link import SerialLink
 
 # How often (wall s) the read loop runs its idle work: the diagnostics, published once a diagnostic_period

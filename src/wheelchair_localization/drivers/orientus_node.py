@@ -11,7 +11,7 @@ from sensor_msgs.msg import Imu, MagneticField
 from wheelchair_localization.calibration import calibration_file
 from wheelchair_localization.drivers import node_support, read_batching
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
-from wheelchair_localization.drivers.parameters import ParameterError
+from wheelchair_localization.parameters import ParameterError
 from wheelchair_localization.drivers.publishers import publish_together, skipped_counts, synchronous_publisher
 from wheelchair_localization.protocols import anpp
 

@@ -22,6 +22,8 @@ import math
 
 import numpy as np
 
+from wheelchair_localization.kinematics.angles import wrap_angles_rad
+
 
 def normal_quantile(probability):
     """The standard normal quantile, by bisection on erf (scipy is not a dependency)."""
@@ -75,7 +77,7 @@ def heading_nees_samples(estimate_rows, truth, spacing_s=5.0, skip_s=10.0):
     times = np.arange(estimate_rows[0, 0] + skip_s, min(estimate_rows[-1, 0], truth.t_s[-1]), spacing_s)
     true_yaw = np.interp(times, truth.t_s, np.unwrap(truth.yaw_rad))
     index = np.searchsorted(estimate_rows[:, 0], times).clip(0, len(estimate_rows) - 1)
-    errors = np.angle(np.exp(1j * (estimate_rows[index, 1] - true_yaw)))
+    errors = wrap_angles_rad(estimate_rows[index, 1] - true_yaw)
     return errors ** 2 / estimate_rows[index, 2]
 
 

@@ -11,6 +11,7 @@ from collections import namedtuple
 import numpy as np
 
 from wheelchair_localization.evaluation.consistency import chi_square_quantile
+from wheelchair_localization.kinematics.angles import wrap_angles_rad
 
 MonteCarloConsistency = namedtuple('MonteCarloConsistency',
                                    'dof runs times average_per_time low high share_within mean')
@@ -23,7 +24,7 @@ def position_nees(error_xy_m, covariance_xy):
 
 
 def heading_nees(error_rad, variance_rad2):
-    wrapped = float(np.angle(np.exp(1j * error_rad)))
+    wrapped = float(wrap_angles_rad(error_rad))
     return wrapped * wrapped / variance_rad2
 
 

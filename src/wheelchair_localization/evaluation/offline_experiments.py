@@ -14,6 +14,7 @@ import numpy as np
 
 from wheelchair_localization.bag_replay import replay_bag_offline
 from wheelchair_localization.evaluation import metrics, trajectory
+from wheelchair_localization.kinematics.angles import wrap_angles_rad
 from wheelchair_localization.evaluation.monte_carlo_consistency import judge
 from wheelchair_localization.sim.offline_run import ENCODER_CALIBRATION, PACKAGE_DIR, simulate_to_bag
 
@@ -114,7 +115,7 @@ def nees_at(states, truth, start_xy_m, times_s):
     ex, ey = rows[:, 1] - true_x, rows[:, 2] - true_y
     determinant = rows[:, 4] * rows[:, 6] - rows[:, 5] ** 2
     position[inside] = (rows[:, 6] * ex * ex - 2.0 * rows[:, 5] * ex * ey + rows[:, 4] * ey * ey) / determinant
-    heading_error = np.angle(np.exp(1j * (rows[:, 3] - true_yaw)))
+    heading_error = wrap_angles_rad(rows[:, 3] - true_yaw)
     heading[inside] = heading_error ** 2 / rows[:, 7]
     return position, heading
 

@@ -16,7 +16,7 @@ from wheelchair_localization.evaluation import provenance
 def _converter():
     from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
     from wheelchair_localization.drivers.encoder_odometry_node import load_parameters
-    from wheelchair_localization.drivers.parameters import ParameterReader
+    from wheelchair_localization.parameters import ParameterReader
     return EncoderOdometryConverter(load_parameters(ParameterReader(lambda name, default=None: default)))
 
 

@@ -18,6 +18,8 @@ it saves.
 import math
 from collections import namedtuple
 
+from wheelchair_localization.kinematics.angles import wrap_angle_rad
+
 # Below this heading change (rad) the exact-arc formula loses precision; the
 # midpoint rule is then exact to well below a micrometre per step.
 _SMALL_TURN_RAD = 1e-6
@@ -150,7 +152,7 @@ class DiffDriveOdometry(object):
                                _spread(wheel_columns, wheel_variances))
         self.x_m += dx
         self.y_m += dy
-        self.heading_rad = math.atan2(math.sin(heading + dtheta), math.cos(heading + dtheta))
+        self.heading_rad = wrap_angle_rad(heading + dtheta)
         self.distance_m += abs(ds)
         if dt_s > 0:
             self.linear_velocity_mps = ds / dt_s

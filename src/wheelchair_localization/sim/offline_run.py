@@ -22,7 +22,7 @@ from wheelchair_localization.drivers import encoder_odometry_node, nmea_gps_node
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 from wheelchair_localization.drivers.nmea_gps_converter import NmeaGpsConverter
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
-from wheelchair_localization.drivers.parameters import ParameterReader
+from wheelchair_localization.parameters import ParameterReader
 from wheelchair_localization.sim import simulator_node
 from wheelchair_localization.sim.chair_simulator import ChairSimulator
 

@@ -33,7 +33,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 
 from wheelchair_localization.bag_replay import topics_connected
-from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.parameters import ParameterError, ParameterReader
 from wheelchair_localization.sim import error_models, randomized_world
 from wheelchair_localization.sim.chair_simulator import DEFAULT_GEOMETRY, ChairGeometry, ChairSimulator
 from wheelchair_localization.sim.faults import FaultError, FaultTimeline, parse_faults

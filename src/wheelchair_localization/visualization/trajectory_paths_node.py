@@ -12,7 +12,7 @@ from geometry_msgs.msg import Point, PoseStamped
 from nav_msgs.msg import Odometry, Path
 from visualization_msgs.msg import Marker
 
-from wheelchair_localization.drivers.parameters import ParameterError, ParameterReader
+from wheelchair_localization.parameters import ParameterError, ParameterReader
 from wheelchair_localization.visualization.path_thinning import append_bounded
 
 
