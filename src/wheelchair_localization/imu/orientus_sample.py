@@ -21,9 +21,10 @@ ImuSample = namedtuple('ImuSample', [
     'angular_velocity_variance', 'linear_acceleration_flu_mps2', 'linear_acceleration_variance'])
 MagneticSample = namedtuple('MagneticSample', 'field_flu_tesla variance_tesla2')
 
-_FAILURE = (1 << 0) | (1 << 1) | (1 << 2)  # system, accelerometer, gyroscope failure
-_OVER_RANGE = (1 << 6) | (1 << 7)  # accelerometer, gyroscope over range
-_MAGNETOMETER_BAD = (1 << 3) | (1 << 8)
+_FAILURE = anpp.SYSTEM_STATUS_SYSTEM_FAILURE | anpp.SYSTEM_STATUS_ACCELEROMETER_FAILURE | \
+    anpp.SYSTEM_STATUS_GYROSCOPE_FAILURE
+_OVER_RANGE = anpp.SYSTEM_STATUS_ACCELEROMETER_OVER_RANGE | anpp.SYSTEM_STATUS_GYROSCOPE_OVER_RANGE
+_MAGNETOMETER_BAD = anpp.SYSTEM_STATUS_MAGNETOMETER_FAILURE | anpp.SYSTEM_STATUS_MAGNETOMETER_OVER_RANGE
 
 
 class OrientusSampleAssembler(object):

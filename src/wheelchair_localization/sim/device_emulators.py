@@ -189,7 +189,7 @@ class OrientusEmulator(object):
             gyro_frd = self._gyro_frd(true_gyro_frd)
         system_status = 0
         if over_range:
-            system_status |= (1 << 6) | (1 << 7)
+            system_status |= anpp.SYSTEM_STATUS_ACCELEROMETER_OVER_RANGE | anpp.SYSTEM_STATUS_GYROSCOPE_OVER_RANGE
             accel_frd = np.clip(accel_frd * 25.0, -self.ACCELEROMETER_RANGE_MPS2, self.ACCELEROMETER_RANGE_MPS2)
             self.samples_over_range += 1
         # The magnetometer sees the Earth's field turned by the disturbance, in the body frame.

@@ -21,7 +21,7 @@ import os
 import sys
 import time
 import xml.etree.ElementTree as ElementTree
-from collections import namedtuple
+from dataclasses import dataclass
 
 import rosgraph
 import rospy
@@ -44,11 +44,35 @@ from wheelchair_localization.sim.routes import RouteError, load_route
 # 2026-12-14 00:00 UTC: simulated stamps look like real ones (and are never zero, which ROS reads as "unset").
 DEFAULT_START_TIME_S = 1797206400.0
 
-SimulatorParameters = namedtuple('SimulatorParameters', [
-    'route', 'seed', 'rate', 'step_s', 'clock_period_s', 'truth_rate_hz', 'settle_s', 'start_time_s',
-    'encoder_port', 'imu_port', 'gps_port', 'encoder_baud', 'imu_baud', 'gps_baud', 'with_gps', 'geometry',
-    'wheel_errors', 'imu_errors', 'gps_errors', 'world_frame', 'estimate_frame', 'wait_for_topics',
-    'wait_timeout_s', 'faults', 'wall_clock'])
+
+@dataclass(frozen=True)
+class SimulatorParameters:
+    """The simulator node's parameters, read and validated by load_parameters."""
+    route: object  # routes.Route
+    seed: int
+    rate: float  # simulated seconds per wall second
+    step_s: float  # the simulation step
+    clock_period_s: float  # how often /clock is published, simulated time
+    truth_rate_hz: float
+    settle_s: float  # standing still after the route's end
+    start_time_s: float  # the simulated clock's start (Unix time)
+    encoder_port: str
+    imu_port: str
+    gps_port: str
+    encoder_baud: int
+    imu_baud: int
+    gps_baud: int
+    with_gps: object  # True, False, or None: outdoors only
+    geometry: object  # chair_simulator.ChairGeometry
+    wheel_errors: object  # error_models.WheelErrors
+    imu_errors: object  # error_models.ImuErrors
+    gps_errors: object  # error_models.GpsErrors
+    world_frame: str
+    estimate_frame: str
+    wait_for_topics: list  # topics whose subscribers the simulator waits for before it starts
+    wait_timeout_s: float
+    faults: list  # faults.Fault, in time order
+    wall_clock: bool  # no /clock: the run paced by the wall clock
 
 
 def antenna_offset_from_urdf(urdf_xml, link):
