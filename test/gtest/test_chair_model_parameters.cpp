@@ -1,0 +1,184 @@
+// The wheelchair model's parameters without a master: each default is its options struct's, every value
+// reaches its model's options, and a value out of range or a missing companion stops the load naming
+// the parameter.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "wheelchair_localization/ros/ekf_parameters.h"
+#include "wheelchair_localization/ros/parameter_reading.h"
+#include "wheelchair_localization/ros/yaml_parameters.h"
+
+namespace wl = wheelchair_localization::ros_interface;
+namespace chair = wheelchair_localization::chair;
+
+namespace
+{
+
+const char* const kWheelsImuAndGps =
+    "odom0: wheel/odom\n"
+    "odom0_config: [false, false, false, false, false, false, true, false, false, false, false, true,"
+    " false, false, false]\n"
+    "imu0: imu/data\n"
+    "imu0_config: [false, false, false, false, false, true, false, false, false, false, false, true,"
+    " false, false, false]\n"
+    "odom1: odometry/gps\n"
+    "odom1_config: [true, true, false, false, false, false, false, false, false, false, false, false,"
+    " false, false, false]\n"
+    "twist0: gps/vel\n"
+    "twist0_config: [false, false, false, false, false, false, true, true, false, false, false, false,"
+    " false, false, false]\n";
+
+chair::ChairModelOptions load(const std::string& yaml)
+{
+  std::vector<std::string> ignored;
+  const std::string all = std::string(kWheelsImuAndGps) + yaml;
+  return wl::loadEkfNodeParameters(wl::TreeParameterSource(wl::parseYamlParameters(all)), ignored).chair_model;
+}
+
+std::string refusedName(const std::string& yaml)
+{
+  try
+  {
+    load(yaml);
+  }
+  catch (const wl::ParameterError& error)
+  {
+    return error.name();
+  }
+  return "(accepted)";
+}
+
+}  // namespace
+
+TEST(ChairModelParameters, EachDefaultIsItsOptionsStruct)
+{
+  const chair::ChairModelOptions loaded = load("");
+  const chair::ChairModelOptions defaults;
+  EXPECT_FALSE(loaded.any());
+  EXPECT_EQ(loaded.wheels.lateral_velocity_variance, defaults.wheels.lateral_velocity_variance);
+  EXPECT_EQ(loaded.wheels.zero_velocity_window_s, defaults.wheels.zero_velocity_window_s);
+  EXPECT_EQ(loaded.wheels.zero_velocity_speed_mps, defaults.wheels.zero_velocity_speed_mps);
+  EXPECT_EQ(loaded.wheels.zero_velocity_yaw_rate_radps, defaults.wheels.zero_velocity_yaw_rate_radps);
+  EXPECT_EQ(loaded.wheels.zero_velocity_variance, defaults.wheels.zero_velocity_variance);
+  EXPECT_EQ(loaded.gyro_bias.gyro_bias_initial_std_radps, defaults.gyro_bias.gyro_bias_initial_std_radps);
+  EXPECT_EQ(loaded.gyro_bias.gyro_bias_random_walk, defaults.gyro_bias.gyro_bias_random_walk);
+  const chair::CompassOptions& compass = loaded.compass;
+  EXPECT_EQ(compass.magnetic_disturbance_window_s, defaults.compass.magnetic_disturbance_window_s);
+  EXPECT_EQ(compass.magnetic_disturbance_threshold, defaults.compass.magnetic_disturbance_threshold);
+  EXPECT_EQ(compass.magnetic_disturbance_recovery_s, defaults.compass.magnetic_disturbance_recovery_s);
+  EXPECT_EQ(compass.gyro_noise_density, defaults.compass.gyro_noise_density);
+  EXPECT_EQ(compass.compass_yaw_noise_rad, defaults.compass.compass_yaw_noise_rad);
+  EXPECT_EQ(compass.compass_local_deviation_std_rad, defaults.compass.compass_local_deviation_std_rad);
+  EXPECT_EQ(compass.disturbed_yaw_std_rad, defaults.compass.disturbed_yaw_std_rad);
+  EXPECT_EQ(compass.compass_correlation_time_s, defaults.compass.compass_correlation_time_s);
+  EXPECT_EQ(compass.compass_correlation_length_m, defaults.compass.compass_correlation_length_m);
+  EXPECT_EQ(compass.compass_std_floor_rad, defaults.compass.compass_std_floor_rad);
+  EXPECT_EQ(compass.magnetic_field.magnitude_tolerance, defaults.compass.magnetic_field.magnitude_tolerance);
+  EXPECT_EQ(compass.magnetic_field.dip_tolerance_rad, defaults.compass.magnetic_field.dip_tolerance_rad);
+  EXPECT_EQ(compass.magnetic_field.learning_time_s, defaults.compass.magnetic_field.learning_time_s);
+  EXPECT_EQ(loaded.gps.gps_bias_time_constant_s, defaults.gps.gps_bias_time_constant_s);
+  EXPECT_EQ(loaded.gps.gps_bias_std_m, defaults.gps.gps_bias_std_m);
+  EXPECT_EQ(loaded.gps.gps_white_noise_std_m, defaults.gps.gps_white_noise_std_m);
+  EXPECT_EQ(loaded.gps.gps_innovation_gate_sigma, defaults.gps.gps_innovation_gate_sigma);
+  EXPECT_EQ(loaded.odometry_scale.initial_std, defaults.odometry_scale.initial_std);
+  EXPECT_EQ(loaded.odometry_scale.random_walk_per_sqrt_s, defaults.odometry_scale.random_walk_per_sqrt_s);
+  EXPECT_EQ(loaded.odometry_scale.odometry_yaw_rate_scale_initial_std,
+            defaults.odometry_scale.odometry_yaw_rate_scale_initial_std);
+  EXPECT_EQ(loaded.gps_latency_limit_s, defaults.gps_latency_limit_s);
+  EXPECT_EQ(loaded.odometry_latency_limit_s, defaults.odometry_latency_limit_s);
+  EXPECT_EQ(loaded.imu_latency_limit_s, defaults.imu_latency_limit_s);
+  EXPECT_EQ(loaded.imu_timeout_s, defaults.imu_timeout_s);
+  EXPECT_EQ(loaded.odometry_timeout_s, defaults.odometry_timeout_s);
+  EXPECT_EQ(loaded.gps_timeout_s, defaults.gps_timeout_s);
+  EXPECT_EQ(loaded.odometry_sensor_id, 0);  // chair_odometry_sensor: odom0
+  EXPECT_EQ(loaded.imu_sensor_id, 2);       // chair_imu_sensor: imu0, after odom0 and odom1
+  EXPECT_EQ(loaded.gps_sensor_id, -1);
+  EXPECT_EQ(loaded.gps_velocity_sensor_id, -1);
+}
+
+TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
+{
+  const chair::ChairModelOptions o = load(
+      "diff_drive_constraint: true\nzero_velocity_updates: true\nzero_velocity_window: 1.0\n"
+      "gyro_bias_estimation: true\ngyro_bias_initial_std: 0.004\nmagnetic_disturbance_rejection: true\n"
+      "compass_std_floor: 0.15\ncompass_correlation_length: 2.0\nchair_magnetic_field_topic: imu/mag\n"
+      "magnetic_field_dip_tolerance: 0.1\ngps_bias_estimation: true\ngps_bias_std: 3.0\nchair_gps_sensor: odom1\n"
+      "odometry_scale_estimation: true\nodometry_scale_initial_std: 0.01\nchair_gps_velocity_sensor: twist0\n"
+      "chair_gps_timeout: 5.0\nimu_latency_limit: 0.1\n");
+  EXPECT_TRUE(o.wheels.diff_drive_constraint);
+  EXPECT_TRUE(o.wheels.zero_velocity_updates);
+  EXPECT_EQ(o.wheels.zero_velocity_window_s, 1.0);
+  EXPECT_TRUE(o.gyro_bias.gyro_bias_estimation);
+  EXPECT_EQ(o.gyro_bias.gyro_bias_initial_std_radps, 0.004);
+  EXPECT_TRUE(o.compass.magnetic_disturbance_rejection);
+  EXPECT_EQ(o.compass.compass_std_floor_rad, 0.15);
+  EXPECT_EQ(o.compass.compass_correlation_length_m, 2.0);
+  EXPECT_TRUE(o.compass.magnetic_field_check);
+  EXPECT_EQ(o.compass.magnetic_field.dip_tolerance_rad, 0.1);
+  EXPECT_TRUE(o.gps.gps_bias_estimation);
+  EXPECT_EQ(o.gps.gps_bias_std_m, 3.0);
+  EXPECT_EQ(o.gps_sensor_id, 1);
+  EXPECT_TRUE(o.odometry_scale.odometry_scale_estimation);
+  EXPECT_EQ(o.odometry_scale.initial_std, 0.01);
+  EXPECT_EQ(o.gps_velocity_sensor_id, 3);
+  EXPECT_EQ(o.gps_timeout_s, 5.0);
+  EXPECT_EQ(o.imu_latency_limit_s, 0.1);
+}
+
+TEST(ChairModelParameters, AValueOutOfRangeIsRefusedByName)
+{
+  const std::vector<std::pair<std::string, std::string>> bad = {
+    { "diff_drive_lateral_velocity_variance", "0" },
+    { "zero_velocity_window", "-1" },
+    { "zero_velocity_speed_threshold", "2" },
+    { "zero_velocity_variance", "0" },
+    { "gyro_bias_initial_std", "0" },
+    { "gyro_bias_random_walk", "-1e-6" },
+    { "magnetic_disturbance_window", "0.01" },
+    { "magnetic_disturbance_threshold", "0" },
+    { "gyro_noise_density", "-1" },
+    { "compass_yaw_noise", "0" },
+    { "compass_local_deviation_std", "2" },
+    { "disturbed_yaw_std", "11" },
+    { "magnetic_disturbance_recovery", "-1" },
+    { "compass_correlation_time", "601" },
+    { "compass_std_floor", "4" },
+    { "compass_correlation_length", "-1" },
+    { "gps_bias_time_constant", "0.5" },
+    { "gps_bias_std", "-1" },
+    { "gps_white_noise_std", "0" },
+    { "gps_innovation_gate", "0.1" },
+    { "gps_latency_limit", "11" },
+    { "odometry_latency_limit", "2" },
+    { "imu_latency_limit", "2" },
+    { "odometry_scale_initial_std", "0.6" },
+    { "odometry_scale_random_walk", "1" },
+    { "odometry_yaw_rate_scale_initial_std", "0" },
+    { "magnetic_field_magnitude_tolerance", "2" },
+    { "magnetic_field_dip_tolerance", "2" },
+    { "magnetic_field_learning_time", "0" },
+    { "chair_imu_timeout", "0" },
+    { "chair_odometry_timeout", "61" },
+    { "chair_gps_timeout", "0" },
+    { "zero_velocity_updates", "3" },
+    { "gps_bias_std", "far" },
+  };
+  for (const auto& entry : bad)
+  {
+    EXPECT_EQ(refusedName(entry.first + ": " + entry.second + "\n"), entry.first) << entry.second;
+  }
+}
+
+TEST(ChairModelParameters, AnOptionWithoutWhatItNeedsIsRefusedByName)
+{
+  EXPECT_EQ(refusedName("chair_magnetic_field_topic: imu/mag\n"), "chair_magnetic_field_topic");
+  EXPECT_EQ(refusedName("gps_bias_estimation: true\n"), "chair_gps_sensor");
+  EXPECT_EQ(refusedName("gps_bias_estimation: true\nchair_gps_sensor: odom7\n"), "chair_gps_sensor");
+  EXPECT_EQ(refusedName("chair_gps_velocity_sensor: twist0\n"), "chair_gps_velocity_sensor");
+  EXPECT_EQ(refusedName("zero_velocity_updates: true\nchair_odometry_sensor: odom5\n"), "chair_odometry_sensor");
+  EXPECT_EQ(refusedName("diff_drive_constraint: true\nsmooth_lagged_data: true\n"), "smooth_lagged_data");
+  EXPECT_EQ(refusedName("gps_bias_estimation: true\nchair_gps_sensor: odom1\n"), "(accepted)");
+}
