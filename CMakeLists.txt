@@ -41,7 +41,8 @@ generate_messages(DEPENDENCIES geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_navsat
+  LIBRARIES ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_navsat ${PROJECT_NAME}_conversion
+            ${PROJECT_NAME}_loop
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs rosbag roscpp rosgraph_msgs rospy
                  sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_msgs tf2_ros topic_tools
   DEPENDS EIGEN3 GeographicLib
@@ -83,17 +84,22 @@ add_library(${PROJECT_NAME}_chair
 )
 target_link_libraries(${PROJECT_NAME}_chair ${PROJECT_NAME}_filter)
 
+# ROS-free: sensor readings (Eigen types in known frames) into filter measurements (REP-103/145 frames).
+add_library(${PROJECT_NAME}_conversion src/conversion/measurement_conversion.cpp)
+target_link_libraries(${PROJECT_NAME}_conversion ${PROJECT_NAME}_filter)
+
+# ROS-free: how long the event loop sleeps between filter cycles.
+add_library(${PROJECT_NAME}_loop src/loop/cycle_sleep_policy.cpp)
+
 # ROS wrapper pieces shared by the node and its tests.
 add_library(${PROJECT_NAME}_ros
   src/ros/chair_model_parameters.cpp
-  src/ros/cycle_sleep_policy.cpp
   src/ros/ekf_diagnostics.cpp
   src/ros/ekf_engine.cpp
   src/ros/ekf_node.cpp
   src/ros/ekf_parameters.cpp
   src/ros/filter_host_parameters.cpp
   src/ros/filter_output.cpp
-  src/ros/measurement_conversion.cpp
   src/ros/network_thread_clock.cpp
   src/ros/network_thread_cycles.cpp
   src/ros/parameter_reading.cpp
@@ -103,7 +109,8 @@ add_library(${PROJECT_NAME}_ros
   src/ros/yaml_parameters.cpp
 )
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_chair ${PROJECT_NAME}_filter ${catkin_LIBRARIES}
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_chair ${PROJECT_NAME}_conversion ${PROJECT_NAME}_loop
+                      ${PROJECT_NAME}_filter ${catkin_LIBRARIES}
                       ${YAML_CPP_LIBRARIES})
 
 add_executable(ekf_node src/nodes/ekf_node.cpp)
@@ -129,7 +136,7 @@ add_executable(ekf_offline src/nodes/ekf_offline.cpp)
 target_link_libraries(ekf_offline ${PROJECT_NAME}_offline)
 
 install(TARGETS ekf_node ekf_offline navsat_transform_node filter_host ${PROJECT_NAME}_filter ${PROJECT_NAME}_chair ${PROJECT_NAME}_ros ${PROJECT_NAME}_navsat
-  ${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_offline
+  ${PROJECT_NAME}_navsat_ros ${PROJECT_NAME}_offline ${PROJECT_NAME}_conversion ${PROJECT_NAME}_loop
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -161,7 +168,7 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
   catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
-  target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_ros gtest_main)
+  target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_conversion gtest_main)
   catkin_add_gtest(test_parameter_source test/gtest/test_parameter_source.cpp
                    test/gtest/test_chair_model_parameters.cpp)
   target_link_libraries(test_parameter_source ${PROJECT_NAME}_ros gtest_main)
@@ -169,7 +176,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_filter_host_parameters test/gtest/test_filter_host_parameters.cpp)
   target_link_libraries(test_filter_host_parameters ${PROJECT_NAME}_ros gtest_main)
   catkin_add_gtest(test_cycle_sleep_policy test/gtest/test_cycle_sleep_policy.cpp)
-  target_link_libraries(test_cycle_sleep_policy ${PROJECT_NAME}_ros gtest_main)
+  target_link_libraries(test_cycle_sleep_policy ${PROJECT_NAME}_loop gtest_main)
   catkin_add_gtest(test_network_thread_clock test/gtest/test_network_thread_clock.cpp)
   target_link_libraries(test_network_thread_clock ${PROJECT_NAME}_ros gtest_main)
 

@@ -10,6 +10,8 @@ namespace wheelchair_localization
 {
 namespace ros_interface
 {
+using conversion::poseVector;
+using conversion::rotateCovariance;
 
 EkfEngine::EkfEngine(const EkfNodeParameters& parameters, std::shared_ptr<TransformLookup> transforms)
   : parameters_(parameters)

@@ -2,12 +2,13 @@
 
 #include <tf2_eigen/tf2_eigen.h>
 
-#include "wheelchair_localization/ros/measurement_conversion.h"
+#include "wheelchair_localization/conversion/measurement_conversion.h"
 
 namespace wheelchair_localization
 {
 namespace ros_interface
 {
+using conversion::quaternionFromRpy;
 namespace
 {
 

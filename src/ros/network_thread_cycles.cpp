@@ -10,6 +10,7 @@ namespace wheelchair_localization
 {
 namespace ros_interface
 {
+using loop::TickSeen;
 
 namespace
 {
@@ -38,7 +39,7 @@ void NetworkThreadCycles::add(double frequency_hz, Cycle cycle)
   if (!sleep_policy_ || period_s < sleep_policy_->periodS())
   {
     lead_ = nodes_.size() - 1;
-    sleep_policy_.reset(new CycleSleepPolicy(period_s, kMaximumSleepS));
+    sleep_policy_.reset(new loop::CycleSleepPolicy(period_s, kMaximumSleepS));
   }
 }
 

@@ -9,6 +9,15 @@ namespace wheelchair_localization
 {
 namespace ros_interface
 {
+using conversion::Matrix6d;
+using conversion::PoseSensorState;
+using conversion::poseVector;
+using conversion::quaternionFromRpy;
+using conversion::removeGravity;
+using conversion::rotateCovariance;
+using conversion::twistInBaseFrame;
+using conversion::Vector6d;
+
 namespace
 {
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "wheelchair_localization/ros/cycle_sleep_policy.h"
+#include "wheelchair_localization/loop/cycle_sleep_policy.h"
 
-using wheelchair_localization::ros_interface::CycleSleepPolicy;
-using wheelchair_localization::ros_interface::TickSeen;
+using wheelchair_localization::loop::CycleSleepPolicy;
+using wheelchair_localization::loop::TickSeen;
 
 namespace
 {

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "wheelchair_localization/ros/measurement_conversion.h"
+#include "wheelchair_localization/conversion/measurement_conversion.h"
 
 using namespace wheelchair_localization;
-using namespace wheelchair_localization::ros_interface;
+using namespace wheelchair_localization::conversion;
 
 TEST(MeasurementConversion, PoseVectorRoundTripsRpy)
 {

@@ -34,8 +34,8 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include "wheelchair_localization/loop/cycle_sleep_policy.h"
 #include "wheelchair_localization/ros/cycle_schedule.h"
-#include "wheelchair_localization/ros/cycle_sleep_policy.h"
 #include "wheelchair_localization/ros/network_thread_clock.h"
 
 namespace wheelchair_localization
@@ -75,11 +75,11 @@ private:
   ros::CallbackQueue queue_;
   std::vector<NodeCycles> nodes_;
   std::size_t lead_ = 0;  // the node with the shortest period: the sleep under simulated time follows it
-  std::unique_ptr<CycleSleepPolicy> sleep_policy_;  // for the lead's period
+  std::unique_ptr<loop::CycleSleepPolicy> sleep_policy_;  // for the lead's period
   std::function<void()> after_cycles_;
-  std::unique_ptr<NetworkThreadClock> clock_;     // under simulated time only
-  ros::WallTime sleep_until_;                     // under simulated time: the sleep after a cycle
-  TickSeen tick_seen_ = TickSeen::kWithoutSleep;  // how the next due tick is being looked for
+  std::unique_ptr<NetworkThreadClock> clock_;                 // under simulated time only
+  ros::WallTime sleep_until_;                                 // under simulated time: the sleep after a cycle
+  loop::TickSeen tick_seen_ = loop::TickSeen::kWithoutSleep;  // how the next due tick is being looked for
 };
 
 }  // namespace ros_interface

@@ -23,7 +23,7 @@
 
 #include "wheelchair_localization/filter/ekf.h"
 #include "wheelchair_localization/ros/ekf_parameters.h"
-#include "wheelchair_localization/ros/measurement_conversion.h"
+#include "wheelchair_localization/conversion/measurement_conversion.h"
 #include "wheelchair_localization/ros/transform_lookup.h"
 
 namespace wheelchair_localization
@@ -110,7 +110,7 @@ private:
   TransformLookup& transforms_;
   const filter::Ekf& ekf_;
   Sink sink_;
-  PoseSensorState pose_state_;
+  conversion::PoseSensorState pose_state_;
   std::uint64_t messages_ = 0;
   std::uint64_t dropped_no_transform_ = 0;
   ros::Time last_message_time_;

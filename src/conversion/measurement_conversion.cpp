@@ -1,10 +1,10 @@
-#include "wheelchair_localization/ros/measurement_conversion.h"
+#include "wheelchair_localization/conversion/measurement_conversion.h"
 
 #include <cmath>
 
 namespace wheelchair_localization
 {
-namespace ros_interface
+namespace conversion
 {
 
 Vector6d poseVector(const Eigen::Isometry3d& pose)
@@ -82,5 +82,5 @@ bool PoseSensorState::differentiate(double time_s, const Eigen::Isometry3d& pose
   return have_delta;
 }
 
-}  // namespace ros_interface
+}  // namespace conversion
 }  // namespace wheelchair_localization

@@ -2,8 +2,8 @@
 // measurements in the state's frames: pose of base_link in the world frame,
 // twist and acceleration of base_link in base_link. No ROS here: the
 // subscribers extract Eigen types from messages and tf, this does the math.
-#ifndef WHEELCHAIR_LOCALIZATION_ROS_MEASUREMENT_CONVERSION_H
-#define WHEELCHAIR_LOCALIZATION_ROS_MEASUREMENT_CONVERSION_H
+#ifndef WHEELCHAIR_LOCALIZATION_CONVERSION_MEASUREMENT_CONVERSION_H
+#define WHEELCHAIR_LOCALIZATION_CONVERSION_MEASUREMENT_CONVERSION_H
 
 #include <vector>
 
@@ -13,7 +13,7 @@
 
 namespace wheelchair_localization
 {
-namespace ros_interface
+namespace conversion
 {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
@@ -60,7 +60,7 @@ private:
   Matrix6d previous_covariance_ = Matrix6d::Zero();
 };
 
-}  // namespace ros_interface
+}  // namespace conversion
 }  // namespace wheelchair_localization
 
-#endif  // WHEELCHAIR_LOCALIZATION_ROS_MEASUREMENT_CONVERSION_H
+#endif  // WHEELCHAIR_LOCALIZATION_CONVERSION_MEASUREMENT_CONVERSION_H

@@ -4,15 +4,15 @@
 // socket buffers and the next wake-up reads them all in one batch. A wake-up is
 // most of what a message costs, so this is most of the node's CPU budget.
 // ROS-free: times are plain seconds, so the policy is unit-tested on its own.
-#ifndef WHEELCHAIR_LOCALIZATION_ROS_CYCLE_SLEEP_POLICY_H
-#define WHEELCHAIR_LOCALIZATION_ROS_CYCLE_SLEEP_POLICY_H
+#ifndef WHEELCHAIR_LOCALIZATION_LOOP_CYCLE_SLEEP_POLICY_H
+#define WHEELCHAIR_LOCALIZATION_LOOP_CYCLE_SLEEP_POLICY_H
 
 #include <cstddef>
 #include <deque>
 
 namespace wheelchair_localization
 {
-namespace ros_interface
+namespace loop
 {
 
 // Under simulated time, how the tick that made a cycle due was found.
@@ -79,7 +79,7 @@ private:
   bool probe_again_ = false;
 };
 
-}  // namespace ros_interface
+}  // namespace loop
 }  // namespace wheelchair_localization
 
-#endif  // WHEELCHAIR_LOCALIZATION_ROS_CYCLE_SLEEP_POLICY_H
+#endif  // WHEELCHAIR_LOCALIZATION_LOOP_CYCLE_SLEEP_POLICY_H

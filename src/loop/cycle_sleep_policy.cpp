@@ -1,11 +1,11 @@
-#include "wheelchair_localization/ros/cycle_sleep_policy.h"
+#include "wheelchair_localization/loop/cycle_sleep_policy.h"
 
 #include <algorithm>
 #include <stdexcept>
 
 namespace wheelchair_localization
 {
-namespace ros_interface
+namespace loop
 {
 
 namespace
@@ -134,5 +134,5 @@ double CycleSleepPolicy::wakeBeforeTick(double next_due_s, double wall_now_s)
   return std::min(wall_now_s + maximum_sleep_s_, std::max(wall_now_s, wake_s));
 }
 
-}  // namespace ros_interface
+}  // namespace loop
 }  // namespace wheelchair_localization
