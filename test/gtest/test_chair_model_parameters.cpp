@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "parameter_test_support.h"
 #include "wheelchair_localization/ros/ekf_parameters.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 #include "wheelchair_localization/ros/yaml_parameters.h"
@@ -40,15 +41,7 @@ chair::ChairModelOptions load(const std::string& yaml)
 
 std::string refusedName(const std::string& yaml)
 {
-  try
-  {
-    load(yaml);
-  }
-  catch (const wl::ParameterError& error)
-  {
-    return error.name();
-  }
-  return "(accepted)";
+  return wheelchair_localization::parameter_test::refusedParameter([&] { load(yaml); });
 }
 
 }  // namespace
@@ -58,41 +51,41 @@ TEST(ChairModelParameters, EachDefaultIsItsOptionsStruct)
   const chair::ChairModelOptions loaded = load("");
   const chair::ChairModelOptions defaults;
   EXPECT_FALSE(loaded.any());
-  EXPECT_EQ(loaded.wheels.lateral_velocity_variance, defaults.wheels.lateral_velocity_variance);
-  EXPECT_EQ(loaded.wheels.zero_velocity_window_s, defaults.wheels.zero_velocity_window_s);
-  EXPECT_EQ(loaded.wheels.zero_velocity_speed_mps, defaults.wheels.zero_velocity_speed_mps);
-  EXPECT_EQ(loaded.wheels.zero_velocity_yaw_rate_radps, defaults.wheels.zero_velocity_yaw_rate_radps);
-  EXPECT_EQ(loaded.wheels.zero_velocity_variance, defaults.wheels.zero_velocity_variance);
-  EXPECT_EQ(loaded.gyro_bias.gyro_bias_initial_std_radps, defaults.gyro_bias.gyro_bias_initial_std_radps);
-  EXPECT_EQ(loaded.gyro_bias.gyro_bias_random_walk, defaults.gyro_bias.gyro_bias_random_walk);
-  const chair::CompassOptions& compass = loaded.compass;
-  EXPECT_EQ(compass.magnetic_disturbance_window_s, defaults.compass.magnetic_disturbance_window_s);
-  EXPECT_EQ(compass.magnetic_disturbance_threshold, defaults.compass.magnetic_disturbance_threshold);
-  EXPECT_EQ(compass.magnetic_disturbance_recovery_s, defaults.compass.magnetic_disturbance_recovery_s);
-  EXPECT_EQ(compass.gyro_noise_density, defaults.compass.gyro_noise_density);
-  EXPECT_EQ(compass.compass_yaw_noise_rad, defaults.compass.compass_yaw_noise_rad);
-  EXPECT_EQ(compass.compass_local_deviation_std_rad, defaults.compass.compass_local_deviation_std_rad);
-  EXPECT_EQ(compass.disturbed_yaw_std_rad, defaults.compass.disturbed_yaw_std_rad);
-  EXPECT_EQ(compass.compass_correlation_time_s, defaults.compass.compass_correlation_time_s);
-  EXPECT_EQ(compass.compass_correlation_length_m, defaults.compass.compass_correlation_length_m);
-  EXPECT_EQ(compass.compass_std_floor_rad, defaults.compass.compass_std_floor_rad);
-  EXPECT_EQ(compass.magnetic_field.magnitude_tolerance, defaults.compass.magnetic_field.magnitude_tolerance);
-  EXPECT_EQ(compass.magnetic_field.dip_tolerance_rad, defaults.compass.magnetic_field.dip_tolerance_rad);
-  EXPECT_EQ(compass.magnetic_field.learning_time_s, defaults.compass.magnetic_field.learning_time_s);
-  EXPECT_EQ(loaded.gps.gps_bias_time_constant_s, defaults.gps.gps_bias_time_constant_s);
-  EXPECT_EQ(loaded.gps.gps_bias_std_m, defaults.gps.gps_bias_std_m);
-  EXPECT_EQ(loaded.gps.gps_white_noise_std_m, defaults.gps.gps_white_noise_std_m);
-  EXPECT_EQ(loaded.gps.gps_innovation_gate_sigma, defaults.gps.gps_innovation_gate_sigma);
-  EXPECT_EQ(loaded.odometry_scale.initial_std, defaults.odometry_scale.initial_std);
-  EXPECT_EQ(loaded.odometry_scale.random_walk_per_sqrt_s, defaults.odometry_scale.random_walk_per_sqrt_s);
-  EXPECT_EQ(loaded.odometry_scale.odometry_yaw_rate_scale_initial_std,
-            defaults.odometry_scale.odometry_yaw_rate_scale_initial_std);
-  EXPECT_EQ(loaded.gps_latency_limit_s, defaults.gps_latency_limit_s);
-  EXPECT_EQ(loaded.odometry_latency_limit_s, defaults.odometry_latency_limit_s);
-  EXPECT_EQ(loaded.imu_latency_limit_s, defaults.imu_latency_limit_s);
-  EXPECT_EQ(loaded.imu_timeout_s, defaults.imu_timeout_s);
-  EXPECT_EQ(loaded.odometry_timeout_s, defaults.odometry_timeout_s);
-  EXPECT_EQ(loaded.gps_timeout_s, defaults.gps_timeout_s);
+#define EXPECT_DEFAULT(member) EXPECT_EQ(loaded.member, defaults.member) << #member
+  EXPECT_DEFAULT(wheels.lateral_velocity_variance);
+  EXPECT_DEFAULT(wheels.zero_velocity_window_s);
+  EXPECT_DEFAULT(wheels.zero_velocity_speed_mps);
+  EXPECT_DEFAULT(wheels.zero_velocity_yaw_rate_radps);
+  EXPECT_DEFAULT(wheels.zero_velocity_variance);
+  EXPECT_DEFAULT(gyro_bias.gyro_bias_initial_std_radps);
+  EXPECT_DEFAULT(gyro_bias.gyro_bias_random_walk);
+  EXPECT_DEFAULT(compass.magnetic_disturbance_window_s);
+  EXPECT_DEFAULT(compass.magnetic_disturbance_threshold);
+  EXPECT_DEFAULT(compass.magnetic_disturbance_recovery_s);
+  EXPECT_DEFAULT(compass.gyro_noise_density);
+  EXPECT_DEFAULT(compass.compass_yaw_noise_rad);
+  EXPECT_DEFAULT(compass.compass_local_deviation_std_rad);
+  EXPECT_DEFAULT(compass.disturbed_yaw_std_rad);
+  EXPECT_DEFAULT(compass.compass_correlation_time_s);
+  EXPECT_DEFAULT(compass.compass_correlation_length_m);
+  EXPECT_DEFAULT(compass.compass_std_floor_rad);
+  EXPECT_DEFAULT(compass.magnetic_field.magnitude_tolerance);
+  EXPECT_DEFAULT(compass.magnetic_field.dip_tolerance_rad);
+  EXPECT_DEFAULT(compass.magnetic_field.learning_time_s);
+  EXPECT_DEFAULT(gps.gps_bias_time_constant_s);
+  EXPECT_DEFAULT(gps.gps_bias_std_m);
+  EXPECT_DEFAULT(gps.gps_white_noise_std_m);
+  EXPECT_DEFAULT(gps.gps_innovation_gate_sigma);
+  EXPECT_DEFAULT(odometry_scale.initial_std);
+  EXPECT_DEFAULT(odometry_scale.random_walk_per_sqrt_s);
+  EXPECT_DEFAULT(odometry_scale.odometry_yaw_rate_scale_initial_std);
+  EXPECT_DEFAULT(gps_latency_limit_s);
+  EXPECT_DEFAULT(odometry_latency_limit_s);
+  EXPECT_DEFAULT(imu_latency_limit_s);
+  EXPECT_DEFAULT(imu_timeout_s);
+  EXPECT_DEFAULT(odometry_timeout_s);
+  EXPECT_DEFAULT(gps_timeout_s);
+#undef EXPECT_DEFAULT
   EXPECT_EQ(loaded.odometry_sensor_id, 0);  // chair_odometry_sensor: odom0
   EXPECT_EQ(loaded.imu_sensor_id, 2);       // chair_imu_sensor: imu0, after odom0 and odom1
   EXPECT_EQ(loaded.gps_sensor_id, -1);
@@ -180,5 +173,5 @@ TEST(ChairModelParameters, AnOptionWithoutWhatItNeedsIsRefusedByName)
   EXPECT_EQ(refusedName("chair_gps_velocity_sensor: twist0\n"), "chair_gps_velocity_sensor");
   EXPECT_EQ(refusedName("zero_velocity_updates: true\nchair_odometry_sensor: odom5\n"), "chair_odometry_sensor");
   EXPECT_EQ(refusedName("diff_drive_constraint: true\nsmooth_lagged_data: true\n"), "smooth_lagged_data");
-  EXPECT_EQ(refusedName("gps_bias_estimation: true\nchair_gps_sensor: odom1\n"), "(accepted)");
+  EXPECT_EQ(refusedName("gps_bias_estimation: true\nchair_gps_sensor: odom1\n"), "");
 }

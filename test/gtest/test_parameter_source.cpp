@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "parameter_test_support.h"
 #include "wheelchair_localization/ros/ekf_parameters.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 #include "wheelchair_localization/ros/yaml_parameters.h"
@@ -34,15 +35,7 @@ wl::EkfNodeParameters load(const std::string& yaml, std::vector<std::string>* ig
 
 std::string parameterErrorName(const std::string& yaml)
 {
-  try
-  {
-    load(yaml);
-  }
-  catch (const wl::ParameterError& error)
-  {
-    return error.name();
-  }
-  return "";
+  return wheelchair_localization::parameter_test::refusedParameter([&] { load(yaml); });
 }
 
 }  // namespace
