@@ -19,7 +19,18 @@ import re
 import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..'))
-CHAIR_HEADERS = os.path.join(ROOT, 'include', 'wheelchair_localization', 'chair')
+_SOURCES = os.path.join(ROOT, 'src', 'ros')
+_HEADERS = os.path.join(ROOT, 'include', 'wheelchair_localization')
+_CHAIR_HEADERS = sorted(os.path.join(_HEADERS, 'chair', name) for name in os.listdir(os.path.join(_HEADERS, 'chair')))
+# Each C++ loader, and the headers whose structs' member initialisers are its defaults.
+LOADERS = {
+    'ekf_node': (os.path.join(_SOURCES, 'ekf_parameters.cpp'),
+                 [os.path.join(_HEADERS, 'ros', 'ekf_parameters.h'),
+                  os.path.join(_HEADERS, 'filter', 'process_noise.h')]),
+    'wheelchair_model': (os.path.join(_SOURCES, 'chair_model_parameters.cpp'), _CHAIR_HEADERS),
+    'navsat_transform_node': (os.path.join(_SOURCES, 'navsat_parameters.cpp'),
+                              [os.path.join(_HEADERS, 'ros', 'navsat_parameters.h')]),
+}
 BEGIN = '<!-- BEGIN GENERATED parameters: %s (tools/parameter_tables.py) -->'
 END = '<!-- END GENERATED parameters: %s -->'
 
@@ -27,7 +38,7 @@ END = '<!-- END GENERATED parameters: %s -->'
 NAMED_VALUES = {
     'kInf': 'inf', 'inf': 'inf', '-kInf': '-inf', 'max': 'max double', 'M_PI': 'pi', '-M_PI': '-pi',
     '2.0 * M_PI': '2 pi', '-2.0 * M_PI': '-2 pi', '1.0 / p.frequency_hz': '1 / frequency',
-    'p.odom_frame': 'odom_frame',
+    'p.odom_frame': 'odom_frame', 'std::numeric_limits<double>::max()': 'max double',
 }
 
 
@@ -36,13 +47,15 @@ def read(path):
         return source.read()
 
 
-def member_initialisers():
-    """Member name -> its initialiser, over the wheelchair model's options headers."""
+def member_initialisers(headers):
+    """Member name -> its initialiser, over the headers of the structs a loader fills."""
     values = {}
-    for name in sorted(os.listdir(CHAIR_HEADERS)):
-        header = read(os.path.join(CHAIR_HEADERS, name))
-        for member, value in re.findall(r'\b(?:double|bool|int) (\w+) = ([^;]+);', header):
+    for header in headers:
+        text = read(header)
+        for member, value in re.findall(r'\b(?:double|bool|int|std::string) (\w+) = ([^;]+);', text):
             values.setdefault(member, value.strip())
+        for member in re.findall(r'\bstd::string (\w+);', text):
+            values.setdefault(member, '""')  # an empty string
     return values
 
 
@@ -68,11 +81,15 @@ def call_arguments(text, start):
     raise ValueError('unbalanced call at %d' % start)
 
 
-def shown(expression, initialisers):
+def shown(expression, initialisers, target=None):
+    """How a default (or bound) expression reads in the docs; `target` is the member the loader assigns, whose
+    own initialiser an expression naming it stands for."""
     expression = ' '.join(expression.split())
+    member = expression.split('.')[-1]
+    if '.' in expression and member == target and member in initialisers:
+        return shown(initialisers[member], initialisers)
     if expression in NAMED_VALUES:
         return NAMED_VALUES[expression]
-    member = expression.split('.')[-1]
     if '.' in expression and member in initialisers:
         return shown(initialisers[member], initialisers)
     if re.match(r'^"[^"]*"$', expression):
@@ -80,13 +97,17 @@ def shown(expression, initialisers):
     return expression
 
 
-def cpp_rows(path, sensor_prefix='<sensor>'):
-    """(name, type, default, accepted) of every parameter a C++ loader reads."""
-    text, initialisers = read(path), member_initialisers()
+def cpp_rows(path, headers, sensor_prefix='<sensor>'):
+    """(name, type, default, accepted) of every parameter a C++ loader reads; `headers` hold the structs whose
+    member initialisers are its defaults."""
+    text, initialisers = read(path), member_initialisers(headers)
     rows = []
     for match in re.finditer(r'\bread(Double|Bool|String|Int|DoubleList|BoolList|StateMatrix)\(source,', text):
         kind = match.group(1)
         arguments = call_arguments(text, match.end() - len('source,') - 1)
+        statement = re.split(r'[;{}]', text[:match.start()])[-1]
+        assigned = re.search(r'([\w.]+)\s*=\s*$', statement)
+        target = assigned.group(1).split('.')[-1] if assigned else None
         name_expression = arguments[1]
         name_match = re.match(r'^(?:n \+ )?"(\w+)"$', name_expression)
         if not name_match:
@@ -95,13 +116,13 @@ def cpp_rows(path, sensor_prefix='<sensor>'):
             continue
         name = (sensor_prefix if name_expression.startswith('n + ') else '') + name_match.group(1)
         if kind in ('Double', 'Int'):
-            default = shown(arguments[2], initialisers)
+            default = shown(arguments[2], initialisers, target)
             accepted = '[%s, %s]' % (shown(arguments[3], initialisers), shown(arguments[4], initialisers))
             rows.append((name, 'double' if kind == 'Double' else 'int', default, accepted))
         elif kind == 'Bool':
-            rows.append((name, 'bool', shown(arguments[2], initialisers), 'true, false'))
+            rows.append((name, 'bool', shown(arguments[2], initialisers, target), 'true, false'))
         elif kind == 'String':
-            rows.append((name, 'string', shown(arguments[2], initialisers), 'a string'))
+            rows.append((name, 'string', shown(arguments[2], initialisers, target), 'a string'))
         elif kind == 'BoolList':
             rows.append((name, 'bool list', '(required)', '15 booleans'))
         elif kind == 'StateMatrix':
@@ -174,13 +195,11 @@ def markdown(rows):
 
 def tables():
     """page -> [(table name, markdown)]."""
-    ros = os.path.join(ROOT, 'src', 'ros')
     return {
-        'ekf_node.md': [('ekf_node', markdown(cpp_rows(os.path.join(ros, 'ekf_parameters.cpp'))))],
-        'wheelchair_model.md': [('wheelchair_model',
-                                 markdown(cpp_rows(os.path.join(ros, 'chair_model_parameters.cpp'))))],
+        'ekf_node.md': [('ekf_node', markdown(cpp_rows(*LOADERS['ekf_node'])))],
+        'wheelchair_model.md': [('wheelchair_model', markdown(cpp_rows(*LOADERS['wheelchair_model'])))],
         'navsat_transform_node.md': [('navsat_transform_node',
-                                      markdown(cpp_rows(os.path.join(ros, 'navsat_parameters.cpp'))))],
+                                      markdown(cpp_rows(*LOADERS['navsat_transform_node'])))],
         'drivers.md': [('encoder_odometry', markdown(driver_rows('encoder_odometry_node'))),
                        ('orientus_driver', markdown(driver_rows('orientus_node'))),
                        ('nmea_gps_driver', markdown(driver_rows('nmea_gps_node')))],

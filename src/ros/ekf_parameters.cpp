@@ -87,7 +87,7 @@ void readSensor(const ParameterSource& source, SensorType type, int index, Senso
   sensor.type = type;
   sensor.name = std::string(sensorPrefix(type)) + std::to_string(index);
   const std::string& n = sensor.name;
-  sensor.topic = readString(source, n, "");
+  sensor.topic = readString(source, n, sensor.topic);
   if (sensor.topic.empty())
   {
     throw ParameterError(n, "must name a topic");
@@ -103,16 +103,19 @@ void readSensor(const ParameterSource& source, SensorType type, int index, Senso
   {
     sensor.update_vector[i] = config[i];
   }
-  sensor.differential = readBool(source, n + "_differential", false);
-  sensor.relative = readBool(source, n + "_relative", false);
-  sensor.queue_size = readInt(source, n + "_queue_size", 1, 1, 100000);
-  sensor.nodelay = readBool(source, n + "_nodelay", false);
+  sensor.differential = readBool(source, n + "_differential", sensor.differential);
+  sensor.relative = readBool(source, n + "_relative", sensor.relative);
+  sensor.queue_size = readInt(source, n + "_queue_size", sensor.queue_size, 1, 100000);
+  sensor.nodelay = readBool(source, n + "_nodelay", sensor.nodelay);
   const double max = std::numeric_limits<double>::max();
-  sensor.pose_rejection_threshold = readDouble(source, n + "_pose_rejection_threshold", max, 0.0, max);
-  sensor.twist_rejection_threshold = readDouble(source, n + "_twist_rejection_threshold", max, 0.0, max);
-  sensor.linear_acceleration_rejection_threshold =
-      readDouble(source, n + "_linear_acceleration_rejection_threshold", max, 0.0, max);
-  sensor.remove_gravitational_acceleration = readBool(source, n + "_remove_gravitational_acceleration", false);
+  sensor.pose_rejection_threshold =
+      readDouble(source, n + "_pose_rejection_threshold", sensor.pose_rejection_threshold, 0.0, max);
+  sensor.twist_rejection_threshold =
+      readDouble(source, n + "_twist_rejection_threshold", sensor.twist_rejection_threshold, 0.0, max);
+  sensor.linear_acceleration_rejection_threshold = readDouble(source, n + "_linear_acceleration_rejection_threshold",
+                                                              sensor.linear_acceleration_rejection_threshold, 0.0, max);
+  sensor.remove_gravitational_acceleration =
+      readBool(source, n + "_remove_gravitational_acceleration", sensor.remove_gravitational_acceleration);
   if (sensor.differential && sensor.relative)
   {
     throw ParameterError(n + "_differential", "and " + n + "_relative cannot both be true");
@@ -215,24 +218,25 @@ EkfNodeParameters loadEkfNodeParameters(const ParameterSource& all, std::vector<
 {
   const RecordingParameterSource source(all);
   EkfNodeParameters p;
-  p.frequency_hz = readDouble(source, "frequency", 30.0, 1e-3, 10000.0);
+  p.frequency_hz = readDouble(source, "frequency", p.frequency_hz, 1e-3, 10000.0);
   p.sensor_timeout_s = readDouble(source, "sensor_timeout", 1.0 / p.frequency_hz, 0.0, kInf);
-  p.two_d_mode = readBool(source, "two_d_mode", false);
-  p.transform_time_offset_s = readDouble(source, "transform_time_offset", 0.0, -kInf, kInf);
-  p.transform_timeout_s = readDouble(source, "transform_timeout", 0.0, 0.0, kInf);
-  p.print_diagnostics = readBool(source, "print_diagnostics", true);
-  p.publish_tf = readBool(source, "publish_tf", true);
-  p.publish_acceleration = readBool(source, "publish_acceleration", false);
-  p.predict_to_current_time = readBool(source, "predict_to_current_time", false);
-  p.disabled_at_startup = readBool(source, "disabled_at_startup", false);
-  p.reset_on_time_jump = readBool(source, "reset_on_time_jump", false);
-  p.smooth_lagged_data = readBool(source, "smooth_lagged_data", false);
-  p.history_length_s = readDouble(source, "history_length", 0.0, 0.0, 3600.0);
-  p.gravitational_acceleration_mps2 = readDouble(source, "gravitational_acceleration", 9.80665, 0.0, 100.0);
+  p.two_d_mode = readBool(source, "two_d_mode", p.two_d_mode);
+  p.transform_time_offset_s = readDouble(source, "transform_time_offset", p.transform_time_offset_s, -kInf, kInf);
+  p.transform_timeout_s = readDouble(source, "transform_timeout", p.transform_timeout_s, 0.0, kInf);
+  p.print_diagnostics = readBool(source, "print_diagnostics", p.print_diagnostics);
+  p.publish_tf = readBool(source, "publish_tf", p.publish_tf);
+  p.publish_acceleration = readBool(source, "publish_acceleration", p.publish_acceleration);
+  p.predict_to_current_time = readBool(source, "predict_to_current_time", p.predict_to_current_time);
+  p.disabled_at_startup = readBool(source, "disabled_at_startup", p.disabled_at_startup);
+  p.reset_on_time_jump = readBool(source, "reset_on_time_jump", p.reset_on_time_jump);
+  p.smooth_lagged_data = readBool(source, "smooth_lagged_data", p.smooth_lagged_data);
+  p.history_length_s = readDouble(source, "history_length", p.history_length_s, 0.0, 3600.0);
+  p.gravitational_acceleration_mps2 =
+      readDouble(source, "gravitational_acceleration", p.gravitational_acceleration_mps2, 0.0, 100.0);
 
-  p.map_frame = readString(source, "map_frame", "map");
-  p.odom_frame = readString(source, "odom_frame", "odom");
-  p.base_link_frame = readString(source, "base_link_frame", "base_link");
+  p.map_frame = readString(source, "map_frame", p.map_frame);
+  p.odom_frame = readString(source, "odom_frame", p.odom_frame);
+  p.base_link_frame = readString(source, "base_link_frame", p.base_link_frame);
   p.world_frame = readString(source, "world_frame", p.odom_frame);
   const std::pair<const char*, const std::string*> frames[] = { { "map_frame", &p.map_frame },
                                                                 { "odom_frame", &p.odom_frame },
@@ -258,7 +262,7 @@ EkfNodeParameters loadEkfNodeParameters(const ParameterSource& all, std::vector<
   p.process_noise.covariance_per_s =
       filter::StateVector(Eigen::Map<const filter::StateVector>(kDefaultProcessNoiseDiagonal)).asDiagonal();
   readStateMatrix(source, "process_noise_covariance", p.process_noise.covariance_per_s);
-  p.process_noise.use_dynamic = readBool(source, "use_dynamic_process_noise", false);
+  p.process_noise.use_dynamic = readBool(source, "use_dynamic_process_noise", p.process_noise.use_dynamic);
   p.process_noise.dynamic_covariance_per_s = p.process_noise.covariance_per_s;
   readStateMatrix(source, "dynamic_process_noise_covariance", p.process_noise.dynamic_covariance_per_s);
   p.initial_estimate_covariance = filter::StateMatrix::Identity() * kDefaultInitialVariance;
@@ -286,7 +290,7 @@ EkfNodeParameters loadEkfNodeParameters(const ParameterSource& all, std::vector<
     }
   }
   p.chair_model = loadChairModelOptions(source, p.sensors, p.smooth_lagged_data);
-  p.chair_magnetic_field_topic = readString(source, "chair_magnetic_field_topic", "");
+  p.chair_magnetic_field_topic = readString(source, "chair_magnetic_field_topic", p.chair_magnetic_field_topic);
   findIgnored(source, p, ignored);
   return p;
 }

@@ -15,18 +15,20 @@ NavSatParameters loadNavSatParameters(const ParameterSource& source)
 {
   const double inf = std::numeric_limits<double>::infinity();
   NavSatParameters p;
-  p.frequency_hz = readDouble(source, "frequency", 10.0, 1e-3, 1000.0);
-  p.delay_s = readDouble(source, "delay", 0.0, 0.0, 3600.0);
-  p.magnetic_declination_rad = readDouble(source, "magnetic_declination_radians", 0.0, -M_PI, M_PI);
-  p.yaw_offset_rad = readDouble(source, "yaw_offset", 0.0, -2.0 * M_PI, 2.0 * M_PI);
-  p.zero_altitude = readBool(source, "zero_altitude", false);
-  p.broadcast_utm_transform = readBool(source, "broadcast_utm_transform", false);
-  p.broadcast_utm_transform_as_parent_frame = readBool(source, "broadcast_utm_transform_as_parent_frame", false);
-  p.publish_filtered_gps = readBool(source, "publish_filtered_gps", false);
-  p.use_odometry_yaw = readBool(source, "use_odometry_yaw", false);
-  p.wait_for_datum = readBool(source, "wait_for_datum", false);
-  p.transform_timeout_s = readDouble(source, "transform_timeout", 0.0, 0.0, inf);
-  p.utm_frame = readString(source, "utm_frame", "utm");
+  p.frequency_hz = readDouble(source, "frequency", p.frequency_hz, 1e-3, 1000.0);
+  p.delay_s = readDouble(source, "delay", p.delay_s, 0.0, 3600.0);
+  p.magnetic_declination_rad =
+      readDouble(source, "magnetic_declination_radians", p.magnetic_declination_rad, -M_PI, M_PI);
+  p.yaw_offset_rad = readDouble(source, "yaw_offset", p.yaw_offset_rad, -2.0 * M_PI, 2.0 * M_PI);
+  p.zero_altitude = readBool(source, "zero_altitude", p.zero_altitude);
+  p.broadcast_utm_transform = readBool(source, "broadcast_utm_transform", p.broadcast_utm_transform);
+  p.broadcast_utm_transform_as_parent_frame =
+      readBool(source, "broadcast_utm_transform_as_parent_frame", p.broadcast_utm_transform_as_parent_frame);
+  p.publish_filtered_gps = readBool(source, "publish_filtered_gps", p.publish_filtered_gps);
+  p.use_odometry_yaw = readBool(source, "use_odometry_yaw", p.use_odometry_yaw);
+  p.wait_for_datum = readBool(source, "wait_for_datum", p.wait_for_datum);
+  p.transform_timeout_s = readDouble(source, "transform_timeout", p.transform_timeout_s, 0.0, inf);
+  p.utm_frame = readString(source, "utm_frame", p.utm_frame);
   if (source.has("datum"))
   {
     const std::vector<double> datum = readDoubleList(source, "datum");

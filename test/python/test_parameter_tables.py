@@ -34,10 +34,10 @@ def test_a_table_that_disagrees_with_the_code_fails_the_check(tmp_path, capsys):
 
 def test_the_tables_cover_every_parameter_a_loader_reads():
     tool = tables_tool()
-    chair = [row[0] for row in tool.cpp_rows(os.path.join(ROOT, 'src', 'ros', 'chair_model_parameters.cpp'))]
+    chair = [row[0] for row in tool.cpp_rows(*tool.LOADERS['wheelchair_model'])]
     assert len(chair) >= 45
     assert 'compass_correlation_length' in chair
-    ekf = dict((row[0], row) for row in tool.cpp_rows(os.path.join(ROOT, 'src', 'ros', 'ekf_parameters.cpp')))
+    ekf = dict((row[0], row) for row in tool.cpp_rows(*tool.LOADERS['ekf_node']))
     assert ekf['frequency'][2:] == ('30.0', '[1e-3, 10000.0]')
     assert ekf['<sensor>_config'][1] == 'bool list'
 
