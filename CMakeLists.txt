@@ -85,7 +85,7 @@ add_library(${PROJECT_NAME}_chair
 target_link_libraries(${PROJECT_NAME}_chair ${PROJECT_NAME}_filter)
 
 # ROS-free: sensor readings (Eigen types in known frames) into filter measurements (REP-103/145 frames).
-add_library(${PROJECT_NAME}_conversion src/conversion/measurement_conversion.cpp)
+add_library(${PROJECT_NAME}_conversion src/conversion/measurement_conversion.cpp src/conversion/sensor_readings.cpp)
 target_link_libraries(${PROJECT_NAME}_conversion ${PROJECT_NAME}_filter)
 
 # ROS-free: how long the event loop sleeps between filter cycles.
@@ -167,7 +167,8 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_fusion_scheduler.cpp
   )
   target_link_libraries(test_filter_core ${PROJECT_NAME}_filter gtest_main)
-  catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp)
+  catkin_add_gtest(test_measurement_conversion test/gtest/test_measurement_conversion.cpp
+                   test/gtest/test_sensor_readings.cpp)
   target_link_libraries(test_measurement_conversion ${PROJECT_NAME}_conversion gtest_main)
   catkin_add_gtest(test_parameter_source test/gtest/test_parameter_source.cpp
                    test/gtest/test_chair_model_parameters.cpp)

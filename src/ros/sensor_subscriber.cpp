@@ -10,24 +10,14 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 using conversion::Matrix6d;
-using conversion::PoseSensorState;
-using conversion::poseVector;
 using conversion::quaternionFromRpy;
-using conversion::removeGravity;
-using conversion::rotateCovariance;
-using conversion::twistInBaseFrame;
-using conversion::Vector6d;
 
 namespace
 {
 
-using filter::kAngularVelocityOffset;
-using filter::kLinearAccelerationOffset;
 using filter::kLinearVelocityOffset;
-using filter::kOrientationOffset;
 using filter::kPositionOffset;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A sensor's drops for a missing transform are logged at most this often (wall time).
 constexpr double kDropWarningInterval_s = 5.0;
 // A sensor stuck without its transform keeps at most this many messages waiting (a second at 1 kHz).
@@ -63,15 +53,20 @@ bool orientationFromMessage(const geometry_msgs::Quaternion& q, Eigen::Quaternio
   return true;
 }
 
-// The update vector restricted to state elements [first, first + count).
-filter::UpdateVector maskRange(const filter::UpdateVector& update_vector, int first, int count)
+conversion::SensorConversionOptions conversionOptions(const SensorParameters& sensor, int sensor_id,
+                                                      double gravity_mps2)
 {
-  filter::UpdateVector mask{};
-  for (int i = first; i < first + count; ++i)
-  {
-    mask[i] = update_vector[i];
-  }
-  return mask;
+  conversion::SensorConversionOptions options;
+  options.sensor_id = sensor_id;
+  options.update_vector = sensor.update_vector;
+  options.differential = sensor.differential;
+  options.relative = sensor.relative;
+  options.pose_rejection_threshold = sensor.pose_rejection_threshold;
+  options.twist_rejection_threshold = sensor.twist_rejection_threshold;
+  options.linear_acceleration_rejection_threshold = sensor.linear_acceleration_rejection_threshold;
+  options.remove_gravitational_acceleration = sensor.remove_gravitational_acceleration;
+  options.gravity_mps2 = gravity_mps2;
+  return options;
 }
 
 }  // namespace
@@ -80,13 +75,12 @@ SensorSubscriber::SensorSubscriber(const SensorParameters& sensor, int sensor_id
                                    double gravity_mps2, double transform_timeout_s, TransformLookup& transforms,
                                    const filter::Ekf& ekf, Sink sink)
   : sensor_(sensor)
-  , sensor_id_(sensor_id)
   , frames_(frames)
-  , gravity_mps2_(gravity_mps2)
   , transform_timeout_(transform_timeout_s)
   , transforms_(transforms)
   , ekf_(ekf)
   , sink_(std::move(sink))
+  , options_(conversionOptions(sensor, sensor_id, gravity_mps2))
 {}
 
 ros::Subscriber SensorSubscriber::subscribe(ros::NodeHandle& nh)
@@ -118,14 +112,7 @@ double SensorSubscriber::secondsSinceLastMessage(const ros::Time& now) const
 
 bool SensorSubscriber::wantsAny(int first, int count) const
 {
-  for (int i = first; i < first + count; ++i)
-  {
-    if (sensor_.update_vector[i])
-    {
-      return true;
-    }
-  }
-  return false;
+  return options_.wantsAny(first, count);
 }
 
 double SensorSubscriber::stampSeconds(const ros::Time& stamp)
@@ -264,55 +251,25 @@ void SensorSubscriber::onTwist(const geometry_msgs::TwistWithCovarianceStamped::
 void SensorSubscriber::handlePose(double time_s, const Eigen::Isometry3d& world_from_frame,
                                   const geometry_msgs::PoseWithCovariance& pose)
 {
+  conversion::PoseReading reading;
   Eigen::Quaterniond orientation;
-  Eigen::Isometry3d pose_world = Eigen::Isometry3d::Identity();
-  Matrix6d covariance = rotateCovariance(matrix6(pose.covariance), world_from_frame.rotation());
-  if (orientationFromMessage(pose.pose.orientation, orientation))
+  reading.valid = orientationFromMessage(pose.pose.orientation, orientation);
+  if (reading.valid)
   {
-    Eigen::Isometry3d pose_frame;
-    tf2::fromMsg(pose.pose, pose_frame);
-    pose_world = world_from_frame * pose_frame;
+    tf2::fromMsg(pose.pose, reading.pose);
   }
-  else
-  {
-    covariance.setConstant(kNaN);
-  }
-  if (sensor_.differential)
-  {
-    Vector6d twist;
-    Matrix6d twist_covariance;
-    if (pose_state_.differentiate(time_s, pose_world, covariance, twist, twist_covariance))
-    {
-      // The pose flags select which twist elements the differences measure.
-      filter::UpdateVector shifted{};
-      for (int i = 0; i < 6; ++i)
-      {
-        shifted[kLinearVelocityOffset + i] = sensor_.update_vector[kPositionOffset + i];
-      }
-      sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, twist_covariance, shifted,
-                                      sensor_.pose_rejection_threshold));
-    }
-    return;
-  }
-  if (sensor_.relative)
-  {
-    pose_world = pose_state_.makeRelative(pose_world);
-  }
-  sink_(filter::selectMeasurement(time_s, sensor_id_, kPositionOffset, poseVector(pose_world), covariance,
-                                  sensor_.update_vector, sensor_.pose_rejection_threshold));
+  reading.covariance = matrix6(pose.covariance);
+  conversion::poseMeasurements(time_s, reading, world_from_frame, options_, pose_state_, sink_);
 }
 
 void SensorSubscriber::handleTwist(double time_s, const Eigen::Isometry3d& base_from_sensor,
                                    const geometry_msgs::TwistWithCovariance& twist)
 {
-  Vector6d twist_sensor;
-  twist_sensor << twist.twist.linear.x, twist.twist.linear.y, twist.twist.linear.z, twist.twist.angular.x,
+  conversion::TwistReading reading;
+  reading.twist << twist.twist.linear.x, twist.twist.linear.y, twist.twist.linear.z, twist.twist.angular.x,
       twist.twist.angular.y, twist.twist.angular.z;
-  Vector6d twist_base;
-  Matrix6d covariance_base;
-  twistInBaseFrame(base_from_sensor, twist_sensor, matrix6(twist.covariance), twist_base, covariance_base);
-  sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist_base, covariance_base,
-                                  sensor_.update_vector, sensor_.twist_rejection_threshold));
+  reading.covariance = matrix6(twist.covariance);
+  conversion::twistMeasurements(time_s, reading, base_from_sensor, options_, sink_);
 }
 
 void SensorSubscriber::onImu(const sensor_msgs::Imu::ConstPtr& message)
@@ -328,60 +285,22 @@ bool SensorSubscriber::convertImu(const sensor_msgs::Imu& message, double time_s
   {
     return false;
   }
-  const Eigen::Matrix3d r = base_from_imu.rotation();
-  const Eigen::Quaterniond base_from_imu_q(r);
-  Eigen::Quaterniond world_from_imu;
-  const bool orientation_valid =
-      imuQuantityPresent(message.orientation_covariance) && orientationFromMessage(message.orientation, world_from_imu);
-
-  if (wantsAny(kOrientationOffset, 3) && imuQuantityPresent(message.orientation_covariance))
-  {
-    Vector6d pose = Vector6d::Constant(kNaN);
-    Matrix6d covariance = Matrix6d::Zero();
-    if (orientation_valid)
-    {
-      // The sensor's world orientation, carried to base_link through the mount (REP-145).
-      const Eigen::Quaterniond world_from_base = world_from_imu * base_from_imu_q.conjugate();
-      pose = poseVector(Eigen::Isometry3d(world_from_base));
-    }
-    covariance.bottomRightCorner<3, 3>() = r * matrix3(message.orientation_covariance) * r.transpose();
-    sink_(filter::selectMeasurement(time_s, sensor_id_, kPositionOffset, pose, covariance,
-                                    maskRange(sensor_.update_vector, kOrientationOffset, 3),
-                                    sensor_.pose_rejection_threshold));
-  }
-
-  if (wantsAny(kAngularVelocityOffset, 3) && imuQuantityPresent(message.angular_velocity_covariance))
-  {
-    Vector6d twist = Vector6d::Zero();
-    Matrix6d covariance = Matrix6d::Zero();
-    twist.tail<3>() =
-        r * Eigen::Vector3d(message.angular_velocity.x, message.angular_velocity.y, message.angular_velocity.z);
-    covariance.bottomRightCorner<3, 3>() = r * matrix3(message.angular_velocity_covariance) * r.transpose();
-    sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearVelocityOffset, twist, covariance,
-                                    maskRange(sensor_.update_vector, kAngularVelocityOffset, 3),
-                                    sensor_.twist_rejection_threshold));
-  }
-
-  if (wantsAny(kLinearAccelerationOffset, 3) && imuQuantityPresent(message.linear_acceleration_covariance))
-  {
-    Eigen::Vector3d acceleration(message.linear_acceleration.x, message.linear_acceleration.y,
-                                 message.linear_acceleration.z);
-    if (sensor_.remove_gravitational_acceleration)
-    {
-      // Without a usable orientation in the message, the filter's own attitude
-      // (carried through the mount) says where "down" is.
-      const Eigen::Quaterniond attitude =
-          orientation_valid ? world_from_imu
-                            : quaternionFromRpy(ekf_.state()(filter::kRoll), ekf_.state()(filter::kPitch),
-                                                ekf_.state()(filter::kYaw)) *
-                                  base_from_imu_q;
-      acceleration = removeGravity(acceleration, attitude, gravity_mps2_);
-    }
-    const Eigen::Vector3d acceleration_base = r * acceleration;
-    const Eigen::Matrix3d covariance = r * matrix3(message.linear_acceleration_covariance) * r.transpose();
-    sink_(filter::selectMeasurement(time_s, sensor_id_, kLinearAccelerationOffset, acceleration_base, covariance,
-                                    sensor_.update_vector, sensor_.linear_acceleration_rejection_threshold));
-  }
+  conversion::ImuReading reading;
+  reading.orientation_present = imuQuantityPresent(message.orientation_covariance);
+  reading.orientation_valid =
+      reading.orientation_present && orientationFromMessage(message.orientation, reading.world_from_imu);
+  reading.orientation_covariance = matrix3(message.orientation_covariance);
+  reading.angular_velocity_present = imuQuantityPresent(message.angular_velocity_covariance);
+  reading.angular_velocity_radps << message.angular_velocity.x, message.angular_velocity.y, message.angular_velocity.z;
+  reading.angular_velocity_covariance = matrix3(message.angular_velocity_covariance);
+  reading.linear_acceleration_present = imuQuantityPresent(message.linear_acceleration_covariance);
+  reading.linear_acceleration_mps2 << message.linear_acceleration.x, message.linear_acceleration.y,
+      message.linear_acceleration.z;
+  reading.linear_acceleration_covariance = matrix3(message.linear_acceleration_covariance);
+  const filter::StateVector& state = ekf_.state();
+  const Eigen::Quaterniond filter_attitude =
+      quaternionFromRpy(state(filter::kRoll), state(filter::kPitch), state(filter::kYaw));
+  conversion::imuMeasurements(time_s, reading, base_from_imu, filter_attitude, options_, sink_);
   return true;
 }
 

@@ -1,5 +1,6 @@
-// One configured input of ekf_node (odomN, imuN, poseN, twistN): subscribes,
-// brings each message into the state's frames and hands the measurements on.
+// One configured input of ekf_node (odomN, imuN, poseN, twistN): subscribes, looks up its message's
+// transform, and hands the message's values as plain readings to the ROS-free conversion
+// (conversion/sensor_readings.h), whose measurements it passes on.
 //
 // A message whose transform is not (yet) known waits, without blocking the loop:
 // it is tried again at every filter cycle until transform_timeout has passed
@@ -24,6 +25,7 @@
 #include "wheelchair_localization/filter/ekf.h"
 #include "wheelchair_localization/ros/ekf_parameters.h"
 #include "wheelchair_localization/conversion/measurement_conversion.h"
+#include "wheelchair_localization/conversion/sensor_readings.h"
 #include "wheelchair_localization/ros/transform_lookup.h"
 
 namespace wheelchair_localization
@@ -103,13 +105,12 @@ private:
   bool wantsAny(int first, int count) const;
 
   SensorParameters sensor_;
-  int sensor_id_;
   FrameNames frames_;
-  double gravity_mps2_;
   ros::Duration transform_timeout_;
   TransformLookup& transforms_;
   const filter::Ekf& ekf_;
   Sink sink_;
+  conversion::SensorConversionOptions options_;
   conversion::PoseSensorState pose_state_;
   std::uint64_t messages_ = 0;
   std::uint64_t dropped_no_transform_ = 0;
