@@ -4,7 +4,7 @@ unplugged and plugged back, garbage on the lines, the encoder board rebooting, a
 the IMU over range and the clock jumping back. Checked: every node alive at the end (and never
 restarted), each driver reconnected within 2 s of its device's return (in its diagnostics), nothing
 NaN or Inf ever published, every fault counted where it was rejected, the map filter's ATE within
-twice that of the same route without faults, and the odom filter never jumping more than 0.5 m
+twice that of the same route without faults (plus the live runs' spread), and the odom filter never jumping more than 0.5 m
 between outputs.
 
 The run without faults goes first, on a private master (as the experiments run); the faulted run,
@@ -38,6 +38,11 @@ NOT_CHECKED = ('/rosout', '/rosout_agg', '/clock', '/diagnostics', '/fault_test/
 RECORDER = '/fault_recorder'
 RECONNECT_LIMIT_S = 2.0
 ATE_RATIO_LIMIT = 2.0
+# The live stack's ATE on one route and seed varies from run to run with the streams' timing against the
+# simulated clock: four runs of this test's route without faults (outdoor_quad, seed 3, rate 3; 2026-12-17,
+# commit 8f7d1cc, 2-core VM) gave 0.134, 0.181, 0.228 and 0.170 m. A baseline drawn low doubles to less than
+# a faulted run drawn high (0.280 m against 2 x 0.139 m failed once), so the bound allows that spread.
+ATE_RUN_TO_RUN_SPREAD_M = 0.1
 MAX_STEP_M = 0.5
 C300_TOP_SPEED_MPS = 7.0 / 3.6  # the Permobil C300's top speed, 7 km/h
 
@@ -224,7 +229,7 @@ class SimulatedFaults(unittest.TestCase):
         ate_m = map_filter_ate(self.unwrapped('/odometry/filtered_map'), self.unwrapped('/ground_truth/odom'))
         rospy.loginfo('map filter ATE %.2f m with faults, %.2f m without', ate_m, self.ate_without_faults_m)
         print('map filter ATE %.3f m with faults, %.3f m without' % (ate_m, self.ate_without_faults_m))
-        self.assertLessEqual(ate_m, ATE_RATIO_LIMIT * self.ate_without_faults_m)
+        self.assertLessEqual(ate_m, ATE_RATIO_LIMIT * self.ate_without_faults_m + ATE_RUN_TO_RUN_SPREAD_M)
 
     def test_the_odom_filter_never_teleports(self):
         # A teleport is a step the chair could not have driven: beyond its top speed times the time
