@@ -4,8 +4,8 @@ unplugged and plugged back, garbage on the lines, the encoder board rebooting, a
 the IMU over range and the clock jumping back. Checked: every node alive at the end (and never
 restarted), each driver reconnected within 2 s of its device's return (in its diagnostics), nothing
 NaN or Inf ever published, every fault counted where it was rejected, the map filter's ATE within
-twice that of the same route without faults (plus the live runs' spread), and the odom filter never jumping more than 0.5 m
-between outputs.
+twice that of the same route without faults (plus the live runs' spread), and the odom filter never
+jumping more than 0.5 m between outputs.
 
 The run without faults goes first, on a private master (as the experiments run); the faulted run,
 launched by this .test, waits for /fault_test/baseline_done to have a subscriber before it drives.
