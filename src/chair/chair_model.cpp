@@ -131,15 +131,18 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
       compass_.addRate(time_s, measurement.values(rate_row) - bias);
     }
     const int yaw_row = findRow(measurement, filter::kYaw);
-    // The rates the compass is judged by are corrected by the learnt bias (its variance) or not at all (the
-    // prior's).
-    const double prior_std = options_.gyro_bias.gyro_bias_initial_std_radps;
-    const double rate_bias_variance = options_.gyro_bias.gyro_bias_estimation
-                                          ? predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw)
-                                          : prior_std * prior_std;
-    if (yaw_row >= 0 && !compass_.adjust(predicted, measurement, yaw_row, rate_bias_variance))
+    if (yaw_row >= 0)
     {
-      return false;
+      // The rates the compass is judged by are corrected by the learnt bias (its variance) or not at all
+      // (the prior's).
+      const double prior_std = options_.gyro_bias.gyro_bias_initial_std_radps;
+      const double rate_bias_variance = options_.gyro_bias.gyro_bias_estimation
+                                            ? predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw)
+                                            : prior_std * prior_std;
+      if (!compass_.adjust(predicted, measurement, yaw_row, rate_bias_variance))
+      {
+        return false;
+      }
     }
   }
   if (measurement.sensor_id == options_.gps_sensor_id && options_.gps.gps_bias_estimation)

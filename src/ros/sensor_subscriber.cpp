@@ -297,9 +297,13 @@ bool SensorSubscriber::convertImu(const sensor_msgs::Imu& message, double time_s
   reading.linear_acceleration_mps2 << message.linear_acceleration.x, message.linear_acceleration.y,
       message.linear_acceleration.z;
   reading.linear_acceleration_covariance = matrix3(message.linear_acceleration_covariance);
-  const filter::StateVector& state = ekf_.state();
-  const Eigen::Quaterniond filter_attitude =
-      quaternionFromRpy(state(filter::kRoll), state(filter::kPitch), state(filter::kYaw));
+  // The filter's attitude is wanted only to remove gravity from a message without a usable orientation.
+  Eigen::Quaterniond filter_attitude = Eigen::Quaterniond::Identity();
+  if (options_.remove_gravitational_acceleration && !reading.orientation_valid)
+  {
+    const filter::StateVector& state = ekf_.state();
+    filter_attitude = quaternionFromRpy(state(filter::kRoll), state(filter::kPitch), state(filter::kYaw));
+  }
   conversion::imuMeasurements(time_s, reading, base_from_imu, filter_attitude, options_, sink_);
   return true;
 }
