@@ -94,6 +94,7 @@ add_library(${PROJECT_NAME}_loop src/loop/cycle_sleep_policy.cpp)
 # ROS wrapper pieces shared by the node and its tests.
 add_library(${PROJECT_NAME}_ros
   src/ros/chair_model_parameters.cpp
+  src/ros/cycle_loop.cpp
   src/ros/ekf_diagnostics.cpp
   src/ros/ekf_engine.cpp
   src/ros/ekf_node.cpp
@@ -104,6 +105,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/network_thread_cycles.cpp
   src/ros/parameter_reading.cpp
   src/ros/parameter_source.cpp
+  src/ros/roscpp_timer_cycles.cpp
   src/ros/sensor_subscriber.cpp
   src/ros/transform_lookup.cpp
   src/ros/yaml_parameters.cpp
@@ -217,5 +219,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/simulated_indoor.test)
   add_rostest(test/rostest/simulated_outdoor.test)
   add_rostest(test/rostest/simulated_faults.test)
+  # The same on the usual roscpp loop (event_loop: roscpp, docs/design/event_loop.md).
+  foreach(loop_test ekf_node_jackal_bag simulated_indoor simulated_outdoor simulated_faults)
+    add_rostest(test/rostest/${loop_test}.test ARGS event_loop:=roscpp)
+  endforeach()
   add_rostest(test/rostest/rviz_screenshot.test)
 endif()

@@ -61,9 +61,13 @@
          if="$(eval record != '')"/>
     <arg name="wait_for_topics" value="[/wheel/odom, /imu/data]" unless="$(eval record != '')"/>
   </include>
+  <!-- How the filter runs: network_thread (the default) or roscpp (a ros::Timer and a spinner, the usual
+       roscpp node); docs/design/event_loop.md. -->
+  <arg name="event_loop" default="network_thread"/>
   <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
     <rosparam command="load" file="$(arg ekf_config)"/>
     <rosparam if="$(eval ekf_overlay != '')" command="load" file="$(arg ekf_overlay)"/>
+    <param name="event_loop" value="$(arg event_loop)"/>
   </node>
   <include file="$(find wheelchair_localization)/launch/include/visualization.launch">
     <arg name="rviz" value="$(arg rviz)"/>

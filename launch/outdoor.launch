@@ -82,6 +82,9 @@
        under its name (ekf_map/set_pose...): roscpp serves a name once per process, and as separate nodes
        both filters claim /set_pose, the last one started winning. -->
   <arg name="one_process" default="true"/>
+  <!-- How the filters and navsat run: network_thread (the default) or roscpp (a ros::Timer and a spinner,
+       the usual roscpp node); docs/design/event_loop.md. -->
+  <arg name="event_loop" default="network_thread"/>
   <group ns="ekf_odom" clear_params="true" if="$(arg one_process)">
     <rosparam command="load" file="$(arg ekf_odom_config)"/>
   </group>
@@ -93,6 +96,7 @@
   </group>
   <node if="$(arg one_process)" pkg="wheelchair_localization" type="filter_host" name="localization"
         clear_params="true">
+    <param name="event_loop" value="$(arg event_loop)"/>
     <rosparam param="nodes">
       - {type: ekf_node, name: ekf_odom}
       - {type: ekf_node, name: ekf_map,
@@ -105,14 +109,17 @@
   <group unless="$(arg one_process)">
     <node pkg="wheelchair_localization" type="ekf_node" name="ekf_odom" clear_params="true">
       <rosparam command="load" file="$(arg ekf_odom_config)"/>
+      <param name="event_loop" value="$(arg event_loop)"/>
     </node>
     <node pkg="wheelchair_localization" type="ekf_node" name="ekf_map" clear_params="true">
       <rosparam command="load" file="$(arg ekf_map_config)"/>
+      <param name="event_loop" value="$(arg event_loop)"/>
       <remap from="odometry/filtered" to="odometry/filtered_map"/>
       <remap from="gps/vel" to="vel"/>
     </node>
     <node pkg="wheelchair_localization" type="navsat_transform_node" name="navsat_transform" clear_params="true">
       <rosparam command="load" file="$(find wheelchair_localization)/config/navsat_transform.yaml"/>
+      <param name="event_loop" value="$(arg event_loop)"/>
       <remap from="gps/fix" to="fix"/>
       <remap from="odometry/filtered" to="odometry/filtered_map"/>
     </node>

@@ -39,6 +39,7 @@ NAMED_VALUES = {
     'kInf': 'inf', 'inf': 'inf', '-kInf': '-inf', 'max': 'max double', 'M_PI': 'pi', '-M_PI': '-pi',
     '2.0 * M_PI': '2 pi', '-2.0 * M_PI': '-2 pi', '1.0 / p.frequency_hz': '1 / frequency',
     'p.odom_frame': 'odom_frame', 'std::numeric_limits<double>::max()': 'max double',
+    'EventLoop::kNetworkThread': 'network_thread', 'EventLoop::kRoscpp': 'roscpp',
 }
 
 
@@ -52,7 +53,7 @@ def member_initialisers(headers):
     values = {}
     for header in headers:
         text = read(header)
-        for member, value in re.findall(r'\b(?:double|bool|int|std::string) (\w+) = ([^;]+);', text):
+        for member, value in re.findall(r'\b(?:double|bool|int|std::string|EventLoop) (\w+) = ([^;]+);', text):
             values.setdefault(member, value.strip())
         for member in re.findall(r'\bstd::string (\w+);', text):
             values.setdefault(member, '""')  # an empty string
@@ -102,7 +103,8 @@ def cpp_rows(path, headers, sensor_prefix='<sensor>'):
     member initialisers are its defaults."""
     text, initialisers = read(path), member_initialisers(headers)
     rows = []
-    for match in re.finditer(r'\bread(Double|Bool|String|Int|DoubleList|BoolList|StateMatrix)\(source,', text):
+    readers = 'Double|Bool|String|Int|DoubleList|BoolList|StateMatrix|EventLoop'
+    for match in re.finditer(r'\bread(%s)\(source,' % readers, text):
         kind = match.group(1)
         arguments = call_arguments(text, match.end() - len('source,') - 1)
         statement = re.split(r'[;{}]', text[:match.start()])[-1]
@@ -123,6 +125,9 @@ def cpp_rows(path, headers, sensor_prefix='<sensor>'):
             rows.append((name, 'bool', shown(arguments[2], initialisers, target), 'true, false'))
         elif kind == 'String':
             rows.append((name, 'string', shown(arguments[2], initialisers, target), 'a string'))
+        elif kind == 'EventLoop':
+            default = shown(arguments[2], initialisers, target)
+            rows.append((name, 'string', default, 'network_thread, roscpp'))
         elif kind == 'BoolList':
             rows.append((name, 'bool list', '(required)', '15 booleans'))
         elif kind == 'StateMatrix':

@@ -24,12 +24,14 @@ std::uint64_t totalRejected(const filter::SensorCounters& c)
 EkfDiagnostics::EkfDiagnostics(const filter::FusionScheduler& scheduler,
                                const std::vector<std::unique_ptr<SensorSubscriber>>& sensors,
                                const TransformLookup& transforms, double sensor_timeout_s,
-                               const chair::ChairModel* chair_model, const ros::NodeHandle& private_nh)
+                               const chair::ChairModel* chair_model, const ros::NodeHandle& private_nh,
+                               const std::string& event_loop)
   : scheduler_(scheduler)
   , sensors_(sensors)
   , transforms_(transforms)
   , chair_model_(chair_model)
   , silence_warning_s_(std::max(kMinSilenceWarning_s, sensor_timeout_s))
+  , event_loop_(event_loop)
   , updater_(ros::NodeHandle(), private_nh, private_nh.getNamespace())
   , rejected_at_last_report_(sensors.size(), 0)
   , no_transform_at_last_report_(sensors.size(), 0)
@@ -127,6 +129,7 @@ void EkfDiagnostics::filterStatus(diagnostic_updater::DiagnosticStatusWrapper& s
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "fusing");
   }
+  status.add("event loop", event_loop_);
   status.add("state time (s)", scheduler_.stateTime());
   status.add("predictions", ekf.counters().predictions);
   status.add("fused", ekf.counters().fused);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "wheelchair_localization/ros/network_thread_clock.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 
 namespace wheelchair_localization
@@ -25,7 +26,7 @@ ros::ServiceServer checked(ros::ServiceServer server, const ros::NodeHandle& nh,
 }  // namespace
 
 EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters,
-                 NetworkThreadCycles& cycles, const SharedByProcess& shared)
+                 CycleLoop& cycles, const SharedByProcess& shared)
   : engine_(parameters, shared.transforms)
   , transform_batch_(shared.transform_batch)
 {
@@ -36,7 +37,7 @@ EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNode
   engine_.setEnabled(!parameters.disabled_at_startup);
   cycles.add(parameters.frequency_hz,
              [this](const ros::Time& now, const ros::Time& previous_cycle) { cycle(now, previous_cycle); });
-  // Every callback of ours runs in the network thread, between its reads (NetworkThreadCycles).
+  // Every callback of ours runs in the loop's one thread, with the cycles: no locks (cycle_loop.h).
   ros::NodeHandle node_nh(nh);
   node_nh.setCallbackQueue(&cycles.queue());
   for (auto& sensor : engine_.sensors())
@@ -47,7 +48,8 @@ EkfNode::EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNode
   if (parameters.print_diagnostics)
   {
     diagnostics_.reset(new EkfDiagnostics(engine_.scheduler(), engine_.sensors(), engine_.transforms(),
-                                          parameters.sensor_timeout_s, engine_.chairModel(), private_nh));
+                                          parameters.sensor_timeout_s, engine_.chairModel(), private_nh,
+                                          eventLoopName(cycles.kind())));
   }
   odometry_publisher_ = nh.advertise<nav_msgs::Odometry>("odometry/filtered", 20);
   if (parameters.publish_acceleration)
@@ -160,9 +162,10 @@ int runEkfNode(int argc, char** argv)
     ROS_FATAL_STREAM("ekf_node: " << error.what());
     return 2;
   }
-  NetworkThreadCycles cycles(nh);  // outlives the node, whose callbacks are on its queue
-  EkfNode node(nh, private_nh, parameters, cycles);
-  cycles.spin();
+  const std::unique_ptr<CycleLoop> cycles = makeCycleLoop(parameters.event_loop, nh);  // outlives the node
+  EkfNode node(nh, private_nh, parameters, *cycles);
+  ROS_INFO_STREAM("ekf_node: event_loop " << eventLoopName(parameters.event_loop));
+  cycles->spin();
   return 0;
 }
 

@@ -233,6 +233,7 @@ EkfNodeParameters loadEkfNodeParameters(const ParameterSource& all, std::vector<
   p.history_length_s = readDouble(source, "history_length", p.history_length_s, 0.0, 3600.0);
   p.gravitational_acceleration_mps2 =
       readDouble(source, "gravitational_acceleration", p.gravitational_acceleration_mps2, 0.0, 100.0);
+  p.event_loop = readEventLoop(source, "event_loop", p.event_loop);
 
   p.map_frame = readString(source, "map_frame", p.map_frame);
   p.odom_frame = readString(source, "odom_frame", p.odom_frame);

@@ -11,7 +11,7 @@
 #include "wheelchair_localization/ros/filter_host_parameters.h"
 #include "wheelchair_localization/ros/navsat_transform_node.h"
 #include "wheelchair_localization/ros/network_thread_clock.h"
-#include "wheelchair_localization/ros/network_thread_cycles.h"
+#include "wheelchair_localization/ros/cycle_loop.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 #include "wheelchair_localization/ros/shared_by_process.h"
 
@@ -31,6 +31,18 @@ struct Hosted
   EkfNodeParameters ekf;
   NavSatParameters navsat;
 };
+
+// The host runs every hosted node on its own loop: a hosted node's own event_loop, where set, must agree.
+void reportOwnEventLoop(const Hosted& h, EventLoop host_loop)
+{
+  const EventLoop own = h.host.type == HostedNodeParameters::Type::kEkfNode ? h.ekf.event_loop : h.navsat.event_loop;
+  if (own != host_loop && h.private_nh.hasParam("event_loop"))
+  {
+    ROS_WARN_STREAM("filter_host: " << h.private_nh.getNamespace() << "/event_loop (" << eventLoopName(own)
+                                    << ") ignored: the hosted nodes run on filter_host's ~event_loop ("
+                                    << eventLoopName(host_loop) << ")");
+  }
+}
 }  // namespace
 
 int runFilterHost(int argc, char** argv)
@@ -40,8 +52,10 @@ int runFilterHost(int argc, char** argv)
   ros::NodeHandle private_nh("~");
   std::vector<Hosted> hosted;
   std::string current = "filter_host";
+  EventLoop event_loop = EventLoop::kNetworkThread;
   try
   {
+    event_loop = readEventLoop(RosParameterSource(private_nh), "event_loop", event_loop);
     for (const HostedNodeParameters& node : loadFilterHostParameters(RosParameterSource(private_nh)))
     {
       Hosted h;
@@ -57,6 +71,7 @@ int runFilterHost(int argc, char** argv)
       {
         h.navsat = loadNavSatParametersReporting(h.private_nh);
       }
+      reportOwnEventLoop(h, event_loop);
       hosted.push_back(h);
     }
   }
@@ -65,7 +80,8 @@ int runFilterHost(int argc, char** argv)
     ROS_FATAL_STREAM("filter_host: " << current << ": " << error.what());
     return 2;
   }
-  NetworkThreadCycles cycles(nh);  // outlives the nodes, whose callbacks are on its queue
+  const std::unique_ptr<CycleLoop> loop = makeCycleLoop(event_loop, nh);  // outlives the nodes
+  CycleLoop& cycles = *loop;
   TransformBatch transform_batch;
   SharedByProcess shared;
   shared.transforms = std::make_shared<TransformLookup>();
@@ -94,6 +110,7 @@ int runFilterHost(int argc, char** argv)
     ROS_FATAL_STREAM("filter_host: " << current << ": " << error.what());
     return 2;
   }
+  ROS_INFO_STREAM("filter_host: event_loop " << eventLoopName(event_loop));
   cycles.spin();
   return 0;
 }

@@ -29,6 +29,7 @@ NavSatParameters loadNavSatParameters(const ParameterSource& source)
   p.wait_for_datum = readBool(source, "wait_for_datum", p.wait_for_datum);
   p.transform_timeout_s = readDouble(source, "transform_timeout", p.transform_timeout_s, 0.0, inf);
   p.utm_frame = readString(source, "utm_frame", p.utm_frame);
+  p.event_loop = readEventLoop(source, "event_loop", p.event_loop);
   if (source.has("datum"))
   {
     const std::vector<double> datum = readDoubleList(source, "datum");

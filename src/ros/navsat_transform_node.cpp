@@ -1,5 +1,6 @@
 #include "wheelchair_localization/ros/navsat_transform_node.h"
 
+#include "wheelchair_localization/ros/network_thread_clock.h"
 #include "wheelchair_localization/ros/parameter_reading.h"
 
 namespace wheelchair_localization
@@ -8,13 +9,13 @@ namespace ros_interface
 {
 
 NavSatTransformNode::NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
-                                         const NavSatParameters& parameters, NetworkThreadCycles& cycles,
+                                         const NavSatParameters& parameters, CycleLoop& cycles,
                                          const SharedByProcess& shared)
   : engine_(parameters, shared.transforms)
   , updater_(nh, private_nh, private_nh.getNamespace())
 {
   cycles.add(parameters.frequency_hz, [this](const ros::Time&, const ros::Time&) { cycle(); });
-  // Every callback of ours runs in the network thread, between its reads.
+  // Every callback of ours runs in the loop's one thread, with the cycles (cycle_loop.h).
   ros::NodeHandle node_nh(nh);
   node_nh.setCallbackQueue(&cycles.queue());
   ros::NodeHandle node_private_nh(private_nh);
@@ -152,9 +153,9 @@ int runNavSatTransformNode(int argc, char** argv)
     ROS_FATAL_STREAM("navsat_transform_node: " << error.what());
     return 2;
   }
-  NetworkThreadCycles cycles(nh);  // outlives the node, whose callbacks are on its queue
-  NavSatTransformNode node(nh, private_nh, parameters, cycles);
-  cycles.spin();
+  const std::unique_ptr<CycleLoop> cycles = makeCycleLoop(parameters.event_loop, nh);  // outlives the node
+  NavSatTransformNode node(nh, private_nh, parameters, *cycles);
+  cycles->spin();
   return 0;
 }
 

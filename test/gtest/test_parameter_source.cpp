@@ -122,6 +122,24 @@ TEST(EkfParametersWithoutMaster, BadValuesNameTheParameter)
   EXPECT_EQ(parameterErrorName("odom0: wheel/odom\nodom0_config: [true, false]"), "odom0_config");
 }
 
+TEST(EkfParametersWithoutMaster, TheEventLoopIsOneOfTwoNamed)
+{
+  EXPECT_EQ(load("").event_loop, wl::EventLoop::kNetworkThread);
+  EXPECT_EQ(load("event_loop: roscpp").event_loop, wl::EventLoop::kRoscpp);
+  EXPECT_EQ(load("event_loop: network_thread").event_loop, wl::EventLoop::kNetworkThread);
+  EXPECT_EQ(parameterErrorName("event_loop: timer"), "event_loop");
+  EXPECT_EQ(parameterErrorName("event_loop: 1"), "event_loop");
+  try
+  {
+    load("event_loop: Roscpp");
+    FAIL() << "a misspelt loop was accepted";
+  }
+  catch (const wl::ParameterError& error)
+  {
+    EXPECT_NE(std::string(error.what()).find("'network_thread' or 'roscpp'"), std::string::npos) << error.what();
+  }
+}
+
 TEST(EkfParametersWithoutMaster, UnknownNamesAreReported)
 {
   std::vector<std::string> ignored;

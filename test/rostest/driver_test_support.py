@@ -86,11 +86,28 @@ class DiagnosticsWatcher(object):
                 return {entry.key: entry.value for entry in status.values}
         return {}
 
+    def filter_event_loops(self):
+        """Filter status name -> the event loop it reports running on (ekf_node's 'event loop')."""
+        loops = {}
+        for name, status in list(self.latest.items()):
+            values = {entry.key: entry.value for entry in status.values}
+            if name.endswith(': filter') and 'event loop' in values:
+                loops[name] = values['event loop']
+        return loops
+
     def wait_for_value(self, status_suffix, key, predicate, timeout_s=10.0):
         def matches():
             value = self.value(status_suffix, key)
             return value is not None and predicate(value)
         return wait_for(matches, timeout_s)
+
+
+def assert_filters_ran_on_expected_loop(test, diagnostics):
+    """Every filter that reported diagnostics ran on the loop the test was started for (~event_loop)."""
+    expected = rospy.get_param('~event_loop', 'network_thread')
+    loops = diagnostics.filter_event_loops()
+    test.assertTrue(loops, 'no filter reported its event loop')
+    test.assertEqual(set(loops.values()), {expected}, loops)
 
 
 def wait_until_connected(device, diagnostics, status_suffix, connects, timeout_s=10.0):

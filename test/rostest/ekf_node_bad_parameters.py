@@ -52,6 +52,9 @@ class EkfNodeBadParameters(unittest.TestCase):
     def test_frequency_out_of_range(self):
         self.check_rejected('bad_frequency', {'frequency': -5.0}, 'frequency', 'must be a finite number in')
 
+    def test_unknown_event_loop(self):
+        self.check_rejected('bad_loop', {'event_loop': 'timer'}, 'event_loop', "must be 'network_thread' or 'roscpp'")
+
     def test_non_number_in_matrix(self):
         self.check_rejected('bad_matrix', {'initial_estimate_covariance': ['a'] * 15},
                             'initial_estimate_covariance[0]', 'must be a number')

@@ -152,6 +152,20 @@ class FilterHost(unittest.TestCase):
         self.assertIn('twice_b:', output)
         self.assertIn('is already served in this process: remap it', output)
 
+    def test_8_the_hosts_event_loop_runs_every_hosted_node(self):
+        code, output = run_host('on_roscpp', {
+            '/on_roscpp/event_loop': 'roscpp',
+            '/on_roscpp/nodes': [{'type': 'ekf_node', 'name': 'loop_a', 'remap': ['odometry/filtered:=loop/a']}],
+            '/loop_a/odom0': 'loop/wheels', '/loop_a/odom0_config': ODOM_CONFIG,
+            '/loop_a/event_loop': 'network_thread'})
+        self.assertIn('filter_host: event_loop roscpp', output)
+        self.assertIn('/loop_a/event_loop (network_thread) ignored', output)
+        code, output = run_host('bad_loop', {
+            '/bad_loop/event_loop': 'spinner', '/bad_loop/nodes': [{'type': 'ekf_node', 'name': 'loop_b'}],
+            '/loop_b/odom0': 'loop/wheels', '/loop_b/odom0_config': ODOM_CONFIG})
+        self.assertEqual(code, 2, output)
+        self.assertIn("parameter 'event_loop' is 'spinner', must be 'network_thread' or 'roscpp'", output)
+
 
 if __name__ == '__main__':
     rospy.init_node('filter_host_test')

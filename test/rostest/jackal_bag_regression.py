@@ -8,6 +8,7 @@ import unittest
 import rospy
 
 import junit_runner
+from driver_test_support import DiagnosticsWatcher, assert_filters_ran_on_expected_loop
 from nav_msgs.msg import Odometry
 
 from wheelchair_localization.bag_replay import clock_hz, wait_for_subscriptions
@@ -23,6 +24,7 @@ class JackalBagRegression(unittest.TestCase):
             self.skipTest(reason)
         outputs = []
         rospy.Subscriber('/odometry/filtered', Odometry, outputs.append, queue_size=1000)
+        diagnostics = DiagnosticsWatcher()
         self.assertTrue(wait_for_subscriptions('/ekf_node', INPUT_TOPICS),
                         'ekf_node never subscribed to the bag topics')
         rate = rospy.get_param('~rate', 1.0)
@@ -40,6 +42,7 @@ class JackalBagRegression(unittest.TestCase):
         self.assertLessEqual(error, rospy.get_param('~tolerance'))
         for value in outputs[-1].pose.covariance:
             self.assertTrue(math.isfinite(value))
+        assert_filters_ran_on_expected_loop(self, diagnostics)
 
 
 if __name__ == '__main__':

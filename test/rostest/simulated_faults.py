@@ -121,9 +121,11 @@ class SimulatedFaults(unittest.TestCase):
         shutil.rmtree(cls.directory, ignore_errors=True)
         os.makedirs(cls.directory)
         route, seed, rate = rospy.get_param('~route'), rospy.get_param('~seed'), rospy.get_param('~rate')
-        # 1. The same route and seed without faults, on a private master.
+        cls.event_loop = rospy.get_param('~event_loop', 'network_thread')
+        # 1. The same route and seed without faults, on a private master, on the same event loop.
         bag = os.path.join(cls.directory, 'without_faults.bag')
-        run_launch('outdoor.launch', ['sim:=true', 'route:=%s' % route, 'seed:=%d' % seed, 'rate:=%g' % rate],
+        run_launch('outdoor.launch', ['sim:=true', 'route:=%s' % route, 'seed:=%d' % seed, 'rate:=%g' % rate,
+                                      'event_loop:=%s' % cls.event_loop],
                    bag, 600.0, os.path.join(cls.directory, 'without_faults.log'))
         paths = trajectory.read_bag(bag, ['/odometry/filtered_map', '/ground_truth/odom'])
         cls.ate_without_faults_m = metrics.score(paths['/odometry/filtered_map'],
@@ -217,6 +219,7 @@ class SimulatedFaults(unittest.TestCase):
         self.assertEqual(len(filters), 2)
         for values in filters:
             self.assertEqual(values['clock jumps back'], '1')
+            self.assertEqual(values['event loop'], self.event_loop)
 
     def unwrapped(self, topic):
         jumps = [float(values['by (s)']) for _, values in self.fault_events() if values['kind'] == 'clock_jump_back']

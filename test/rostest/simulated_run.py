@@ -11,7 +11,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu, NavSatFix
 
 import junit_runner
-from driver_test_support import TopicCollector
+from driver_test_support import DiagnosticsWatcher, TopicCollector, assert_filters_ran_on_expected_loop
 from wheelchair_localization.evaluation.consistency import heading_nees
 from wheelchair_localization.evaluation.trajectory import from_samples, yaw_of
 
@@ -28,6 +28,7 @@ class SimulatedRun(unittest.TestCase):
         wheel = TopicCollector('/wheel/odom', Odometry)
         imu = TopicCollector('/imu/data', Imu)
         filtered = TopicCollector('/odometry/filtered', Odometry)
+        diagnostics = DiagnosticsWatcher()
         if with_gps:
             fixes = TopicCollector('/fix', NavSatFix)
             gps = TopicCollector('/odometry/gps', Odometry)
@@ -47,6 +48,7 @@ class SimulatedRun(unittest.TestCase):
         # frequency still proves the cycles ran throughout the run.
         min_filter_rate_hz = 0.5 * 30.0
         self.assertGreater(filtered.count() / duration_s, min_filter_rate_hz)
+        assert_filters_ran_on_expected_loop(self, diagnostics)
         final_truth = truth.last()
         error = distance(filtered.last(), final_truth)
         rospy.loginfo('final error: filtered %.2f m, wheel odometry %.2f m', error, distance(wheel.last(), final_truth))

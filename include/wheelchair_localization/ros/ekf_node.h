@@ -17,7 +17,7 @@
 #include "wheelchair_localization/ros/ekf_diagnostics.h"
 #include "wheelchair_localization/ros/ekf_engine.h"
 #include "wheelchair_localization/ros/ekf_parameters.h"
-#include "wheelchair_localization/ros/network_thread_cycles.h"
+#include "wheelchair_localization/ros/cycle_loop.h"
 #include "wheelchair_localization/ros/shared_by_process.h"
 
 namespace wheelchair_localization
@@ -29,11 +29,11 @@ class EkfNode
 {
 public:
   // nh: topics and services; private_nh: its private namespace (its diagnostics' name). Its callbacks
-  // and cycles run on `cycles` (spun by the caller, in roscpp's network thread), which must outlive it.
+  // and cycles run on `cycles` (spun by the caller), which must outlive it.
   // shared: what it shares with the process' other nodes (filter_host; none alone). Throws
   // std::runtime_error when a service name is taken in this process (two filters in one filter_host).
-  EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters,
-          NetworkThreadCycles& cycles, const SharedByProcess& shared = SharedByProcess());
+  EkfNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const EkfNodeParameters& parameters, CycleLoop& cycles,
+          const SharedByProcess& shared = SharedByProcess());
 
 private:
   void cycle(const ros::Time& now, const ros::Time& previous_cycle);

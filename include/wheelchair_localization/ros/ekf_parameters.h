@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "wheelchair_localization/ros/cycle_loop.h"
 #include "wheelchair_localization/ros/parameter_source.h"
 
 #include "wheelchair_localization/chair/chair_model.h"
@@ -61,6 +62,7 @@ struct EkfNodeParameters
   bool smooth_lagged_data = false;
   double history_length_s = 0.0;
   double gravitational_acceleration_mps2 = 9.80665;
+  EventLoop event_loop = EventLoop::kNetworkThread;  // how the node runs (cycle_loop.h)
 
   std::string map_frame = "map";
   std::string odom_frame = "odom";

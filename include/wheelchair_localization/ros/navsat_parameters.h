@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "wheelchair_localization/ros/cycle_loop.h"
 #include "wheelchair_localization/ros/parameter_source.h"
 
 namespace wheelchair_localization
@@ -30,6 +31,7 @@ struct NavSatParameters
   double datum_yaw_rad = 0.0;
   double transform_timeout_s = 0.0;
   std::string utm_frame = "utm";
+  EventLoop event_loop = EventLoop::kNetworkThread;  // how the node runs (cycle_loop.h)
 };
 
 // Throws ParameterError naming the parameter and the accepted range.

@@ -1,6 +1,6 @@
 // navsat_transform_node: GPS fixes into map-frame odometry (robot_localization's
 // node, parameters and topics), over the ROS-free navsat::NavSatTransform.
-// Like ekf_node it runs in roscpp's network thread (network_thread_cycles.h):
+// Like ekf_node it runs, by default, in roscpp's network thread (cycle_loop.h):
 // its inputs (odometry at the filter's rate, /tf) matter only at its cycles, so
 // one wake-up per cycle reads them all, where a spinner woken per message and a
 // timer thread cost more than the map filter the node feeds.
@@ -18,7 +18,7 @@
 #include "wheelchair_localization/SetDatum.h"
 #include "wheelchair_localization/ToLL.h"
 #include "wheelchair_localization/ros/navsat_engine.h"
-#include "wheelchair_localization/ros/network_thread_cycles.h"
+#include "wheelchair_localization/ros/cycle_loop.h"
 #include "wheelchair_localization/ros/shared_by_process.h"
 
 namespace wheelchair_localization
@@ -32,7 +32,7 @@ public:
   // Its callbacks and cycles run on `cycles` (spun by the caller), which must outlive it. shared: the tf
   // buffer it shares with the process' other nodes (filter_host; its own alone).
   NavSatTransformNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const NavSatParameters& parameters,
-                      NetworkThreadCycles& cycles, const SharedByProcess& shared = SharedByProcess());
+                      CycleLoop& cycles, const SharedByProcess& shared = SharedByProcess());
 
 private:
   void onImu(const sensor_msgs::Imu::ConstPtr& imu);

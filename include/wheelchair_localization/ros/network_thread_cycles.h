@@ -1,5 +1,6 @@
 // Runs a node's periodic work ("cycles", every 1/frequency seconds of ROS time)
-// in roscpp's network thread instead of a spinner and a timer thread.
+// in roscpp's network thread instead of a spinner and a timer thread
+// (event_loop: network_thread, the default; see cycle_loop.h).
 //
 // That thread reads every socket; between two reads it calls us. We take the
 // node's callbacks (sensors, /clock, services: everything the node registers
@@ -35,6 +36,7 @@
 #include <ros/ros.h>
 
 #include "wheelchair_localization/loop/cycle_sleep_policy.h"
+#include "wheelchair_localization/ros/cycle_loop.h"
 #include "wheelchair_localization/ros/cycle_schedule.h"
 #include "wheelchair_localization/ros/network_thread_clock.h"
 
@@ -43,25 +45,17 @@ namespace wheelchair_localization
 namespace ros_interface
 {
 
-class NetworkThreadCycles
+class NetworkThreadCycles : public CycleLoop
 {
 public:
-  // previous_cycle: the time of the cycle before (zero before the first); later
-  // than `now` after the clock jumped back.
-  using Cycle = std::function<void(const ros::Time& now, const ros::Time& previous_cycle)>;
-
   explicit NetworkThreadCycles(const ros::NodeHandle& nh);
-  // One node's cycles, every 1/frequency_hz seconds of ROS time; before spin().
-  void add(double frequency_hz, Cycle cycle);
+  EventLoop kind() const override { return EventLoop::kNetworkThread; }
+  void add(double frequency_hz, Cycle cycle) override;
   // Called after the cycles that ran in one wake-up, before their publications are sent.
-  void setAfterCycles(std::function<void()> after_cycles) { after_cycles_ = std::move(after_cycles); }
-
-  // The queue the node's callbacks go on (ros::NodeHandle::setCallbackQueue).
-  ros::CallbackQueue& queue() { return queue_; }
-
-  // Until shutdown. The calling thread only serves the global queue, on which
-  // a well-behaved node has nothing.
-  void spin();
+  void setAfterCycles(std::function<void()> after_cycles) override { after_cycles_ = std::move(after_cycles); }
+  ros::CallbackQueue& queue() override { return queue_; }
+  // The calling thread only serves the global queue, on which a well-behaved node has nothing.
+  void spin() override;
 
 private:
   void runBetweenReads();
