@@ -158,8 +158,8 @@ class FilterHost(unittest.TestCase):
             '/on_roscpp/nodes': [{'type': 'ekf_node', 'name': 'loop_a', 'remap': ['odometry/filtered:=loop/a']}],
             '/loop_a/odom0': 'loop/wheels', '/loop_a/odom0_config': ODOM_CONFIG,
             '/loop_a/event_loop': 'network_thread'})
-        self.assertIn('filter_host: event_loop roscpp', output)
         self.assertIn('/loop_a/event_loop (network_thread) ignored', output)
+        self.assertEqual(self.diagnostics.values_of('loop_a: filter').get('event loop'), 'roscpp')
         code, output = run_host('bad_loop', {
             '/bad_loop/event_loop': 'spinner', '/bad_loop/nodes': [{'type': 'ekf_node', 'name': 'loop_b'}],
             '/loop_b/odom0': 'loop/wheels', '/loop_b/odom0_config': ODOM_CONFIG})
