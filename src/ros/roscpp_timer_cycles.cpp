@@ -38,7 +38,8 @@ void RoscppTimerCycles::spin()
   for (NodeCycles& node : nodes_)
   {
     NodeCycles* const cycles = &node;
-    ros::TimerOptions options(node.period, [this, cycles](const ros::TimerEvent&) { onTimer(*cycles); }, &queue_);
+    ros::TimerOptions options(
+        node.period, [this, cycles](const ros::TimerEvent&) { onTimer(*cycles); }, &queue_);
     node.timer = nh_.createTimer(options);
   }
   ros::SingleThreadedSpinner spinner;

@@ -10,7 +10,10 @@ jumping more than 0.5 m between outputs.
 The run without faults goes first, on a private master (as the experiments run); the faulted run,
 launched by this .test, waits for /fault_test/baseline_done to have a subscriber before it drives.
 Both are recorded by rosbag and checked from their bags afterwards, so that watching them costs the
-same in both runs (a Python node subscribing to every topic slowed the drivers it watched)."""
+same in both runs (a Python node subscribing to every topic slowed the drivers it watched). The faulted
+run's recorder takes every topic but rviz's paths (/paths/*: each message the whole path so far, 380 MB
+over the route against 20 MB for everything else, which loaded the faulted run far more than the run
+without faults); each path's latched last message, which holds every pose kept, is checked instead."""
 import math
 import os
 import shutil
@@ -36,6 +39,7 @@ DRIVER_STATUS = {'imu': 'orientus_driver: orientus', 'encoders': 'encoder_odomet
 # Topics whose messages carry no floats worth checking (or strings only).
 NOT_CHECKED = ('/rosout', '/rosout_agg', '/clock', '/diagnostics', '/fault_test/baseline_done')
 RECORDER = '/fault_recorder'
+PATHS_NAMESPACE = '/paths/'  # not recorded (see above): their latched last messages are checked
 RECONNECT_LIMIT_S = 2.0
 ATE_RATIO_LIMIT = 2.0
 # The live stack's ATE on one route and seed varies from run to run with the streams' timing against the
@@ -94,6 +98,14 @@ def stop_recorder(bag_path, timeout_s=60.0):
     return bag_path
 
 
+def latched_paths(timeout_s=10.0):
+    """{topic: its latched last message} for every topic under PATHS_NAMESPACE (the paths, the north arrow)."""
+    from roslib.message import get_message_class
+    topics = [(name, kind) for name, kind in rospy.get_published_topics() if name.startswith(PATHS_NAMESPACE)]
+    assert topics, 'nothing published under %s' % PATHS_NAMESPACE
+    return {name: rospy.wait_for_message(name, get_message_class(kind), timeout_s) for name, kind in topics}
+
+
 def read_bag_in_arrival_order(bag_path):
     """{topic: [message, ...]} in each publisher's order (by header seq where there is one): record times
     jump back with the clock, so the bag's own time order mixes the replayed seconds."""
@@ -145,9 +157,11 @@ class SimulatedFaults(unittest.TestCase):
             time.sleep(0.5)
         time.sleep(3.0)  # the last messages and one more diagnostics period
         cls.pids_at_end = {name: pid_or_none(name) for name in NODES}
+        latest_paths = latched_paths()
         bag = os.path.join(cls.directory, 'with_faults.bag')
         shutil.move(stop_recorder(rospy.get_param('~bag')), bag)
         cls.messages = read_bag_in_arrival_order(bag)
+        cls.messages.update({topic: [message] for topic, message in latest_paths.items()})
         cls.non_finite = []
         for topic, messages in cls.messages.items():
             for message in messages:
