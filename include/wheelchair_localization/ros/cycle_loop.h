@@ -3,10 +3,10 @@
 // and filter_host, chosen by their `event_loop` parameter.
 //
 // - "network_thread" (NetworkThreadCycles, the default): everything in roscpp's
-//   network thread, between its socket reads, one wake-up per period. A quarter
-//   of the CPU of the usual design (docs/design/event_loop.md), at the price of
-//   roscpp internals (the poll manager's listener) and callbacks that must never
-//   block.
+//   network thread, between its socket reads, one wake-up per period. Less than
+//   half the CPU of the roscpp loop (bench/replay, docs/design/event_loop.md), at
+//   the price of roscpp internals (the poll manager's listener) and callbacks
+//   that must never block.
 // - "roscpp" (RoscppTimerCycles): the usual roscpp node, a ros::Timer per node
 //   and a single-threaded spinner on the node's queue, roscpp's own thread
 //   moving the simulated clock; no roscpp internals. The fallback where the
