@@ -46,9 +46,9 @@ ATE_RATIO_LIMIT = 2.0
 # simulated clock: four runs of this test's route without faults (outdoor_quad, seed 3, rate 3; 2026-12-17,
 # commit 8f7d1cc, 2-core VM) gave 0.134, 0.181, 0.228 and 0.170 m. A baseline drawn low doubles to less than
 # a faulted run drawn high (0.280 m against 2 x 0.139 m failed once), so the bound allows that spread.
-# The faulted run also recorded rviz's whole paths then (380 MB), a load the run without faults did not carry
-# (one such run reached 0.490 m). Without them, six runs at 60a079f, three on each event loop (2026-12-17
-# 12:59-13:10 UTC, `vm`): faulted 0.154-0.257 m against 0.111-0.174 m without faults.
+# The faulted run also recorded rviz's whole paths then (380 MB), a load the run without faults did not carry;
+# so recorded, eight faulted runs gave 0.13-0.49 m. Without them, six runs at 60a079f, three on each event
+# loop (2026-12-17 12:59-13:10 UTC, `vm`): faulted 0.154-0.257 m against 0.111-0.174 m without faults.
 ATE_RUN_TO_RUN_SPREAD_M = 0.1
 MAX_STEP_M = 0.5
 C300_TOP_SPEED_MPS = 7.0 / 3.6  # the Permobil C300's top speed, 7 km/h
