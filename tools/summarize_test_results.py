@@ -3,10 +3,13 @@
 rostest, pytest) and prints one line per file and the closing
 `N passed, N failed, N skipped` line. Exit status 1 if anything failed.
 
-rostest writes two files per launch file: rosunit-*.xml with the test node's
-own cases, and rostest-*.xml with one wrapper case. The wrapper only adds
-information when the test node died before writing its own results, so it
-counts (as one failure) only then.
+rostest writes two files per launch file: rosunit-TESTNAME.xml with the test
+node's own cases (TESTNAME: the <test test-name=...>), and rostest-*.xml with one
+wrapper case named "test" + TESTNAME. The wrapper only adds information when the
+test node died before writing its own results, so it counts (as one failure)
+only then. A launch file run twice with different arguments (CMakeLists.txt's
+ARGS) must give its test a different test-name per run, or the second run's
+rosunit file replaces the first's.
 """
 import glob
 import os
@@ -44,6 +47,16 @@ def count_cases(path, skip_reasons=None, failure_reasons=None):
     return passed, failed, skipped
 
 
+def wrapped_test_names(path):
+    """The test-names of a rostest wrapper's cases ("test" + test-name)."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except ElementTree.ParseError:
+        return []
+    return [case.get('name')[len('test'):] for case in root.iter('testcase')
+            if (case.get('name') or '').startswith('test')]
+
+
 def summarize(results_dir, extra_failures=()):
     files = sorted(glob.glob(os.path.join(results_dir, '**', '*.xml'), recursive=True))
     inner = {os.path.basename(f)[len('rosunit-'):] for f in files if os.path.basename(f).startswith('rosunit-')}
@@ -54,9 +67,9 @@ def summarize(results_dir, extra_failures=()):
         reasons, failures = [], []
         passed, failed, skipped = count_cases(path, reasons, failures)
         if name.startswith('rostest-'):
-            launch = name[len('rostest-test_rostest_'):] if name.startswith('rostest-test_rostest_') else name
-            if failed == 0 or launch in inner and count_cases(
-                    os.path.join(os.path.dirname(path), 'rosunit-' + launch))[1] > 0:
+            wrapped = [test_name + '.xml' for test_name in wrapped_test_names(path)]
+            if failed == 0 or any(count_cases(os.path.join(os.path.dirname(path), 'rosunit-' + inner_name))[1] > 0
+                                  for inner_name in wrapped if inner_name in inner):
                 continue
             passed, failed, skipped = 0, 1, 0
         lines.append('%-60s %3d passed, %d failed, %d skipped' % (name, passed, failed, skipped))
