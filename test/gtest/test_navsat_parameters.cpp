@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "parameter_test_support.h"
 #include "wheelchair_localization/ros/navsat_parameters.h"
@@ -64,17 +65,24 @@ TEST(NavSatParametersWithoutMaster, EveryValueIsRead)
 
 TEST(NavSatParametersWithoutMaster, BadValuesAndRangesNameTheParameter)
 {
-  EXPECT_EQ(refused("frequency: 0"), "frequency");
-  EXPECT_EQ(refused("frequency: 2000"), "frequency");
-  EXPECT_EQ(refused("delay: -1"), "delay");
-  EXPECT_EQ(refused("magnetic_declination_radians: 4"), "magnetic_declination_radians");
-  EXPECT_EQ(refused("yaw_offset: 7"), "yaw_offset");
-  EXPECT_EQ(refused("zero_altitude: 2"), "zero_altitude");
-  EXPECT_EQ(refused("transform_timeout: -0.1"), "transform_timeout");
-  EXPECT_EQ(refused("utm_frame: 3"), "utm_frame");
-  EXPECT_EQ(refused("event_loop: spinner"), "event_loop");
-  EXPECT_EQ(refused("datum: [95.0, 0.0, 0.0]"), "datum");
-  EXPECT_EQ(refused("datum: [0.0, 190.0, 0.0]"), "datum");
-  EXPECT_EQ(refused("datum: [55.9, -3.2]"), "datum");
+  // (parameter, a value it refuses): below or above its range, of the wrong type, not one of its choices.
+  const std::pair<std::string, std::string> bad[] = {
+    { "frequency", "0" },
+    { "frequency", "2000" },
+    { "delay", "-1" },
+    { "magnetic_declination_radians", "4" },
+    { "yaw_offset", "7" },
+    { "zero_altitude", "2" },
+    { "transform_timeout", "-0.1" },
+    { "utm_frame", "3" },
+    { "event_loop", "spinner" },
+    { "datum", "[95.0, 0.0, 0.0]" },
+    { "datum", "[0.0, 190.0, 0.0]" },
+    { "datum", "[55.9, -3.2]" },
+  };
+  for (const auto& entry : bad)
+  {
+    EXPECT_EQ(refused(entry.first + ": " + entry.second), entry.first) << entry.second;
+  }
   EXPECT_EQ(refused(""), "");
 }
