@@ -152,25 +152,27 @@ def test_pooled_nis_is_the_summed_nis_over_the_summed_degrees_of_freedom():
     assert pooled == {'odom0': 1.0}  # 9 over 9; a sensor with no degrees of freedom is left out
 
 
-def test_bag_indexes_appended_in_order_stay_those_rosbag_builds(tmp_path):
-    # The writer's shortcut (an entry at or after the last goes last) must leave the index rosbag's own
-    # insort gives, back-dated messages included.
-    import contextlib
-
+def test_without_the_magnetometer_the_other_topics_are_the_same(square_run, tmp_path):
+    """magnetic_field False leaves /imu/mag out (as the live driver makes none while nobody subscribes) and
+    changes nothing else."""
     import rosbag
-    import rospy
-    from std_msgs.msg import String
-    from wheelchair_localization.sim.offline_run import _appending_bag_indexes
-    times_s = [1.0, 2.0, 2.0, 3.0, 1.5, 3.0, 0.5, 4.0]
+    route = str(tmp_path / 'square.yaml')
+    with open(route, 'w') as route_file:
+        route_file.write(SQUARE)
+    run = simulate_to_bag(str(tmp_path / 'run.bag'), route, seed=1000003, world='randomized', settle_s=2.0,
+                          magnetic_field=False)
 
-    def write(path, appending):
-        with (_appending_bag_indexes() if appending else contextlib.nullcontext()), rosbag.Bag(str(path), 'w') as bag:
-            for i, t_s in enumerate(times_s):
-                bag.write('/a', String(data=str(i)), rospy.Time.from_sec(t_s))
-        with rosbag.Bag(str(path)) as bag:
-            return [(m.data, t.to_sec()) for _, m, t in bag.read_messages()]
+    def recorded(path):
+        with rosbag.Bag(path) as bag:
+            return [(topic, raw[1], t) for topic, raw, t in bag.read_messages(raw=True) if topic != '/imu/mag']
 
-    expected = write(tmp_path / 'insort.bag', appending=False)
-    assert write(tmp_path / 'appending.bag', appending=True) == expected
-    assert [t for _, t in expected] == sorted(times_s)
-    assert [d for d, t in expected if t == 3.0] == ['3', '5']  # equal times keep their order
+    with rosbag.Bag(run.bag) as bag:
+        assert '/imu/mag' not in bag.get_type_and_topic_info().topics
+    assert recorded(run.bag) == recorded(square_run.bag)
+
+
+def test_the_benchmark_records_the_magnetometer_only_for_a_filter_that_reads_it():
+    document, _ = offline_experiments.pipeline('outdoor', True)
+    assert not offline_experiments.reads_magnetic_field(document)
+    document['nodes'][1]['params']['chair_magnetic_field_topic'] = '/imu/mag'
+    assert offline_experiments.reads_magnetic_field(document)

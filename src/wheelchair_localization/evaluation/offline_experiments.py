@@ -17,6 +17,7 @@ from wheelchair_localization.evaluation import metrics, trajectory
 from wheelchair_localization.kinematics.angles import wrap_angles_rad
 from wheelchair_localization.evaluation.monte_carlo_consistency import judge
 from wheelchair_localization.sim.offline_run import ENCODER_CALIBRATION, PACKAGE_DIR, simulate_to_bag
+from wheelchair_localization.sim.simulator_node import route_for
 
 CONFIG_DIR = os.path.join(PACKAGE_DIR, 'config')
 TRUTH = '/ground_truth/odom'
@@ -120,14 +121,30 @@ def nees_at(states, truth, start_xy_m, times_s):
     return position, heading
 
 
+def reads_magnetic_field(document):
+    """Whether a node of the pipeline document subscribes the magnetometer (chair_magnetic_field_topic)."""
+    import yaml
+    for node in document['nodes']:
+        values = {}
+        for path in node.get('config', ()):
+            with open(path) as config_file:
+                values.update(yaml.safe_load(config_file) or {})
+        values.update(node.get('params', {}))
+        if values.get('chair_magnetic_field_topic'):
+            return True
+    return False
+
+
 def run_one(family, route, seed, times_after_start_s, workdir, world='randomized', chair_params=None):
     """One simulated run of `route` (seed, randomized world; with GPS outdoors) through both configurations'
     filters, all in one ekf_offline pipeline."""
     import yaml
     name = '%s_%d' % (family.replace(' ', '_'), seed)
     bag = os.path.join(workdir, name + '.bag')
-    run = simulate_to_bag(bag, route, seed, world, calibration_file=CALIBRATION)
-    document, estimates = pipeline(run.environment, run.with_gps, chair_params)
+    environment = route_for(route, seed).environment
+    document, estimates = pipeline(environment, environment == 'outdoor', chair_params)
+    run = simulate_to_bag(bag, route, seed, world, calibration_file=CALIBRATION,
+                          magnetic_field=reads_magnetic_field(document))
     pipeline_path = os.path.join(workdir, name + '.pipeline.yaml')
     with open(pipeline_path, 'w') as pipeline_file:
         yaml.safe_dump(document, pipeline_file)

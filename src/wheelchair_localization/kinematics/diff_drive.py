@@ -38,9 +38,9 @@ def _pose_step_propagated(covariance, a, b):
 
 
 def _spread(columns, variances):
-    """J diag(variances) J^T from J's columns, one per independent source (here the two wheels)."""
-    size = len(columns[0])
-    return [[sum(v * c[i] * c[j] for c, v in zip(columns, variances)) for j in range(size)] for i in range(size)]
+    """J diag(variances) J^T from J's two columns, one per independent source (the two wheels)."""
+    (a, b), (va, vb) = columns, variances
+    return [[va * a[i] * a[j] + vb * b[i] * b[j] for j in range(len(a))] for i in range(len(a))]
 
 
 def _add(a, b):

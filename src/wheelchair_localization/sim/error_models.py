@@ -97,12 +97,16 @@ class WheelTravelModel(object):
             self._turn_scale = self.rng.normal(0.0, self.errors.turn_scrub_std) if segment is not None \
                 and segment.kind == 'turn' else 0.0
         half_turn = 0.5 * heading_change_rad * self.true_wheel_base_m
-        travel = np.array([distance_m - half_turn, distance_m + half_turn]) * (1.0 + self._turn_scale)
+        # Plain floats: two-element arrays cost more than the arithmetic (the same IEEE operations either way).
+        scale = 1.0 + self._turn_scale
+        left, right = (distance_m - half_turn) * scale, (distance_m + half_turn) * scale
         variance_per_m = self.errors.noise_variance_per_m
         if segment is not None and segment.surface == 'brick':
             variance_per_m *= self.errors.rough_ground_factor
-        travel += self.rng.normal(0.0, 1.0, 2) * np.sqrt(variance_per_m * np.abs(travel))
-        return travel * np.array(self.counts_per_m)
+        noise = self.rng.normal(0.0, 1.0, 2)
+        left += noise[0] * math.sqrt(variance_per_m * abs(left))
+        right += noise[1] * math.sqrt(variance_per_m * abs(right))
+        return left * self.counts_per_m[0], right * self.counts_per_m[1]
 
 
 class GaussMarkov(object):
@@ -111,12 +115,16 @@ class GaussMarkov(object):
     def __init__(self, std, tau_s, rng, size=1):
         self.std, self.tau_s, self.rng = std, tau_s, rng
         self.value = rng.normal(0.0, std, size) if std > 0 else np.zeros(size)
+        self._step_s = self._phi = self._innovation_std = None
 
     def step(self, dt_s):
         if self.std <= 0:
             return self.value
-        phi = math.exp(-dt_s / self.tau_s)
-        self.value = phi * self.value + self.rng.normal(0.0, self.std * math.sqrt(1.0 - phi * phi), self.value.shape)
+        if dt_s != self._step_s:  # the same step every time: exp and sqrt once
+            self._step_s = dt_s
+            self._phi = math.exp(-dt_s / self.tau_s)
+            self._innovation_std = self.std * math.sqrt(1.0 - self._phi * self._phi)
+        self.value = self._phi * self.value + self.rng.normal(0.0, self._innovation_std, self.value.shape)
         return self.value
 
 
@@ -129,12 +137,16 @@ class MagneticDisturbance(object):
         self.amplitude_rad = amplitude_rad
         self.waves = [(rng.uniform(0, 2 * math.pi), rng.uniform(0.6, 1.4) * 2 * math.pi / wavelength_m,
                        rng.uniform(0, 2 * math.pi)) for _ in range(components)]
+        # Each wave's direction as its cosine and sine: evaluated at every step of a run, of every sample.
+        self._terms = [(math.cos(direction), math.sin(direction), wavenumber, phase)
+                       for direction, wavenumber, phase in self.waves]
+        self._normalisation = math.sqrt(len(self.waves))
 
     def heading_error_rad(self, x_m, y_m):
         total = 0.0
-        for direction, wavenumber, phase in self.waves:
-            total += math.sin(wavenumber * (x_m * math.cos(direction) + y_m * math.sin(direction)) + phase)
-        return self.amplitude_rad * total / math.sqrt(len(self.waves))
+        for cos_direction, sin_direction, wavenumber, phase in self._terms:
+            total += math.sin(wavenumber * (x_m * cos_direction + y_m * sin_direction) + phase)
+        return self.amplitude_rad * total / self._normalisation
 
 
 class EventProcess(object):

@@ -10,14 +10,13 @@ What it leaves out is the transport: a live driver stamps bytes when it reads
 them (at the next /clock tick of 10 ms and after its scheduling delay), this
 run stamps them when the simulated line delivers them.
 """
-import bisect
-import contextlib
 import os
 import xml.etree.ElementTree as ElementTree
 from collections import namedtuple
 
 import rospy
 
+from wheelchair_localization.bag_writer import BagWriter
 from wheelchair_localization.drivers import encoder_odometry_node, nmea_gps_node, orientus_node
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 from wheelchair_localization.drivers.nmea_gps_converter import NmeaGpsConverter
@@ -68,59 +67,6 @@ def static_transforms(urdf_xml, stamp):
     return message
 
 
-class _BagTime(rospy.Time):
-    """A record time that compares as one integer. rosbag keeps each connection's index sorted by inserting
-    every message with a binary search whose comparisons of genpy times (two to_nsec() calls each) were
-    about 40% of a run's CPU time."""
-    __slots__ = ['_ns']
-
-    def __init__(self, secs=0, nsecs=0):
-        super(_BagTime, self).__init__(secs, nsecs)
-        self._ns = self.secs * 1000000000 + self.nsecs
-
-    def __lt__(self, other):
-        return self._ns < other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__lt__(other)
-
-    def __le__(self, other):
-        return self._ns <= other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__le__(other)
-
-    def __gt__(self, other):
-        return self._ns > other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__gt__(other)
-
-    def __ge__(self, other):
-        return self._ns >= other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__ge__(other)
-
-    def __eq__(self, other):
-        return self._ns == other._ns if isinstance(other, _BagTime) else super(_BagTime, self).__eq__(other)
-
-    __hash__ = rospy.Time.__hash__
-
-
-class _AppendingBisect(object):
-    """rosbag's writer as `bisect` sees it: it inserts each message's index entry into its connection's whole
-    index with insort_right, some 17 comparisons a message; a run is written in time order per topic, so an
-    entry goes last but for a back-dated stamp: one comparison first, the binary search only when needed."""
-    bisect_right = staticmethod(bisect.bisect_right)
-
-    @staticmethod
-    def insort_right(entries, entry):
-        if not entries or entry >= entries[-1]:
-            entries.append(entry)  # where insort_right would put it: after every equal entry
-        else:
-            bisect.insort_right(entries, entry)
-
-
-@contextlib.contextmanager
-def _appending_bag_indexes():
-    import rosbag.bag
-    original = rosbag.bag.bisect
-    rosbag.bag.bisect = _AppendingBisect
-    try:
-        yield
-    finally:
-        rosbag.bag.bisect = original
-
-
 class _Line(object):
     """A PacedPort's device: collects what the simulated line delivers."""
     plugged = True
@@ -138,13 +84,24 @@ class _Line(object):
         return data
 
 
-def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with_gps='auto', step_s=0.005,
-                    calibration_file=None, settle_s=3.0, simulator_overrides=None):
+# The live stack's /clock tick: its drivers stamp what they read at the next tick, so an offline run that
+# stamps on its steps stamps as they do with this step. It also resolves the fastest device, the Orientus at
+# its 100 Hz (a step never exceeds its sample period).
+LIVE_CLOCK_TICK_S = 0.01
+
+
+def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with_gps='auto', step_s=None,
+                    calibration_file=None, settle_s=3.0, simulator_overrides=None, magnetic_field=True):
     """Runs the route to its end and writes /wheel/odom, /imu/data, /imu/mag, /fix, /vel, /ground_truth/odom
-    and /tf_static to `bag_path`. calibration_file: the encoder driver's (None: uncalibrated)."""
-    import rosbag
+    and /tf_static to `bag_path`. calibration_file: the encoder driver's (None: uncalibrated). step_s: the
+    simulation step (None: the live clock's tick, or the IMU's sample period where that is shorter).
+    magnetic_field False: no /imu/mag, as the live driver makes none while nobody subscribes (a third of
+    the messages)."""
     with open(URDF_PATH) as urdf_file:
         urdf_xml = urdf_file.read()
+    orientus_parameters = orientus_node.load_parameters(ParameterReader(dictionary_get_param({})))
+    if step_s is None:
+        step_s = min(LIVE_CLOCK_TICK_S, 1.0 / orientus_parameters.rate_hz)
     simulator_values = {'~route': route, '~seed': seed, '~world': world, '~with_gps': with_gps, '~step_s': step_s,
                         '~settle_s': settle_s, 'robot_description': urdf_xml, '/use_sim_time': True}
     simulator_values.update(('~' + k, v) for k, v in (simulator_overrides or {}).items())
@@ -154,7 +111,6 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
                                p.with_gps, p.settle_s)
     encoder_get = dictionary_get_param({'~calibration_file': calibration_file or ''})
     encoders = EncoderOdometryConverter(encoder_odometry_node.load_parameters(ParameterReader(encoder_get)))
-    orientus_parameters = orientus_node.load_parameters(ParameterReader(dictionary_get_param({})))
     orientus = OrientusConverter(orientus_parameters)
     gps = NmeaGpsConverter(nmea_gps_node.load_parameters(ParameterReader(dictionary_get_param(
         {'~velocity_std_dev_mps': 0.1})))) if simulator.with_gps else None  # as devices.launch sets it
@@ -168,15 +124,14 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
              'gps': simulator_node.PacedPort(lines['gps'], p.gps_baud)}
 
     def stamp_of(t_s):
-        stamp = rospy.Time.from_sec(p.start_time_s + t_s)
-        return _BagTime(stamp.secs, stamp.nsecs)
+        return rospy.Time.from_sec(p.start_time_s + t_s)
 
     messages = 0
-    with _appending_bag_indexes(), rosbag.Bag(bag_path, 'w') as bag:
+    with BagWriter(bag_path) as bag:
         start = stamp_of(0.0)
         frames = static_transforms(urdf_xml, start)
         frames.transforms.append(simulator_node.world_frame_transform(p, start))
-        bag.write('/tf_static', frames, start)
+        bag.write('/tf_static', frames, start.secs, start.nsecs)
         next_truth_s = 0.0
         while not simulator.finished:
             output = simulator.step()
@@ -185,26 +140,26 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
             ports['imu'].send(output.imu, p.step_s)
             encoder_bytes, imu_bytes = lines['encoders'].take(), lines['imu'].take()
             for message in encoders.feed(encoder_bytes, stamp) if encoder_bytes else ():
-                bag.write('/wheel/odom', message.raw(), stamp, raw=True)
+                bag.write_raw('/wheel/odom', message.raw(), stamp.secs, stamp.nsecs)
                 messages += 1
             if imu_bytes:
-                imu_messages, magnetic_messages = orientus.feed(imu_bytes, stamp)
+                imu_messages, magnetic_messages = orientus.feed(imu_bytes, stamp, magnetic_field)
                 for message in imu_messages:
-                    bag.write('/imu/data', message.raw(), stamp, raw=True)
+                    bag.write_raw('/imu/data', message.raw(), stamp.secs, stamp.nsecs)
                 for message in magnetic_messages:
-                    bag.write('/imu/mag', message.raw(), stamp, raw=True)
+                    bag.write_raw('/imu/mag', message.raw(), stamp.secs, stamp.nsecs)
                 messages += len(imu_messages) + len(magnetic_messages)
             if gps is not None:
                 ports['gps'].send(output.gps, p.step_s)
                 gps_messages = gps.feed(lines['gps'].take(), stamp)
                 for message in gps_messages.fixes:
-                    bag.write('/fix', message, stamp)
+                    bag.write('/fix', message, stamp.secs, stamp.nsecs)
                 for message in gps_messages.velocities:
-                    bag.write('/vel', message, stamp)
+                    bag.write('/vel', message, stamp.secs, stamp.nsecs)
                 messages += len(gps_messages.fixes) + len(gps_messages.velocities)
             if simulator.t_s + 1e-9 >= next_truth_s:
                 bag.write('/ground_truth/odom', simulator_node.truth_message(simulator.truth, stamp, p.world_frame),
-                          stamp)
+                          stamp.secs, stamp.nsecs)
                 next_truth_s += 1.0 / p.truth_rate_hz
     return OfflineRun(bag_path, p.route.name, p.seed, simulator.t_s, simulator.motion.distance_travelled_m,
                       simulator.with_gps, messages, (p.route.start.x_m, p.route.start.y_m), p.route.environment)
@@ -218,10 +173,12 @@ def _main():
     parser.add_argument('--route', default='corridor_loop')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--world', choices=('fixed', 'randomized'), default='fixed')
-    parser.add_argument('--step', type=float, default=0.005, help='simulation step, s')
+    parser.add_argument('--step', type=float, help='simulation step, s (default: the live clock tick, 0.01)')
+    parser.add_argument('--no-magnetic-field', action='store_true', help='leave /imu/mag out')
     args = parser.parse_args()
     started = time.process_time()
-    run = simulate_to_bag(args.bag, args.route, args.seed, args.world, step_s=args.step)
+    run = simulate_to_bag(args.bag, args.route, args.seed, args.world, step_s=args.step,
+                          magnetic_field=not args.no_magnetic_field)
     print('%s seed %d: %.0f s simulated, %.0f m, %d messages, %.2f CPU s' % (
         run.route, run.seed, run.simulated_s, run.distance_m, run.messages, time.process_time() - started))
 

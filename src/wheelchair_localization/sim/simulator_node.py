@@ -154,15 +154,20 @@ def load_faults(value, with_gps):
     return faults
 
 
+def route_for(route_name, seed):
+    """The route of ~route (a file of config/routes, a path, or generated:<family> drawn from the seed), as
+    the world places it before any randomizing. Raises RouteError or ValueError."""
+    if route_name.startswith(GENERATED_ROUTE_PREFIX):  # drawn from the seed (sim/route_generator.py)
+        return generate_route(route_name[len(GENERATED_ROUTE_PREFIX):], seed)
+    return load_route(route_path(route_name))
+
+
 def load_parameters(reader, get_param=rospy.get_param):
     """`get_param(name, default)`: rospy's, or a plain lookup for a run without a master (offline_run)."""
     route_name = reader.text('route', 'corridor_loop')
     seed = reader.number('seed', 1, minimum=0, maximum=2 ** 32 - 1, integer=True)
     try:
-        if route_name.startswith(GENERATED_ROUTE_PREFIX):  # drawn from the seed (sim/route_generator.py)
-            route = generate_route(route_name[len(GENERATED_ROUTE_PREFIX):], seed)
-        else:
-            route = load_route(route_path(route_name))
+        route = route_for(route_name, seed)
     except (RouteError, ValueError) as error:
         raise ParameterError('parameter ~route: %s' % error)
     antenna = DEFAULT_GEOMETRY.gps_antenna_offset_m
