@@ -135,10 +135,12 @@ class OrientusEmulator(object):
     def update(self, dt_s, pose, linear_velocity_mps, angular_velocity_radps, linear_acceleration_mps2, surface,
                body_rates_flu=None):
         """The true motion of the last step -> the device's current sample. body_rates_flu: the body's
-        angular velocity on a slope (roll and pitch rates included); None on the flat (yaw rate only)."""
+        angular velocity on a slope (roll and pitch rates included); None on the flat (yaw rate only).
+        Three-vectors are plain floats: at every step of every run, numpy's per-call cost on three elements
+        was most of this method's (the same IEEE operations, the same draws in the same order)."""
         errors, rng = self.errors, self.rng
         rates = body_rates_flu if body_rates_flu is not None else (0.0, 0.0, angular_velocity_radps)
-        true_gyro_frd = np.array([rates[0], -rates[1], -rates[2]])
+        true_gyro_frd = (rates[0], -rates[1], -rates[2])
         roll, pitch = getattr(pose, 'roll_rad', 0.0), getattr(pose, 'pitch_rad', 0.0)  # a flat pose has neither
         tilted = roll != 0.0 or pitch != 0.0
         self.t_s += dt_s
@@ -179,18 +181,19 @@ class OrientusEmulator(object):
         # Specific force in FRD: forward acceleration, centripetal (to the left, FRD -y), and -g along down.
         if tilted:  # gravity's reaction turned into the tilted body
             gravity = terrain.gravity_in_body(roll, pitch, GRAVITY_MPS2)
-            accel_frd = np.array([linear_acceleration_mps2 + gravity[0],
-                                  -linear_velocity_mps * angular_velocity_radps - gravity[1], -gravity[2]])
+            true_accel = (linear_acceleration_mps2 + gravity[0],
+                          -linear_velocity_mps * angular_velocity_radps - gravity[1], -gravity[2])
         else:
-            accel_frd = np.array([linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps,
-                                  -GRAVITY_MPS2])
-        accel_frd += rng.normal(0.0, accel_noise, 3)
+            true_accel = (linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps, -GRAVITY_MPS2)
+        noise = rng.normal(0.0, accel_noise, 3).tolist()
+        accel_frd = (true_accel[0] + noise[0], true_accel[1] + noise[1], true_accel[2] + noise[2])
         if not errors.ahrs_gyro_coupling:
             gyro_frd = self._gyro_frd(true_gyro_frd)
         system_status = 0
         if over_range:
             system_status |= anpp.SYSTEM_STATUS_ACCELEROMETER_OVER_RANGE | anpp.SYSTEM_STATUS_GYROSCOPE_OVER_RANGE
-            accel_frd = np.clip(accel_frd * 25.0, -self.ACCELEROMETER_RANGE_MPS2, self.ACCELEROMETER_RANGE_MPS2)
+            limit = self.ACCELEROMETER_RANGE_MPS2
+            accel_frd = tuple(min(max(a * 25.0, -limit), limit) for a in accel_frd)
             self.samples_over_range += 1
         # The magnetometer sees the Earth's field turned by the disturbance, in the body frame.
         if field_ned is not None:  # the disturbed field itself, seen at the true heading
@@ -198,13 +201,14 @@ class OrientusEmulator(object):
         else:  # the Earth's field turned by the heading error
             field = self.EARTH_FIELD_NED_MGAUSS
         c, s = math.cos(field_heading), math.sin(field_heading)
-        mag_frd = np.array([c * field[0] + s * field[1], -s * field[0] + c * field[1], field[2]])
+        f0, f1, f2 = float(field[0]), float(field[1]), float(field[2])
+        mag_frd = (c * f0 + s * f1, -s * f0 + c * f1, f2)
         # FRD: roll as in FLU, pitch of the opposite sign (about the right axis, nose up positive).
         roll_frd, pitch_frd = roll + 0.0, 0.0 - pitch
         if tilted:
             # From the heading-aligned level frame into the tilted body: (Ry(pitch) Rx(roll))^T, the same
             # matrix in FRD as in FLU with FRD's angles.
-            mag_frd = terrain.body_to_world(roll_frd, pitch_frd, 0.0).T.dot(mag_frd)
+            mag_frd = tuple(terrain.body_to_world(roll_frd, pitch_frd, 0.0).T.dot(mag_frd).tolist())
         self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd, roll_frd, pitch_frd)
 
     def disturbed_field_ned(self, x_m, y_m):
@@ -215,7 +219,9 @@ class OrientusEmulator(object):
 
     def _gyro_frd(self, true_rates_frd):
         """The gyro's sample: the true rates (FRD: about down, so a left turn is negative), bias and noise."""
-        return true_rates_frd + self.gyro_bias_frd + self.rng.normal(0.0, self.errors.gyro_noise_std_radps, 3)
+        bias = self.gyro_bias_frd.tolist()
+        noise = self.rng.normal(0.0, self.errors.gyro_noise_std_radps, 3).tolist()
+        return tuple(true_rates_frd[i] + bias[i] + noise[i] for i in range(3))
 
     def output(self, t_s):
         data, self.pending = self.pending, b''

@@ -21,6 +21,7 @@ from wheelchair_localization.drivers import encoder_odometry_node, nmea_gps_node
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
 from wheelchair_localization.drivers.nmea_gps_converter import NmeaGpsConverter
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
+from wheelchair_localization.drivers.wire_messages import odometry_layout
 from wheelchair_localization.parameters import ParameterReader
 from wheelchair_localization.sim import simulator_node
 from wheelchair_localization.sim.chair_simulator import ChairSimulator
@@ -133,6 +134,7 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
         frames.transforms.append(simulator_node.world_frame_transform(p, start))
         bag.write('/tf_static', frames, start.secs, start.nsecs)
         next_truth_s = 0.0
+        truth_layout = odometry_layout(p.world_frame, 'base_link')
         while not simulator.finished:
             output = simulator.step()
             stamp = stamp_of(simulator.t_s)
@@ -158,8 +160,8 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
                     bag.write('/vel', message, stamp.secs, stamp.nsecs)
                 messages += len(gps_messages.fixes) + len(gps_messages.velocities)
             if simulator.t_s + 1e-9 >= next_truth_s:
-                bag.write('/ground_truth/odom', simulator_node.truth_message(simulator.truth, stamp, p.world_frame),
-                          stamp.secs, stamp.nsecs)
+                bag.write_raw('/ground_truth/odom', simulator_node.truth_message(simulator.truth, stamp, truth_layout)
+                              .raw(), stamp.secs, stamp.nsecs)
                 next_truth_s += 1.0 / p.truth_rate_hz
     return OfflineRun(bag_path, p.route.name, p.seed, simulator.t_s, simulator.motion.distance_travelled_m,
                       simulator.with_gps, messages, (p.route.start.x_m, p.route.start.y_m), p.route.environment)

@@ -33,6 +33,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 
 from wheelchair_localization.bag_replay import topics_connected
+from wheelchair_localization.drivers.wire_messages import odometry_layout
 from wheelchair_localization.parameters import ParameterError, ParameterReader
 from wheelchair_localization.sim import error_models, randomized_world
 from wheelchair_localization.sim.chair_simulator import DEFAULT_GEOMETRY, ChairGeometry, ChairSimulator
@@ -281,20 +282,16 @@ def world_frame_transform(parameters, stamp):
     return transform
 
 
-def truth_message(truth, stamp, world_frame):
-    """The simulator's true pose and velocity as ground_truth/odom."""
-    message = Odometry()
-    message.header.stamp = stamp
-    message.header.frame_id = world_frame
-    message.child_frame_id = 'base_link'
+_NO_COVARIANCE = (0.0,) * 36
+
+
+def truth_message(truth, stamp, layout):
+    """The simulator's true pose and velocity as ground_truth/odom: a WireMessage of
+    wire_messages.odometry_layout(world frame, 'base_link') (its genpy form by to_message())."""
     pose = truth.pose
-    message.pose.pose.position.x, message.pose.pose.position.y = pose.x_m, pose.y_m
-    message.pose.pose.position.z = pose.z_m
-    q = message.pose.pose.orientation
-    q.w, q.x, q.y, q.z = quaternion_from_rpy(pose.roll_rad, pose.pitch_rad, pose.yaw_rad)
-    message.twist.twist.linear.x = truth.linear_velocity_mps
-    message.twist.twist.angular.z = truth.angular_velocity_radps
-    return message
+    w, x, y, z = quaternion_from_rpy(pose.roll_rad, pose.pitch_rad, pose.yaw_rad)
+    return layout.message(stamp, (pose.x_m, pose.y_m, pose.z_m, x, y, z, w) + _NO_COVARIANCE + (
+        truth.linear_velocity_mps, 0.0, 0.0, 0.0, 0.0, truth.angular_velocity_radps) + _NO_COVARIANCE)
 
 
 class SimulatorNode(object):
@@ -313,6 +310,7 @@ class SimulatorNode(object):
         self.gps = PacedPort(PtyDevice(p.gps_port), p.gps_baud) if self.simulator.with_gps else None
         self.clock_publisher = None if p.wall_clock else rospy.Publisher('/clock', Clock, queue_size=10)
         self.truth_publisher = rospy.Publisher('ground_truth/odom', Odometry, queue_size=50)
+        self.truth_layout = odometry_layout(p.world_frame, 'base_link')
         self.fault_publisher = rospy.Publisher('sim/fault_events', DiagnosticArray, queue_size=50)
         self.static_broadcaster = tf2_ros.StaticTransformBroadcaster()
         self.faults = FaultTimeline(p.faults)
@@ -402,7 +400,7 @@ class SimulatorNode(object):
         self.static_broadcaster.sendTransform(world_frame_transform(self.parameters, self.stamp()))
 
     def publish_truth(self):
-        self.truth_publisher.publish(truth_message(self.simulator.truth, self.stamp(), self.parameters.world_frame))
+        self.truth_publisher.publish(truth_message(self.simulator.truth, self.stamp(), self.truth_layout).to_message())
 
     def run(self):
         p, simulator = self.parameters, self.simulator
