@@ -6,10 +6,16 @@ benchmark's pipeline (both configurations).
 
 Baselines measured in the same run, on the same seeds:
 - the simulation with the settings it had before (a 5 ms step, /imu/mag recorded though no filter reads it);
-- the same messages written by rosbag.Bag instead of bag_writer.BagWriter."""
+- the same messages written by rosbag.Bag instead of bag_writer.BagWriter;
+- with --baseline-tree (or OFFLINE_RUN_BASELINE_TREE): another checkout's simulation (its
+  `python3 -m wheelchair_localization.sim.offline_run`, as it prints its CPU time), taking turns with this
+  tree's own through the same command."""
 import argparse
 import os
+import re
 import shutil
+import subprocess
+import sys
 import tempfile
 import time
 
@@ -19,7 +25,7 @@ import yaml
 from wheelchair_localization.bag_replay import replay_bag_offline
 from wheelchair_localization.bag_writer import BagWriter
 from wheelchair_localization.evaluation import offline_experiments, provenance
-from wheelchair_localization.sim.offline_run import simulate_to_bag
+from wheelchair_localization.sim.offline_run import PACKAGE_DIR, simulate_to_bag
 from wheelchair_localization.sim.randomized_world import held_out_seeds
 
 ROUTE = 'outdoor_quad'
@@ -66,6 +72,20 @@ def _read_raw(path):
         return [(topic, (raw[0], raw[1], raw[2], raw[4]), stamp) for topic, raw, stamp in bag.read_messages(raw=True)]
 
 
+def command_line_simulation_cpu_s(tree, seed, directory):
+    """The CPU seconds a checkout's offline_run command prints for the seed's run (imports excluded)."""
+    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [os.path.join(tree, 'src')] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
+    finished = subprocess.run([sys.executable, '-m', 'wheelchair_localization.sim.offline_run',
+                               os.path.join(directory, 'command.bag'), '--route', ROUTE, '--seed', str(seed),
+                               '--world', 'randomized'], env=environment, cwd=tree,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+    found = re.search(r'([0-9.]+) CPU s', finished.stdout)
+    if finished.returncode != 0 or found is None:
+        raise RuntimeError('%s: offline_run failed: %s' % (tree, finished.stdout.strip()[-500:]))
+    return float(found.group(1))
+
+
 def measure(seed, directory):
     document, _ = offline_experiments.pipeline('outdoor', True)
     chair_path = _pipeline_file(directory, 'chair', [n for n in document['nodes'] if n['namespace'] == '/chair'])
@@ -90,13 +110,22 @@ def measure(seed, directory):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--runs', type=int, default=5, help='held-out seeds (default 5)')
+    parser.add_argument('--baseline-tree', default=os.environ.get('OFFLINE_RUN_BASELINE_TREE'),
+                        help='another checkout whose simulation takes turns with this one\'s')
     args = parser.parse_args(argv)
-    print(provenance.line('bench/offline_run --runs %d' % args.runs))
+    print(provenance.line('bench/offline_run --runs %d%s' % (
+        args.runs, ' --baseline-tree %s' % args.baseline_tree if args.baseline_tree else '')))
+    own_tree = PACKAGE_DIR
     directory = tempfile.mkdtemp(prefix='offline_run_bench_')
     try:
         rows = []
         for seed in held_out_seeds(args.runs):
             row = measure(seed, directory)
+            if args.baseline_tree:
+                row['baseline tree simulation'] = command_line_simulation_cpu_s(args.baseline_tree, seed, directory)
+                row['own tree simulation'] = command_line_simulation_cpu_s(own_tree, seed, directory)
+                print('seed %d: offline_run command: %s %.2f CPU s, this tree %.2f' % (
+                    seed, args.baseline_tree, row['baseline tree simulation'], row['own tree simulation']))
             rows.append(row)
             print('seed %d: %.0f m in %.0f s simulated | simulation %.2f + chair filters %.2f = %.2f CPU s '
                   '(both configurations %.2f) | earlier settings: simulation %.2f + chair filters %.2f | writing '
@@ -118,6 +147,10 @@ def main(argv=None):
               len(rows), median('distance_m'), median('simulation'), median('chair filters'), total, TARGET_CPU_S,
               'met' if total <= TARGET_CPU_S else 'missed', earlier, total / earlier,
               median('BagWriter writes') / median('rosbag.Bag writes')))
+    if args.baseline_tree:
+        print('offline_run command, medians: %s %.2f CPU s, this tree %.2f (%.2fx)' % (
+            args.baseline_tree, median('baseline tree simulation'), median('own tree simulation'),
+            median('own tree simulation') / median('baseline tree simulation')))
     return 0
 
 

@@ -5,8 +5,6 @@ ROS-free; every emulator is driven by `output(t_s, ...)` -> bytes.
 """
 import math
 
-import numpy as np
-
 from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.protocols import anpp, anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors, SystemState
@@ -22,7 +20,7 @@ class EncoderBoardEmulator(object):
     def __init__(self, counts_per_revolution=128, period_s=0.02):
         self.counts_per_revolution = counts_per_revolution
         self.period_s = period_s
-        self.counts = np.zeros(2)  # real-valued: the board reports whole counts (quantisation)
+        self.counts = [0.0, 0.0]  # real-valued: the board reports whole counts (quantisation)
         self.sequence = 0
         self.next_frame_s = 0.0
         self.booted = False
@@ -34,18 +32,19 @@ class EncoderBoardEmulator(object):
         """A reset: nothing for silent_s (what the wheels do meanwhile is lost), then a boot frame and
         counts, sequence and board time from zero."""
         self.silent_until_s = t_s + silent_s
-        self.counts = np.zeros(2)
+        self.counts = [0.0, 0.0]
         self.sequence = 0
         self.booted = False
         self.boot_time_s = self.next_frame_s = t_s + silent_s
         self.reboots += 1
 
     def add_counts(self, increments):
-        self.counts += increments
+        self.counts[0] += increments[0]
+        self.counts[1] += increments[1]
 
     def output(self, t_s):
         if t_s + 1e-9 < self.silent_until_s:
-            self.counts[:] = 0.0  # the board is resetting: these counts are never seen
+            self.counts = [0.0, 0.0]  # the board is resetting: these counts are never seen
             return b''
         data = b''
         if not self.booted:
@@ -67,7 +66,7 @@ class OrientusEmulator(object):
 
     FILTER_STATUS = anpp.FILTER_STATUS_ORIENTATION_INITIALISED | anpp.FILTER_STATUS_HEADING_INITIALISED | \
         anpp.FILTER_STATUS_MAGNETIC_HEADING_ACTIVE
-    EARTH_FIELD_NED_MGAUSS = np.array([280.0, 45.0, -480.0])  # southern hemisphere: field points up
+    EARTH_FIELD_NED_MGAUSS = (280.0, 45.0, -480.0)  # southern hemisphere: field points up
     ACCELEROMETER_RANGE_MPS2 = 16 * GRAVITY_MPS2
     SENT_IDS = (anpp.ID_SYSTEM_STATE, anpp.ID_STATUS, anpp.ID_EULER, anpp.ID_EULER_STD_DEV, anpp.ID_RAW_SENSORS)
 
@@ -201,8 +200,7 @@ class OrientusEmulator(object):
         else:  # the Earth's field turned by the heading error
             field = self.EARTH_FIELD_NED_MGAUSS
         c, s = math.cos(field_heading), math.sin(field_heading)
-        f0, f1, f2 = float(field[0]), float(field[1]), float(field[2])
-        mag_frd = (c * f0 + s * f1, -s * f0 + c * f1, f2)
+        mag_frd = (c * field[0] + s * field[1], -s * field[0] + c * field[1], field[2])
         # FRD: roll as in FLU, pitch of the opposite sign (about the right axis, nose up positive).
         roll_frd, pitch_frd = roll + 0.0, 0.0 - pitch
         if tilted:
@@ -215,7 +213,7 @@ class OrientusEmulator(object):
         """The Earth's field plus the field steel adds at (x, y) (field_disturbance_vector), NED, mGauss."""
         earth = self.EARTH_FIELD_NED_MGAUSS
         horizontal = math.hypot(earth[0], earth[1])
-        return earth + horizontal * np.array([f.heading_error_rad(x_m, y_m) for f in self.field_disturbance])
+        return tuple(e + horizontal * f.heading_error_rad(x_m, y_m) for e, f in zip(earth, self.field_disturbance))
 
     def _gyro_frd(self, true_rates_frd):
         """The gyro's sample: the true rates (FRD: about down, so a left turn is negative), bias and noise."""
