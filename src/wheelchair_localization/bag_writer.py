@@ -41,18 +41,16 @@ def _record(fields, data):
 
 
 class _Connection(object):
-    __slots__ = ('id', 'topic', 'header_fields', 'message_prefix', 'record')
+    __slots__ = ('id', 'message_prefix', 'record')
 
     def __init__(self, connection_id, topic, message_type, md5sum, definition):
         self.id = connection_id
-        self.topic = topic
-        self.header_fields = (('topic', topic), ('type', message_type), ('md5sum', md5sum),
-                              ('message_definition', definition))
         # Everything of a message record up to its time, the same for each message of the connection.
         self.message_prefix = _header((('op', bytes([_OP_MESSAGE_DATA])), ('conn', _UINT32.pack(connection_id)),
                                        ('time', b'\0' * 8)))[:-8]
         self.record = _header((('op', bytes([_OP_CONNECTION])), ('topic', topic),
-                               ('conn', _UINT32.pack(connection_id)))) + _header(self.header_fields)
+                               ('conn', _UINT32.pack(connection_id)))) + _header(
+            (('topic', topic), ('type', message_type), ('md5sum', md5sum), ('message_definition', definition)))
 
 
 class _Chunk(object):
@@ -71,7 +69,6 @@ class BagWriter(object):
     nsecs); then close() (or use it as a context manager). Stamps are the record times."""
 
     def __init__(self, path, chunk_threshold_bytes=DEFAULT_CHUNK_THRESHOLD_BYTES):
-        self.path = path
         self.chunk_threshold_bytes = chunk_threshold_bytes
         self._file = open(path, 'wb')
         self._file.write(_VERSION_LINE)
@@ -79,7 +76,7 @@ class BagWriter(object):
         self._write_file_header(0, 0, 0)
         self._position = self._file.tell()
         self._connections = {}  # topic -> _Connection
-        self._chunks = []  # (position, start, end, {connection id: messages})
+        self._chunks = []  # (position, start, end, [(connection id, messages)]) of each chunk written
         self._chunk = None
         self._buffer = io.BytesIO()
 

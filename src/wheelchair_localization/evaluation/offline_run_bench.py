@@ -115,7 +115,6 @@ def main(argv=None):
     args = parser.parse_args(argv)
     print(provenance.line('bench/offline_run --runs %d%s' % (
         args.runs, ' --baseline-tree %s' % args.baseline_tree if args.baseline_tree else '')))
-    own_tree = PACKAGE_DIR
     directory = tempfile.mkdtemp(prefix='offline_run_bench_')
     try:
         rows = []
@@ -123,7 +122,7 @@ def main(argv=None):
             row = measure(seed, directory)
             if args.baseline_tree:
                 row['baseline tree simulation'] = command_line_simulation_cpu_s(args.baseline_tree, seed, directory)
-                row['own tree simulation'] = command_line_simulation_cpu_s(own_tree, seed, directory)
+                row['own tree simulation'] = command_line_simulation_cpu_s(PACKAGE_DIR, seed, directory)
                 print('seed %d: offline_run command: %s %.2f CPU s, this tree %.2f' % (
                     seed, args.baseline_tree, row['baseline tree simulation'], row['own tree simulation']))
             rows.append(row)

@@ -135,12 +135,14 @@ class MagneticDisturbance(object):
 
     def __init__(self, amplitude_rad, wavelength_m, rng, components=3):
         self.amplitude_rad = amplitude_rad
-        self.waves = [(rng.uniform(0, 2 * math.pi), rng.uniform(0.6, 1.4) * 2 * math.pi / wavelength_m,
-                       rng.uniform(0, 2 * math.pi)) for _ in range(components)]
-        # Each wave's direction as its cosine and sine: evaluated at every step of a run, of every sample.
-        self._terms = [(math.cos(direction), math.sin(direction), wavenumber, phase)
-                       for direction, wavenumber, phase in self.waves]
-        self._normalisation = math.sqrt(len(self.waves))
+        # Each wave: its direction as cosine and sine (evaluated at every step of a run), wavenumber, phase.
+        self._terms = []
+        for _ in range(components):
+            direction = rng.uniform(0, 2 * math.pi)
+            wavenumber = rng.uniform(0.6, 1.4) * 2 * math.pi / wavelength_m
+            phase = rng.uniform(0, 2 * math.pi)
+            self._terms.append((math.cos(direction), math.sin(direction), wavenumber, phase))
+        self._normalisation = math.sqrt(components)
 
     def heading_error_rad(self, x_m, y_m):
         total = 0.0
