@@ -46,8 +46,9 @@ filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options)
     {
       filter::BiasStateModel& model = states.models[filter::kGpsBiasX + axis];
       model.enabled = true;
-      model.initial_std = options.gps.gps_bias_std_m;
-      model.time_constant_s = options.gps.gps_bias_time_constant_s;
+      const GpsBiasProcess process = gpsBiasProcess(options.gps, options.gps.gps_bias_std_m);
+      model.initial_std = process.std_m;
+      model.time_constant_s = process.time_constant_s;
     }
   }
   return states;

@@ -15,8 +15,12 @@ void DopplerNoiseEstimator::addCrossTrack(double cross_track_mps)
 
 double DopplerNoiseEstimator::variance(double reported_variance) const
 {
-  const double blended = (prior_samples_ * reported_variance + sum_squares_) / (prior_samples_ + samples_);
-  return std::max(reported_variance, blended);
+  if (samples_ <= 2.0)
+  {
+    return reported_variance;
+  }
+  const double spread = sum_squares_ / (samples_ - 2.0);
+  return std::max(reported_variance, spread);
 }
 
 }  // namespace chair

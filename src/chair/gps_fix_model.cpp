@@ -13,11 +13,17 @@ namespace chair
 
 using filter::Measurement;
 
+GpsBiasProcess gpsBiasProcess(const GpsFixOptions& options, double receiver_std_m)
+{
+  const double scale = options.gps_datum_at_first_fix ? 2.0 : 1.0;
+  return { receiver_std_m * std::sqrt(scale), options.gps_bias_time_constant_s * scale };
+}
+
 GpsFixModel::GpsFixModel(const GpsFixOptions& options)
   : options_(options)
   , error_process_(GpsErrorProcessOptions(), options.gps_white_noise_std_m, options.gps_bias_std_m,
                    options.gps_bias_time_constant_s)
-  , process_std_m_(options.gps_bias_std_m)
+  , process_std_m_(gpsBiasProcess(options, options.gps_bias_std_m).std_m)
 {}
 
 void GpsFixModel::restartClock()
@@ -41,7 +47,8 @@ bool GpsFixModel::adjust(Measurement& measurement)
     error_process_.addFix(measurement.time_s, measurement.values(x_row), measurement.values(y_row));
     // The learnt wander rate 2 sigma^2 / tau as a larger sigma at the configured tau: a receiver that
     // wanders faster than configured is trusted less over minutes too, never more.
-    process_std_m_ = std::sqrt(0.5 * error_process_.wanderRate() * options_.gps_bias_time_constant_s);
+    const double receiver_std_m = std::sqrt(0.5 * error_process_.wanderRate() * options_.gps_bias_time_constant_s);
+    process_std_m_ = gpsBiasProcess(options_, receiver_std_m).std_m;
   }
   for (int axis = 0; axis < 2; ++axis)
   {

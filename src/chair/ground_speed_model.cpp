@@ -65,6 +65,10 @@ bool GroundSpeedModel::adjust(const filter::Ekf& predicted, Measurement& measure
     return false;  // static navigation's zero while the wheels say the chair drives
   }
   doppler_noise_.addCrossTrack(north * std::cos(yaw) - east * std::sin(yaw));
+  if (!doppler_noise_.learnt())
+  {
+    return false;  // its noise is not known yet
+  }
   const double variance = doppler_noise_.variance(
       0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row)));
   Measurement ground_speed = measurement;

@@ -60,8 +60,13 @@ TEST(ChairBiasStates, TheOptionsChooseTheStatesAndTheirProcesses)
   EXPECT_EQ(states.models[filter::kGyroBiasYaw].time_constant_s, 0.0);  // a random walk
   EXPECT_TRUE(states.models[filter::kOdometryScale].enabled);
   EXPECT_TRUE(states.models[filter::kOdometryYawRateScale].enabled);
-  EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].initial_std, 1.5);
-  EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].time_constant_s, 120.0);
+  // The map's origin is the first fix (the default): the error relative to it, sqrt(2) sigma over 2 tau.
+  EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].initial_std, 1.5 * std::sqrt(2.0));
+  EXPECT_DOUBLE_EQ(states.models[filter::kGpsBiasY].time_constant_s, 240.0);
+  options.gps.gps_datum_at_first_fix = false;  // a surveyed datum: the receiver's own error
+  const filter::BiasStateOptions surveyed = chair::biasStateOptions(options);
+  EXPECT_DOUBLE_EQ(surveyed.models[filter::kGpsBiasY].initial_std, 1.5);
+  EXPECT_DOUBLE_EQ(surveyed.models[filter::kGpsBiasY].time_constant_s, 120.0);
   options.odometry_scale.odometry_scale_estimation = options.gps.gps_bias_estimation = false;
   const filter::BiasStateOptions gyro_only = chair::biasStateOptions(options);
   EXPECT_FALSE(gyro_only.models[filter::kOdometryScale].enabled);
@@ -149,13 +154,14 @@ TEST(ChairBiasStates, DopplerSpeedTeachesTheOdometryScale)
   // and every tenth epoch's speed zeroed by static navigation.
   MovingChair chair(biasStatesOn(), 1.0);
   const chair::ChairModelStatus status = driveWithDoppler(chair, DopplerDrive{ 0.0, 1.02, 0.1, 240, 3, 10 });
-  // 215 speeds of 0.1 m/s noise tell the scale to about 0.1 / sqrt(215) = 0.007.
+  // 204 speeds of 0.1 m/s noise tell the scale to about 0.1 / sqrt(204) = 0.007.
   EXPECT_GT(status.odometry_scale_std, 0.004);
   EXPECT_LT(status.odometry_scale_std, 0.01);
   EXPECT_NEAR(status.odometry_scale, 1.02, 3.0 * status.odometry_scale_std);
   EXPECT_NEAR(chair.scheduler.filter().state()(filter::kVx) * status.odometry_scale, 1.02, 0.01);
-  // The zeroed speeds are not the chair's, and the first second's is not yet after 2 s of steady driving.
-  EXPECT_EQ(status.ground_speeds_fused, 240u - 24u - 1u);
+  // The zeroed speeds are not the chair's, the first second's is not yet after 2 s of steady driving,
+  // and the next eleven only teach the receiver's noise (ten samples' worth, faded over 30).
+  EXPECT_EQ(status.ground_speeds_fused, 240u - 24u - 1u - 11u);
 }
 
 TEST(ChairBiasStates, GpsFixesAloneTeachTheOdometryScaleOverDistance)
@@ -250,7 +256,40 @@ TEST(ChairBiasStates, AReceiverThatWandersFasterThanConfiguredIsTrustedLess)
   EXPECT_GT(fast, 4.0);
   EXPECT_NEAR(status.gps_bias_process_std_m, fast, 0.01 * fast);  // applied when it moves by 0.1% or more
   const double steady = gpsBiasProcessStdAfterDriving(1.0, 900.0, &status);
-  EXPECT_DOUBLE_EQ(steady, 2.0);
+  EXPECT_DOUBLE_EQ(steady, 2.0 * std::sqrt(2.0));  // the configured 2 m, relative to the first fix
+}
+
+TEST(ChairBiasStates, RelativeToTheFirstFixTheBiasStateHasTheErrorsVariance)
+{
+  // A receiver's error e(t), Gauss-Markov (sigma 2 m, tau 300 s), seen relative to the first fix:
+  // e(t) - e(0). The bias state's process (sqrt(2) sigma, 2 tau) started at nil must have its variance,
+  // 2 sigma^2 (1 - exp(-t / tau)), at every t: over minutes (the wander rate) and over hours (twice the
+  // receiver's variance, which the receiver's own process would halve).
+  chair::GpsFixOptions options;
+  const chair::GpsBiasProcess process = chair::gpsBiasProcess(options, 2.0);
+  const double sigma = 2.0, tau = 300.0, dt = 1.0;
+  const int paths = 4000;
+  std::mt19937 random(31);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double phi = std::exp(-dt / tau), drive = sigma * std::sqrt(1.0 - phi * phi);
+  for (double t_s : { 30.0, 300.0, 1800.0 })
+  {
+    double sum_squares = 0.0;
+    for (int p = 0; p < paths; ++p)
+    {
+      const double first = sigma * unit(random);
+      double error = first;
+      for (double t = dt; t <= t_s + 1e-9; t += dt)
+      {
+        error = phi * error + drive * unit(random);
+      }
+      sum_squares += (error - first) * (error - first);
+    }
+    const double seen = sum_squares / paths;
+    const double decay = std::exp(-t_s / process.time_constant_s);
+    const double state = process.std_m * process.std_m * (1.0 - decay * decay);
+    EXPECT_NEAR(seen, state, 4.0 * std::sqrt(2.0 / paths) * state) << "after " << t_s << " s";
+  }
 }
 
 TEST(ChairBiasStates, TheFirstCompassSampleStartsTheHeadingAsUncertainAsTheModelSays)

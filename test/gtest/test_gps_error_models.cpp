@@ -27,6 +27,21 @@ TEST(DopplerNoiseEstimator, AReceiverNoisierThanItReportsIsSeen)
   EXPECT_DOUBLE_EQ(estimator.variance(0.01), 0.01);
 }
 
+TEST(DopplerNoiseEstimator, TheSpreadIsTrustedOnlyOnceTenSamplesAreIn)
+{
+  DopplerNoiseEstimator estimator;
+  int samples = 0;
+  while (!estimator.learnt())
+  {
+    estimator.addCrossTrack(samples % 2 == 0 ? 0.3 : -0.3);
+    ++samples;
+  }
+  EXPECT_EQ(samples, 12);  // ten samples' worth, the older ones faded over 30
+  // Few samples: their mean square raised by n / (n - 2), above the 0.09 they show.
+  EXPECT_GT(estimator.variance(0.01), 0.09 * 1.2);
+  EXPECT_LT(estimator.variance(0.01), 0.09 * 1.3);
+}
+
 TEST(DopplerNoiseEstimator, NeverBelowTheReportedNoise)
 {
   std::mt19937 random(12);

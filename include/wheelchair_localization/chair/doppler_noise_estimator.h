@@ -16,22 +16,27 @@ namespace chair
 class DopplerNoiseEstimator
 {
 public:
-  // The reported variance counts as prior_samples samples; older samples fade over memory_samples
-  // (the receiver's surroundings change as the chair moves on).
-  explicit DopplerNoiseEstimator(double prior_samples = 5.0, double memory_samples = 30.0)
-    : prior_samples_(prior_samples)
+  // Older samples fade over memory_samples (the receiver's surroundings change as the chair moves
+  // on); the spread is trusted once min_samples (faded) are in.
+  explicit DopplerNoiseEstimator(double min_samples = 10.0, double memory_samples = 30.0)
+    : min_samples_(min_samples)
     , forgetting_(1.0 - 1.0 / memory_samples)
   {}
 
   // One velocity across the heading (m/s), taken while driving steadily straight.
   void addCrossTrack(double cross_track_mps);
-  // The per-axis variance (m^2/s^2) to fuse a velocity with: the reported one, or more when the
-  // cross-track spread says the receiver is noisier than it reports.
+  // Whether enough cross-track samples are in to say how noisy the receiver is. Until then its
+  // velocities are not to be fused: the datasheet's figure may be a third of the truth (see above),
+  // and the first speeds would teach the scale three to ten times the weight they deserve.
+  bool learnt() const { return samples_ >= min_samples_; }
+  // The per-axis variance (m^2/s^2) to fuse a velocity with: the cross-track spread (its mean square,
+  // raised by n / (n - 2) for the few samples it rests on: a Student-t's variance) or the reported
+  // one where that is larger.
   double variance(double reported_variance) const;
   void reset() { sum_squares_ = samples_ = 0.0; }
 
 private:
-  double prior_samples_, forgetting_;
+  double min_samples_, forgetting_;
   double sum_squares_ = 0.0, samples_ = 0.0;  // faded
 };
 

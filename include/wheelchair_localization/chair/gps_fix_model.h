@@ -30,7 +30,22 @@ struct GpsFixOptions
   double gps_bias_std_m = 2.0;
   double gps_white_noise_std_m = 0.5;  // fix-to-fix jitter (the learnt wander rate's prior)
   double gps_innovation_gate_sigma = 4.0;
+  // Where the map's origin is the first fix (navsat_transform without a `datum`), every fix is seen
+  // relative to that fix, whose own error e0 stays in all of them: a fix's error is then e(t) - e0,
+  // which starts at nil and whose variance grows to twice the receiver's, 2 sigma^2 (1 - exp(-t/tau)).
+  // A Gauss-Markov state of sigma sqrt(2) and time constant 2 tau started at nil has exactly that
+  // variance at every t, and the receiver's wander rate 2 sigma^2 / tau over short lags: the state's
+  // process is that one. false: the map's datum is surveyed, the fixes' error is the receiver's own.
+  bool gps_datum_at_first_fix = true;
 };
+
+// The bias state's Gauss-Markov process (std m, time constant s) for a receiver error of sigma and tau
+// (see gps_datum_at_first_fix).
+struct GpsBiasProcess
+{
+  double std_m, time_constant_s;
+};
+GpsBiasProcess gpsBiasProcess(const GpsFixOptions& options, double receiver_std_m);
 
 class GpsFixModel
 {
@@ -61,7 +76,7 @@ public:
 private:
   GpsFixOptions options_;
   GpsErrorProcessEstimator error_process_;
-  double process_std_m_;  // the Gauss-Markov sigma at the configured tau, as of the last fix
+  double process_std_m_;  // the bias state's Gauss-Markov sigma (gpsBiasProcess), as of the last fix
   bool pending_ = false;  // a fix prepared by adjust awaits its outcome
   std::uint64_t gated_ = 0;
   std::uint64_t restated_ = 0;
