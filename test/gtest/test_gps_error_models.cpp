@@ -31,7 +31,7 @@ TEST(DopplerNoiseEstimator, TheSpreadIsTrustedOnlyOnceTenSamplesAreIn)
 {
   DopplerNoiseEstimator estimator;
   int samples = 0;
-  while (!estimator.learnt())
+  while (!estimator.learnt() && samples < 100)  // bounded: a spread never trusted fails, not hangs
   {
     estimator.addCrossTrack(samples % 2 == 0 ? 0.3 : -0.3);
     ++samples;
