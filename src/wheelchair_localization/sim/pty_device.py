@@ -88,17 +88,16 @@ class PtyDevice(object):
         return _BAUD_OF_SPEED.get(termios.tcgetattr(self._master_fd)[4])
 
     def write(self, data, baud=None):
-        """Writes bytes to the driver's side; with `baud`, at 10 bits per byte (8N1).
-        Returns False when unplugged."""
+        """Writes bytes to the driver's side; with `baud`, at 10 bits per byte (8N1), in pieces of about
+        10 ms of line time. Returns False when unplugged."""
         if not self.plugged:
             return False
-        if self.device_baud is not None:
-            line = self.line_baud()
-            if line is not None and line != self.device_baud:
-                data = uart_line.received(data, self.device_baud, line)
-        chunk = len(data) if baud is None else max(1, baud // 100)  # ~10 ms of line time per chunk
+        chunk = len(data) if baud is None else max(1, baud // 1000)
+        due = time.monotonic()
         for start in range(0, len(data), chunk):
-            piece = data[start:start + chunk]
+            if not self.plugged:
+                return False  # unplugged mid-write
+            piece = self._as_received(data[start:start + chunk])
             view = memoryview(piece)
             while view:
                 _, writable, _ = select.select([], [self._master_fd], [], 1.0)
@@ -106,8 +105,22 @@ class PtyDevice(object):
                     return False  # nobody reads: the driver's buffer is full
                 view = view[os.write(self._master_fd, view):]
             if baud is not None:
-                time.sleep(len(piece) * 10.0 / baud)
+                # Against a deadline, so the pace does not drift by the sleeps' overshoot.
+                due += len(data[start:start + chunk]) * 10.0 / baud
+                time.sleep(max(0.0, due - time.monotonic()))
         return True
+
+    def _as_received(self, piece):
+        """The piece as the reader's UART gets it at the rate set now. Decided piece by piece, because a
+        reader that changes its rate mid-write gets the bytes sent after the change at the new rate: a
+        whole burst garbled (or not) by the rate at its start would let a reader hear clean sentences at
+        a rate the device is not sending at."""
+        if self.device_baud is None:
+            return piece
+        line = self.line_baud()
+        if line is None or line == self.device_baud:
+            return piece
+        return uart_line.received(piece, self.device_baud, line)
 
     def read(self, timeout_s=0.0):
         """Bytes the driver wrote to the device (commands), b'' when none."""
