@@ -77,6 +77,7 @@ add_library(${PROJECT_NAME}_chair
   src/chair/ground_speed_model.cpp
   src/chair/magnetic_field_check.cpp
   src/chair/measurement_rows.cpp
+  src/chair/multipath_step_detector.cpp
   src/chair/steady_driving_detector.cpp
   src/chair/wheel_odometry_model.cpp
   src/chair/yaw_consistency_gate.cpp
@@ -192,6 +193,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_compass_model.cpp
     test/gtest/test_gps_error_models.cpp
     test/gtest/test_magnetic_field_check.cpp
+    test/gtest/test_multipath_step_detector.cpp
     test/gtest/test_wheel_odometry_model.cpp
     test/gtest/test_yaw_consistency_gate.cpp
     test/gtest/test_zero_velocity_detector.cpp

@@ -77,6 +77,9 @@ gps_bias_time_constant: 300.0
 gps_bias_std: 2.0
 gps_white_noise_std: 0.5
 gps_innovation_gate: 4.0
+# A fix that steps off the dead reckoning by metres (multipath) is held out until it comes back, 30 s at most.
+gps_jump_gate: 4.0
+gps_jump_max_hold: 30.0
 # navsat_transform (no `datum`) puts the map's origin at the first fix: the fixes' error is relative to it
 # (the bias states then have sqrt(2) gps_bias_std over 2 gps_bias_time_constant; false with a surveyed datum).
 gps_datum_at_first_fix: true

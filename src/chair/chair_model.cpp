@@ -220,6 +220,7 @@ ChairModelStatus ChairModel::status(double now_s) const
     status.gps_bias_std_m[axis] = std::sqrt(filter_bias_variance_(filter::kGpsBiasX + axis));
   }
   status.gps_fixes_gated = gps_.gated();
+  status.gps_fixes_held_as_jumps = gps_.heldAsJumps();
   status.gps_fixes_restated = gps_.restated();
   status.odometry_restated = odometry_restated_;
   status.imu_restated = imu_restated_;

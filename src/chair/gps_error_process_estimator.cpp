@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "wheelchair_localization/chair/steady_driving_detector.h"
 #include "wheelchair_localization/filter/angles.h"
@@ -15,6 +16,9 @@ namespace
 {
 // A fix this close (s) to the lag's time stands for it (fixes come once a second, a little jittered).
 constexpr double kLagToleranceS = 0.3;
+// Fix pairs at the short lag before a jump is judged by the jitter they show: ten, as for the Doppler's
+// spread (DopplerNoiseEstimator). Until then the configured jitter may be far below a receiver's.
+constexpr double kJumpTestPairs = 10.0;
 }  // namespace
 
 GpsErrorProcessEstimator::GpsErrorProcessEstimator(const GpsErrorProcessOptions& options, double white_std_m,
@@ -29,6 +33,7 @@ void GpsErrorProcessEstimator::restartClock()
 {
   odometry_time_s_ = -1.0;
   history_.clear();
+  ++dead_reckoning_epoch_;
 }
 
 void GpsErrorProcessEstimator::addOdometry(double time_s, double forward_speed_mps, double yaw_rad)
@@ -43,6 +48,7 @@ void GpsErrorProcessEstimator::addOdometry(double time_s, double forward_speed_m
     if (dt_s > SteadyDrivingDetector::kMaxGapS)
     {
       history_.clear();  // what the chair did in the gap is unknown: the differences start again
+      ++dead_reckoning_epoch_;
     }
     else
     {
@@ -50,6 +56,7 @@ void GpsErrorProcessEstimator::addOdometry(double time_s, double forward_speed_m
       const double mean_yaw = odometry_yaw_rad_ + 0.5 * filter::wrapAngle(yaw_rad - odometry_yaw_rad_);
       dead_reckoning_x_m_ += mean_speed * dt_s * std::cos(mean_yaw);
       dead_reckoning_y_m_ += mean_speed * dt_s * std::sin(mean_yaw);
+      distance_m_ += std::abs(mean_speed) * dt_s;
     }
   }
   odometry_time_s_ = time_s;
@@ -78,25 +85,71 @@ void GpsErrorProcessEstimator::accumulate(FadedMean& mean, const Difference& ear
   mean.weight = forgetting_ * mean.weight + 1.0;
 }
 
-void GpsErrorProcessEstimator::addFix(double time_s, double x_m, double y_m)
+bool GpsErrorProcessEstimator::compare(double time_s, double x_m, double y_m, FixAgainstDeadReckoning& difference) const
 {
   if (odometry_time_s_ < 0.0 || time_s - odometry_time_s_ > SteadyDrivingDetector::kMaxGapS)
   {
-    return;  // no dead reckoning to compare with
+    return false;  // no dead reckoning to compare with
   }
-  const Difference here{ time_s, x_m - dead_reckoning_x_m_, y_m - dead_reckoning_y_m_ };
-  if (const Difference* earlier = atLag(time_s, options_.short_lag_s))
+  difference = { time_s,
+                 x_m - dead_reckoning_x_m_,
+                 y_m - dead_reckoning_y_m_,
+                 distance_m_,
+                 dead_reckoning_epoch_,
+                 jumpTestOneSecondVariance(),
+                 jumpTestWanderRate() };
+  return true;
+}
+
+double GpsErrorProcessEstimator::seenValue(const FadedMean& mean) const
+{
+  // The fixes' own mean, widened as a Student-t's variance is for few samples.
+  return mean.weight > kJumpTestPairs ? mean.sum / (mean.weight - 2.0) : 0.0;
+}
+
+double GpsErrorProcessEstimator::jumpTestOneSecondVariance() const
+{
+  if (short_.weight < kJumpTestPairs)
+  {
+    return std::numeric_limits<double>::infinity();  // the jitter is not known yet: nothing is a jump
+  }
+  return std::max(structureValue(short_, options_.short_lag_s), seenValue(short_));
+}
+
+double GpsErrorProcessEstimator::jumpTestWanderRate() const
+{
+  const double seen_rise = seenValue(long_) - seenValue(short_);
+  return std::max(wanderRate(), 2.0 * seen_rise / (options_.long_lag_s - options_.short_lag_s));
+}
+
+void GpsErrorProcessEstimator::learn(const FixAgainstDeadReckoning& difference)
+{
+  if (difference.dead_reckoning_epoch != dead_reckoning_epoch_)
+  {
+    return;  // compared with a dead reckoning that has restarted since
+  }
+  const Difference here{ difference.time_s, difference.x_m, difference.y_m };
+  if (const Difference* earlier = atLag(here.time_s, options_.short_lag_s))
   {
     accumulate(short_, *earlier, here);
   }
-  if (const Difference* earlier = atLag(time_s, options_.long_lag_s))
+  if (const Difference* earlier = atLag(here.time_s, options_.long_lag_s))
   {
     accumulate(long_, *earlier, here);
   }
   history_.push_back(here);
-  while (!history_.empty() && history_.front().time_s < time_s - options_.long_lag_s - 1.0)
+  while (!history_.empty() && history_.front().time_s < here.time_s - options_.long_lag_s - 1.0)
   {
     history_.pop_front();
+  }
+}
+
+void GpsErrorProcessEstimator::addFix(double time_s, double x_m, double y_m)
+{
+  FixAgainstDeadReckoning difference;
+  if (compare(time_s, x_m, y_m, difference))
+  {
+    learn(difference);
   }
 }
 

@@ -23,6 +23,7 @@ GpsFixModel::GpsFixModel(const GpsFixOptions& options)
   : options_(options)
   , error_process_(GpsErrorProcessOptions(), options.gps_white_noise_std_m, options.gps_bias_std_m,
                    options.gps_bias_time_constant_s)
+  , jumps_(options.jumps)
   , process_std_m_(gpsBiasProcess(options, options.gps_bias_std_m).std_m)
 {}
 
@@ -40,15 +41,29 @@ void GpsFixModel::addOdometry(double time_s, double forward_speed_mps, double ya
 bool GpsFixModel::adjust(Measurement& measurement)
 {
   // The filter's bias states take the slowly wandering part of the fix's error: the fix is fused with
-  // the white rest of its reported variance, and a jump beyond the gate (multipath) is not fused.
+  // the white rest of its reported variance; a multipath jump, a step off the dead reckoning or beyond
+  // the gate, is not fused.
   const int x_row = findRow(measurement, filter::kX), y_row = findRow(measurement, filter::kY);
   if (x_row >= 0 && y_row >= 0)
   {
-    error_process_.addFix(measurement.time_s, measurement.values(x_row), measurement.values(y_row));
+    FixAgainstDeadReckoning difference;
+    const bool compared =
+        error_process_.compare(measurement.time_s, measurement.values(x_row), measurement.values(y_row), difference);
+    // Judged by what was learnt before it (its own jump does not widen its test); taught from either way.
+    const bool jump = compared && !jumps_.accept(difference);
+    if (compared)
+    {
+      error_process_.learn(difference);
+    }
     // The learnt wander rate 2 sigma^2 / tau as a larger sigma at the configured tau: a receiver that
     // wanders faster than configured is trusted less over minutes too, never more.
     const double receiver_std_m = std::sqrt(0.5 * error_process_.wanderRate() * options_.gps_bias_time_constant_s);
     process_std_m_ = gpsBiasProcess(options_, receiver_std_m).std_m;
+    if (jump)
+    {
+      pending_ = false;
+      return false;
+    }
   }
   for (int axis = 0; axis < 2; ++axis)
   {

@@ -82,6 +82,7 @@ void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
           << ", \"yaw_samples_skipped\": " << status.yaw_samples_skipped
           << ", \"zero_velocity_updates\": " << status.zero_velocity_updates
           << ", \"gps_fixes_gated\": " << status.gps_fixes_gated
+          << ", \"gps_fixes_held_as_jumps\": " << status.gps_fixes_held_as_jumps
           << ", \"gyro_bias_z_radps\": " << status.gyro_bias_radps[2]
           << ", \"gyro_bias_z_std_radps\": " << status.gyro_bias_std_radps[2]
           << ", \"odometry_scale\": " << status.odometry_scale
@@ -128,10 +129,10 @@ void printSummary(const wl::OfflineRunner& runner, const wl::OfflineSummary& sum
       std::cout << "  " << filter.first.name << " wheelchair model: " << status.compass_disturbances
                 << " compass disturbances flagged, " << status.yaw_samples_skipped << " compass samples skipped, "
                 << status.zero_velocity_updates << " zero-velocity updates, " << status.gps_fixes_gated
-                << " GPS fixes gated; gyro bias z " << status.gyro_bias_radps[2] << " +- "
-                << status.gyro_bias_std_radps[2] << " rad/s, odometry scale " << status.odometry_scale << " +- "
-                << status.odometry_scale_std << ", GPS bias " << status.gps_bias_m[0] << ", " << status.gps_bias_m[1]
-                << " m\n";
+                << " GPS fixes gated, " << status.gps_fixes_held_as_jumps << " held as multipath jumps; gyro bias z "
+                << status.gyro_bias_radps[2] << " +- " << status.gyro_bias_std_radps[2] << " rad/s, odometry scale "
+                << status.odometry_scale << " +- " << status.odometry_scale_std << ", GPS bias " << status.gps_bias_m[0]
+                << ", " << status.gps_bias_m[1] << " m\n";
     }
   }
 }

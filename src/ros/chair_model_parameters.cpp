@@ -86,6 +86,9 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   gps_fix.gps_innovation_gate_sigma =
       readDouble(source, "gps_innovation_gate", gps_fix.gps_innovation_gate_sigma, 0.5, kInf);
   gps_fix.gps_datum_at_first_fix = readBool(source, "gps_datum_at_first_fix", gps_fix.gps_datum_at_first_fix);
+  gps_fix.jumps.gps_jump_gate_sigma = readDouble(source, "gps_jump_gate", gps_fix.jumps.gps_jump_gate_sigma, 0.5, kInf);
+  gps_fix.jumps.gps_jump_max_hold_s =
+      readDouble(source, "gps_jump_max_hold", gps_fix.jumps.gps_jump_max_hold_s, 0.0, 3600.0);
   o.gps_latency_limit_s = readDouble(source, "gps_latency_limit", o.gps_latency_limit_s, 0.0, 10.0);
   o.odometry_latency_limit_s = readDouble(source, "odometry_latency_limit", o.odometry_latency_limit_s, 0.0, 1.0);
   o.imu_latency_limit_s = readDouble(source, "imu_latency_limit", o.imu_latency_limit_s, 0.0, 1.0);

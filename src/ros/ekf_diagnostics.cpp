@@ -107,6 +107,7 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("GPS bias y (m)", s.gps_bias_m[1]);
   status.add("GPS bias std x, y (m)", std::to_string(s.gps_bias_std_m[0]) + ", " + std::to_string(s.gps_bias_std_m[1]));
   status.add("GPS fixes gated", s.gps_fixes_gated);
+  status.add("GPS fixes held as multipath jumps", s.gps_fixes_held_as_jumps);
   status.add("late GPS fixes moved to the state time", s.gps_fixes_restated);
   status.add("late wheel speeds fused at the state time", s.odometry_restated);
   status.add("late IMU samples moved to the state time", s.imu_restated);

@@ -314,35 +314,42 @@ TEST(ChairBiasStates, TheFirstCompassSampleStartsTheHeadingAsUncertainAsTheModel
   }
 }
 
-TEST(ChairBiasStates, AGpsOffsetBecomesBiasAndAJumpIsGated)
+TEST(ChairBiasStates, AGpsOffsetBecomesBiasAndAJumpIsNotFused)
 {
-  // A parked chair (wheels still), its GPS offset by 1.5 m east for ten minutes, then one fix 30 m off.
-  ChairModelOptions options = biasStatesOn();
-  options.gps.gps_bias_time_constant_s = 300.0;
-  options.gps.gps_bias_std_m = 2.0;
-  filter::EkfOptions filter_options = filterFor(options);
-  // A parked chair's position does not wander: the offset can only be the GPS'.
-  filter_options.process_noise.covariance_per_s(filter::kX, filter::kX) = 1e-8;
-  filter_options.process_noise.covariance_per_s(filter::kY, filter::kY) = 1e-8;
-  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
-  ChairModel model(options);
-  scheduler.setAdjuster(&model);
-  scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
-  for (int i = 1; i <= 600 * 50; ++i)
+  // A parked chair (wheels still), its GPS offset by 1.5 m east for ten minutes, then one fix 30 m off:
+  // a step off the dead reckoning, held as a multipath jump; with that test off, the innovation gate
+  // stops it.
+  for (const double max_hold_s : { 30.0, 0.0 })
   {
-    const double t = i * 0.02;
-    scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
-    if (i % 50 == 0)
+    ChairModelOptions options = biasStatesOn();
+    options.gps.gps_bias_time_constant_s = 300.0;
+    options.gps.gps_bias_std_m = 2.0;
+    options.gps.jumps.gps_jump_max_hold_s = max_hold_s;
+    filter::EkfOptions filter_options = filterFor(options);
+    // A parked chair's position does not wander: the offset can only be the GPS'.
+    filter_options.process_noise.covariance_per_s(filter::kX, filter::kX) = 1e-8;
+    filter_options.process_noise.covariance_per_s(filter::kY, filter::kY) = 1e-8;
+    filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
+    ChairModel model(options);
+    scheduler.setAdjuster(&model);
+    scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+    for (int i = 1; i <= 600 * 50; ++i)
     {
-      const double east = i == 600 * 50 ? 31.5 : 1.5;
-      scheduler.enqueue(twoRows(filter::kX, east, filter::kY, 0.0, 9.0, t, kGps));
+      const double t = i * 0.02;
+      scheduler.enqueue(twoRows(filter::kVx, 0.0, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+      if (i % 50 == 0)
+      {
+        const double east = i == 600 * 50 ? 31.5 : 1.5;
+        scheduler.enqueue(twoRows(filter::kX, east, filter::kY, 0.0, 9.0, t, kGps));
+      }
+      scheduler.integrateUpTo(t);
     }
-    scheduler.integrateUpTo(t);
+    const chair::ChairModelStatus status = model.status(scheduler.stateTime());
+    EXPECT_EQ(status.gps_fixes_held_as_jumps, max_hold_s > 0.0 ? 1u : 0u) << max_hold_s;
+    EXPECT_EQ(status.gps_fixes_gated, max_hold_s > 0.0 ? 0u : 1u) << max_hold_s;
+    EXPECT_NEAR(status.gps_bias_m[0], 1.5, 0.2) << max_hold_s;
+    EXPECT_LT(std::abs(scheduler.filter().state()(filter::kX)), 0.2) << max_hold_s;
   }
-  const chair::ChairModelStatus status = model.status(scheduler.stateTime());
-  EXPECT_EQ(status.gps_fixes_gated, 1u);
-  EXPECT_NEAR(status.gps_bias_m[0], 1.5, 0.2);
-  EXPECT_LT(std::abs(scheduler.filter().state()(filter::kX)), 0.2);
 }
 
 TEST(ChairBiasStates, ATurnStartingBeforeTheWheelsSayItIsNotLearntAsBias)

@@ -77,6 +77,8 @@ TEST(ChairModelParameters, EachDefaultIsItsOptionsStruct)
   EXPECT_DEFAULT(gps.gps_white_noise_std_m);
   EXPECT_DEFAULT(gps.gps_innovation_gate_sigma);
   EXPECT_DEFAULT(gps.gps_datum_at_first_fix);
+  EXPECT_DEFAULT(gps.jumps.gps_jump_gate_sigma);
+  EXPECT_DEFAULT(gps.jumps.gps_jump_max_hold_s);
   EXPECT_DEFAULT(odometry_scale.initial_std);
   EXPECT_DEFAULT(odometry_scale.random_walk_per_sqrt_s);
   EXPECT_DEFAULT(odometry_scale.odometry_yaw_rate_scale_initial_std);
@@ -101,7 +103,8 @@ TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
       "compass_std_floor: 0.15\ncompass_correlation_length: 2.0\nchair_magnetic_field_topic: imu/mag\n"
       "magnetic_field_dip_tolerance: 0.1\ngps_bias_estimation: true\ngps_bias_std: 3.0\nchair_gps_sensor: odom1\n"
       "odometry_scale_estimation: true\nodometry_scale_initial_std: 0.01\nchair_gps_velocity_sensor: twist0\n"
-      "chair_gps_timeout: 5.0\nimu_latency_limit: 0.1\ngps_datum_at_first_fix: false\n");
+      "chair_gps_timeout: 5.0\nimu_latency_limit: 0.1\ngps_datum_at_first_fix: false\ngps_jump_gate: 5.0\n"
+      "gps_jump_max_hold: 0\n");
   EXPECT_TRUE(o.wheels.diff_drive_constraint);
   EXPECT_TRUE(o.wheels.zero_velocity_updates);
   EXPECT_EQ(o.wheels.zero_velocity_window_s, 1.0);
@@ -115,6 +118,8 @@ TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
   EXPECT_TRUE(o.gps.gps_bias_estimation);
   EXPECT_EQ(o.gps.gps_bias_std_m, 3.0);
   EXPECT_FALSE(o.gps.gps_datum_at_first_fix);
+  EXPECT_EQ(o.gps.jumps.gps_jump_gate_sigma, 5.0);
+  EXPECT_EQ(o.gps.jumps.gps_jump_max_hold_s, 0.0);
   EXPECT_EQ(o.gps_sensor_id, 1);
   EXPECT_TRUE(o.odometry_scale.odometry_scale_estimation);
   EXPECT_EQ(o.odometry_scale.initial_std, 0.01);
@@ -146,6 +151,8 @@ TEST(ChairModelParameters, AValueOutOfRangeIsRefusedByName)
     { "gps_bias_std", "-1" },
     { "gps_white_noise_std", "0" },
     { "gps_innovation_gate", "0.1" },
+    { "gps_jump_gate", "0.1" },
+    { "gps_jump_max_hold", "-1" },
     { "gps_latency_limit", "11" },
     { "odometry_latency_limit", "2" },
     { "imu_latency_limit", "2" },

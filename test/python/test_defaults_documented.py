@@ -14,7 +14,8 @@ DOC = os.path.join(ROOT, 'docs', 'defaults.md')
 CHAIR_PARAMETERS = os.path.join(ROOT, 'src', 'ros', 'chair_model_parameters.cpp')
 CHAIR_HEADERS = [os.path.join(ROOT, 'include', 'wheelchair_localization', 'chair', name)
                  for name in ('chair_model.h', 'compass_model.h', 'gps_fix_model.h', 'gyro_bias_options.h',
-                              'magnetic_field_check.h', 'odometry_scale_options.h', 'wheel_odometry_model.h')]
+                              'magnetic_field_check.h', 'multipath_step_detector.h', 'odometry_scale_options.h',
+                              'wheel_odometry_model.h')]
 
 
 def read(path):

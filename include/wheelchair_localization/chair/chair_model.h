@@ -101,6 +101,7 @@ struct ChairModelStatus
   std::uint64_t gyro_gaps = 0;  // the compass window restarted after a gap in the gyro's rates
   double gps_bias_m[2] = { 0.0, 0.0 };
   std::uint64_t gps_fixes_gated = 0;
+  std::uint64_t gps_fixes_held_as_jumps = 0;  // stepped off the dead reckoning (multipath)
   std::uint64_t gps_fixes_restated = 0;
   std::uint64_t odometry_restated = 0;
   std::uint64_t imu_restated = 0;

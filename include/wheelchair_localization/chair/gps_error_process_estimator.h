@@ -15,6 +15,8 @@
 
 #include <deque>
 
+#include "wheelchair_localization/chair/multipath_step_detector.h"
+
 namespace wheelchair_localization
 {
 namespace chair
@@ -41,6 +43,13 @@ public:
 
   // The wheels' forward speed (m/s) at time_s, with the filter's heading (rad) then.
   void addOdometry(double time_s, double forward_speed_mps, double yaw_rad);
+  // A fix against the dead reckoning and what was learnt before it; false when there is no dead
+  // reckoning to compare it with.
+  bool compare(double time_s, double x_m, double y_m, FixAgainstDeadReckoning& difference) const;
+  // Learns from a compared fix, held as a multipath jump or not: a sky full of reflections is one to
+  // trust less over minutes too (the wander rate it shows rises).
+  void learn(const FixAgainstDeadReckoning& difference);
+  // compare() and learn().
   void addFix(double time_s, double x_m, double y_m);
   // 2 sigma^2 / tau (m^2/s): the configured rate, or the fixes' when they show a faster wander.
   double wanderRate() const;
@@ -61,11 +70,18 @@ private:
   // V(lag) with the configured process standing in for prior_fixes fixes.
   double structureValue(const FadedMean& mean, double lag_s) const;
   const Difference* atLag(double time_s, double lag_s) const;
+  // For MultipathStepDetector: never below what the fixes themselves show (a receiver far noisier than
+  // the prior must not have its jitter taken for jumps while the prior still weighs), and infinite
+  // until enough pairs are in.
+  double seenValue(const FadedMean& mean) const;
+  double jumpTestOneSecondVariance() const;
+  double jumpTestWanderRate() const;
 
   GpsErrorProcessOptions options_;
   double white_variance_, configured_rate_, forgetting_;
   double odometry_time_s_ = -1.0, odometry_speed_mps_ = 0.0, odometry_yaw_rad_ = 0.0;
-  double dead_reckoning_x_m_ = 0.0, dead_reckoning_y_m_ = 0.0;
+  double dead_reckoning_x_m_ = 0.0, dead_reckoning_y_m_ = 0.0, distance_m_ = 0.0;
+  unsigned dead_reckoning_epoch_ = 0;
   std::deque<Difference> history_;
   FadedMean short_, long_;
 };

@@ -2,8 +2,9 @@
 // offset (minutes) plus a little white noise, so a fix measures position plus a first-order
 // Gauss-Markov bias (a state of the filter, x and y) with the white rest of its reported variance;
 // how fast the error wanders is learnt from the fixes against the dead reckoning
-// (GpsErrorProcessEstimator) and only ever makes the filter trust the GPS less; a fix beyond the
-// innovation gate (a multipath jump) is not fused; a fix that arrives after the filter has moved on is
+// (GpsErrorProcessEstimator) and only ever makes the filter trust the GPS less; a fix that steps off
+// the dead reckoning (a multipath jump, MultipathStepDetector) or lies beyond the innovation gate is not
+// fused; a fix that arrives after the filter has moved on is
 // moved along by the filter's velocity. ROS-free.
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_GPS_FIX_MODEL_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_GPS_FIX_MODEL_H
@@ -37,6 +38,7 @@ struct GpsFixOptions
   // variance at every t, and the receiver's wander rate 2 sigma^2 / tau over short lags: the state's
   // process is that one. false: the map's datum is surveyed, the fixes' error is the receiver's own.
   bool gps_datum_at_first_fix = true;
+  MultipathStepOptions jumps;
 };
 
 // The bias state's Gauss-Markov process (std m, time constant s) for a receiver error of sigma and tau
@@ -67,6 +69,7 @@ public:
 
   double processStd() const { return process_std_m_; }
   std::uint64_t gated() const { return gated_; }
+  std::uint64_t heldAsJumps() const { return jumps_.held(); }
   std::uint64_t restated() const { return restated_; }
   // After a jump of the clock: the dead reckoning restarts, what was learnt stays.
   void restartClock();
@@ -76,6 +79,7 @@ public:
 private:
   GpsFixOptions options_;
   GpsErrorProcessEstimator error_process_;
+  MultipathStepDetector jumps_;
   double process_std_m_;  // the bias state's Gauss-Markov sigma (gpsBiasProcess), as of the last fix
   bool pending_ = false;  // a fix prepared by adjust awaits its outcome
   std::uint64_t gated_ = 0;
