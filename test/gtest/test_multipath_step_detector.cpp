@@ -73,6 +73,23 @@ private:
   double error_x_ = 0.0, error_y_ = 0.0, t_s_ = 0.0, x_ = 0.0, y_ = 0.0, yaw_ = 0.0;
 };
 
+// The fixes held over `seconds` of driving with a reflection of jump_m east for [from_s, from_s + for_s).
+struct HeldFixes
+{
+  int before = 0, inside = 0, after = 0;
+};
+HeldFixes driveThroughAReflection(DrivingWithAReceiver& chair, int seconds, int from_s, int for_s, double jump_m)
+{
+  HeldFixes held;
+  for (int second = 0; second < seconds; ++second)
+  {
+    const bool reflected = second >= from_s && second < from_s + for_s;
+    const int not_fused = chair.nextSecond(reflected ? jump_m : 0.0) ? 0 : 1;
+    (reflected ? held.inside : second < from_s ? held.before : held.after) += not_fused;
+  }
+  return held;
+}
+
 }  // namespace
 
 TEST(MultipathStepDetector, AReflectionIsHeldWhileItLasts)
@@ -81,16 +98,10 @@ TEST(MultipathStepDetector, AReflectionIsHeldWhileItLasts)
   for (unsigned seed : { 1u, 2u, 3u })
   {
     DrivingWithAReceiver chair(2.0, 300.0, 0.3, seed);
-    int held_outside = 0, held_inside = 0;
-    for (int second = 0; second < 900; ++second)
-    {
-      const bool reflected = second >= 300 && second < 312;
-      const bool fused = chair.nextSecond(reflected ? 6.0 : 0.0);
-      (reflected ? held_inside : held_outside) += fused ? 0 : 1;
-    }
-    EXPECT_EQ(held_inside, 12) << seed;
-    EXPECT_LE(held_outside, 1) << seed;
-    EXPECT_EQ(chair.detector().held(), static_cast<std::uint64_t>(held_inside + held_outside));
+    const HeldFixes held = driveThroughAReflection(chair, 900, 300, 12, 6.0);
+    EXPECT_EQ(held.inside, 12) << seed;
+    EXPECT_LE(held.before + held.after, 1) << seed;
+    EXPECT_EQ(chair.detector().held(), static_cast<std::uint64_t>(held.before + held.inside + held.after));
   }
 }
 
@@ -102,16 +113,9 @@ TEST(MultipathStepDetector, AReflectionIsNotTakenForTheReceiverAsTheTestWidens)
   for (unsigned seed : { 9u, 10u, 11u })
   {
     DrivingWithAReceiver chair(2.0, 60.0, 0.5, seed);
-    int held_inside = 0, held_after = 0;
-    for (int second = 0; second < 400; ++second)
-    {
-      const bool reflected = second >= 300 && second < 325;
-      const bool fused = chair.nextSecond(reflected ? 5.0 : 0.0);
-      held_inside += reflected && !fused ? 1 : 0;
-      held_after += second >= 325 && !fused ? 1 : 0;
-    }
-    EXPECT_EQ(held_inside, 25) << seed;
-    EXPECT_EQ(held_after, 0) << seed;
+    const HeldFixes held = driveThroughAReflection(chair, 400, 300, 25, 5.0);
+    EXPECT_EQ(held.inside, 25) << seed;
+    EXPECT_EQ(held.after, 0) << seed;
   }
 }
 
