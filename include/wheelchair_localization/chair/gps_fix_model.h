@@ -4,8 +4,8 @@
 // how fast the error wanders is learnt from the fixes against the dead reckoning
 // (GpsErrorProcessEstimator) and only ever makes the filter trust the GPS less; a fix that steps off
 // the dead reckoning (a multipath jump, MultipathStepDetector) or lies beyond the innovation gate is not
-// fused; a fix that arrives after the filter has moved on is
-// moved along by the filter's velocity. ROS-free.
+// fused; a fix that arrives after the filter has moved on is moved along by the filter's velocity.
+// ROS-free.
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_GPS_FIX_MODEL_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_GPS_FIX_MODEL_H
 

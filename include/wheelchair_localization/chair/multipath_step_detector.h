@@ -47,7 +47,6 @@ public:
   // true: fuse the fix; false: it is a step off the last fused fix (held out, counted).
   bool accept(const FixAgainstDeadReckoning& fix);
   std::uint64_t held() const { return held_; }
-  const MultipathStepOptions& options() const { return options_; }
 
 private:
   void takeAsReference(const FixAgainstDeadReckoning& fix);

@@ -97,8 +97,8 @@ class PtyDevice(object):
         for start in range(0, len(data), chunk):
             if not self.plugged:
                 return False  # unplugged mid-write
-            piece = self._as_received(data[start:start + chunk])
-            view = memoryview(piece)
+            sent = data[start:start + chunk]
+            view = memoryview(self._as_received(sent))
             while view:
                 _, writable, _ = select.select([], [self._master_fd], [], 1.0)
                 if not writable:
@@ -106,7 +106,7 @@ class PtyDevice(object):
                 view = view[os.write(self._master_fd, view):]
             if baud is not None:
                 # Against a deadline, so the pace does not drift by the sleeps' overshoot.
-                due += len(data[start:start + chunk]) * 10.0 / baud
+                due += len(sent) * 10.0 / baud
                 time.sleep(max(0.0, due - time.monotonic()))
         return True
 
