@@ -73,6 +73,14 @@ bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& meas
   {
     linearizeWheelOdometry(predicted, measurement, true, jacobian);
   }
+  else if (measurement.sensor_id == options_.odometry_sensor_id && options_.odometry_scale.odometry_scale_estimation)
+  {
+    // A still chair's speed is (1 + s) 0 = 0 whatever the scale: the zero velocity says nothing of it.
+    // Left free, the scale would take the filter's speed still lagging the stop for a scale error, the
+    // same way at every stop (a scale learnt from the number of stops).
+    jacobian.freezeBias(filter::kOdometryScale);
+    jacobian.freezeBias(filter::kOdometryYawRateScale);
+  }
   else if (measurement.sensor_id == options_.gps_sensor_id && options_.gps.gps_bias_estimation)
   {
     linearizeGpsFix(predicted, measurement, jacobian);

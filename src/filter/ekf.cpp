@@ -317,6 +317,7 @@ bool Ekf::restrictToPlane(Measurement& measurement, MeasurementJacobian* jacobia
   if (jacobian != nullptr)
   {
     MeasurementJacobian planar_jacobian;
+    planar_jacobian.frozen = jacobian->frozen;  // the rows go, what the update may not move stays
     planar_jacobian.predicted.resize(kept);
     planar_jacobian.state_jacobian.resize(kept, kStateSize);
     planar_jacobian.bias_jacobian.resize(kept, kBiasStateSize);

@@ -380,3 +380,26 @@ TEST(ChairBiasStates, ATurnStartingBeforeTheWheelsSayItIsNotLearntAsBias)
   EXPECT_NEAR(ekf.biasState()(filter::kGyroBiasYaw), bias, 5e-4);
   EXPECT_NEAR(filter::wrapAngle(ekf.state()(filter::kYaw) - true_yaw), 0.0, 0.02);
 }
+
+TEST(ChairBiasStates, AStopDoesNotTeachTheOdometryScale)
+{
+  // 20 s straight at 1 m/s, the wheels right and their speeds of 0.1 m/s noise, then a stop: the filter's speed
+  // still lags the wheels' zero when the still chair's zero velocity comes, which says nothing of the scale.
+  MovingChair chair(biasStatesOn(), 1.0);
+  chair.scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
+  double scale_before_stop = 0.0;
+  for (int i = 1; i <= 50 * 23; ++i)
+  {
+    const double t = i * 0.02;
+    const bool moving = t <= 20.0;
+    chair.scheduler.enqueue(twoRows(filter::kVx, moving ? 1.0 : 0.0, filter::kVyaw, 0.0, 1e-2, t, kOdometry));
+    chair.scheduler.integrateUpTo(t);
+    if (moving)
+    {
+      scale_before_stop = chair.model.status(t).odometry_scale;
+    }
+  }
+  const chair::ChairModelStatus status = chair.model.status(chair.scheduler.stateTime());
+  EXPECT_GT(status.zero_velocity_updates, 50u);
+  EXPECT_NEAR(status.odometry_scale, scale_before_stop, 1e-6);
+}

@@ -196,7 +196,12 @@ TEST(EkfBiasStates, PositionFixesTeachTheOdometryScale)
   EXPECT_NEAR(ekf.state()(kVx), speed_mps, 3e-3);
 }
 
-TEST(EkfBiasStates, AFrozenStateKeepsItsEstimateAndVarianceButGainsCorrelation)
+namespace
+{
+
+// A consider update (the bias and the pose frozen) of a gyro rate, with or without a vertical speed
+// beside it, a row a planar filter drops before the update.
+void expectFrozenStatesKeptWith(bool with_out_of_plane_row)
 {
   Ekf ekf(withBias(planarOptions(), kGyroBiasYaw, 0.01));
   StateMatrix prior = diagonalPrior(1e-4);
@@ -206,7 +211,14 @@ TEST(EkfBiasStates, AFrozenStateKeepsItsEstimateAndVarianceButGainsCorrelation)
   const double yaw_before = ekf.state()(kYaw);
   const AugmentedMatrix before = ekf.augmentedCovariance();
   const int bias = kStateSize + kGyroBiasYaw;
-  const Measurement gyro = scalarMeasurement(kVyaw, 0.2, 1e-4);
+  Measurement gyro = scalarMeasurement(kVyaw, 0.2, 1e-4);
+  if (with_out_of_plane_row)
+  {
+    gyro.state_indices[1] = kVz;
+    gyro.values.conservativeResize(2);
+    gyro.values(1) = 0.0;
+    gyro.covariance = MeasurementMatrix::Identity(2, 2) * 1e-4;
+  }
   MeasurementJacobian jacobian = gyroJacobian(ekf, gyro);
   jacobian.freezeBias(kGyroBiasYaw);
   jacobian.freezePose();
@@ -220,6 +232,20 @@ TEST(EkfBiasStates, AFrozenStateKeepsItsEstimateAndVarianceButGainsCorrelation)
   EXPECT_LT(ekf.augmentedCovariance()(kVyaw, bias), -1e-5);
   const Eigen::LLT<AugmentedMatrix> llt(ekf.augmentedCovariance());
   EXPECT_EQ(llt.info(), Eigen::Success);
+}
+
+}  // namespace
+
+TEST(EkfBiasStates, AFrozenStateKeepsItsEstimateAndVarianceButGainsCorrelation)
+{
+  expectFrozenStatesKeptWith(false);
+}
+
+TEST(EkfBiasStates, AFrozenStateStaysFrozenWhenThePlanarFilterDropsARow)
+{
+  // The wheels' lateral and vertical speeds (the non-holonomic constraint) sit beside their forward speed;
+  // a two_d_mode filter drops the vertical one, and the update may still not move what it froze.
+  expectFrozenStatesKeptWith(true);
 }
 
 TEST(EkfBiasStates, JacobianRefusedWithoutBiasStatesOrForOtherRows)

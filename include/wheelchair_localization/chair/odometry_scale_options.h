@@ -18,7 +18,8 @@ struct OdometryScaleOptions
   bool odometry_scale_estimation = false;
   // The encoders measure tyre-surface travel, and a tyre's rolling radius moves by a percent or so
   // with load and pressure: UMBmark calibrates the wheels' ratio and the wheelbase, not this scale.
-  double initial_std = 0.02;             // of the scale (1 = the calibration is right)
+  // 1-2 % is a bound, not a standard deviation: an error anywhere within +-2 % has sigma 2 % / sqrt(3).
+  double initial_std = 0.012;            // of the scale (1 = the calibration is right)
   double random_walk_per_sqrt_s = 1e-5;  // tyre pressure and load change slowly
   // The wheels' yaw rate errs beyond the common scale by the wheelbase's error and tyre scrub: the
   // contact patches of the chair's drive tyres are some 5 cm wide against a track of about 0.55 m, so
