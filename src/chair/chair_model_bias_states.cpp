@@ -73,7 +73,8 @@ bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& meas
   {
     linearizeWheelOdometry(predicted, measurement, true, jacobian);
   }
-  else if (measurement.sensor_id == options_.odometry_sensor_id && options_.odometry_scale.odometry_scale_estimation)
+  else if (measurement.sensor_id == options_.odometry_sensor_id && options_.odometry_scale.odometry_scale_estimation &&
+           zero_velocity_applied_)
   {
     // A still chair's speed is (1 + s) 0 = 0 whatever the scale: the zero velocity says nothing of it.
     // Left free, the scale would take the filter's speed still lagging the stop for a scale error, the

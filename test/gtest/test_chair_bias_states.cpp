@@ -383,8 +383,8 @@ TEST(ChairBiasStates, ATurnStartingBeforeTheWheelsSayItIsNotLearntAsBias)
 
 TEST(ChairBiasStates, AStopDoesNotTeachTheOdometryScale)
 {
-  // 20 s straight at 1 m/s, the wheels right and their speeds of 0.1 m/s noise, then a stop: the filter's speed
-  // still lags the wheels' zero when the still chair's zero velocity comes, which says nothing of the scale.
+  // 20 s straight at 1 m/s, the wheels right and their speeds reported to 0.1 m/s, then a stop: the filter's
+  // speed still lags the wheels' zero when the still chair's zero velocity comes, which says nothing of the scale.
   MovingChair chair(biasStatesOn(), 1.0);
   chair.scheduler.enqueue(scalarMeasurement(filter::kYaw, 0.0, 1e-6, 0.0, kImu));
   double scale_before_stop = 0.0;
