@@ -152,16 +152,19 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
     const double difference = measurement.values(r) - jacobian.predicted(r);
     residual(r) = isAngleIndex(measurement.state_indices[r]) ? wrapAngle(difference) : difference;
   }
-  const Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize> cross =
-      augmented_covariance_ * h.transpose();
-  const MeasurementMatrix innovation_covariance = h * cross + measurement.covariance;
+  // Lazy (coefficient-wise) products: at 22 x m x 22 a general product's packing costs more than its
+  // arithmetic.
+  using AugmentedColumns =
+      Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize>;
+  const AugmentedColumns cross = augmented_covariance_.lazyProduct(h.transpose());
+  MeasurementMatrix innovation_covariance = h.lazyProduct(cross);
+  innovation_covariance += measurement.covariance;
   const Eigen::LLT<MeasurementMatrix> s_llt(innovation_covariance);
   if (!passesInnovationChecks(residual, s_llt, measurement.mahalanobis_threshold, result))
   {
     return result;
   }
-  Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize> gain =
-      s_llt.solve(cross.transpose()).transpose();
+  AugmentedColumns gain = s_llt.solve(cross.transpose()).transpose();
   for (int i = 0; i < kAugmentedStateSize; ++i)
   {
     if (jacobian.frozen[i])
@@ -171,12 +174,9 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
   }
   AugmentedVector state;
   state << state_, bias_;
-  state.noalias() += gain * residual;
-  // Joseph form, exact for any gain: P - K C^T - C K^T + K S K^T with C = P H^T.
+  state.noalias() += gain.lazyProduct(residual);
   AugmentedMatrix covariance = augmented_covariance_;
-  covariance.noalias() -= gain * cross.transpose();
-  covariance.noalias() -= cross * gain.transpose();
-  covariance.noalias() += gain * innovation_covariance * gain.transpose();
+  josephCovarianceUpdate<kAugmentedStateSize>(covariance, gain, innovation_covariance, cross);
   if (!state.allFinite() || !covariance.allFinite())
   {
     result.outcome = UpdateOutcome::kRejectedNumerical;

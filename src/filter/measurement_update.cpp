@@ -134,23 +134,7 @@ GainMatrix kalmanGain(const Innovation& innovation, const Eigen::LLT<Measurement
 
 void josephCovarianceUpdate(StateMatrix& covariance, const GainMatrix& gain, const Innovation& innovation)
 {
-  // (I - K H) P (I - K H)^T + K R K^T = P - K C^T - C K^T + K S K^T with C = P H^T, S = H P H^T + R
-  // (both from the innovation): exact for any K, which is the Joseph form's point, and written as
-  // P + [K S - C, -K] [K, C]^T it is a single 15 x 2m x 15 product.
-  const int m = static_cast<int>(gain.cols());
-  const GainMatrix& c = innovation.state_cross_covariance;
-  Eigen::Matrix<double, kStateSize, Eigen::Dynamic, 0, kStateSize, 2 * kStateSize> left(kStateSize, 2 * m);
-  Eigen::Matrix<double, kStateSize, Eigen::Dynamic, 0, kStateSize, 2 * kStateSize> right(kStateSize, 2 * m);
-  left.leftCols(m).noalias() = gain.lazyProduct(innovation.covariance);
-  left.leftCols(m) -= c;
-  left.rightCols(m) = -gain;
-  right.leftCols(m) = gain;
-  right.rightCols(m) = c;
-  // As 2m fixed-size rank-one updates: for these sizes faster than a general product.
-  for (int k = 0; k < 2 * m; ++k)
-  {
-    covariance.noalias() += left.col(k) * right.col(k).transpose();
-  }
+  josephCovarianceUpdate<kStateSize>(covariance, gain, innovation.covariance, innovation.state_cross_covariance);
 }
 
 }  // namespace filter

@@ -297,6 +297,7 @@ OfflineSummary OfflineRunner::run(const std::string& input_bag, const std::strin
 {
   rosbag::Bag input(input_bag, rosbag::bagmode::Read);
   rosbag::Bag output(output_bag, rosbag::bagmode::Write);
+  output.setCompression(rosbag::compression::LZ4);
   output_ = &output;
   rosbag::View view(input);
   bool has_clock = false;

@@ -221,11 +221,25 @@ def replay_bag(bag_path, config_path, rate=2.0, progress=None, clock_rate_hz=Non
         master.close()
 
 
-EKF_OFFLINE_COMMAND = ('rosrun', 'wheelchair_localization', 'ekf_offline')
+_ekf_offline_command = []
+
+
+def ekf_offline_command():
+    """ekf_offline's executable, found as rosrun finds it but once per process: rosrun is a shell script
+    that runs a Python catkin_find on every call, 0.2-0.35 CPU s, a third of a 150 m run's filtering."""
+    if not _ekf_offline_command:
+        from catkin.find_in_workspaces import find_in_workspaces
+        found = [path for path in find_in_workspaces(['libexec'], 'wheelchair_localization', 'ekf_offline')
+                 if os.access(path, os.X_OK)]
+        if not found:
+            raise RuntimeError('ekf_offline not found in the catkin workspaces (%s): build the package' %
+                               os.environ.get('CMAKE_PREFIX_PATH', 'CMAKE_PREFIX_PATH unset'))
+        _ekf_offline_command.append(found[0])
+    return tuple(_ekf_offline_command)
 
 
 def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), clock_hz=None,
-                       command=EKF_OFFLINE_COMMAND, pipeline_path=None, topics=None):
+                       command=None, pipeline_path=None, topics=None):
     """`bag_path` through ekf_offline (ekf_node's engine, no master: as fast as the CPU goes) with the
     parameters of `config_paths` (later ones win) and `parameters` ('name=value' overrides), or with the
     nodes of `pipeline_path` (then config_paths is None). The filtered outputs go to `output_path` (a
@@ -242,7 +256,7 @@ def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), 
     if not keep:
         handle, output_path = tempfile.mkstemp(suffix='.bag', prefix='ekf_offline_')
         os.close(handle)
-    arguments = list(command)
+    arguments = list(command or ekf_offline_command())
     if pipeline_path is not None:
         arguments += ['--pipeline', pipeline_path]
     for path in config_paths or ():

@@ -89,7 +89,7 @@ def test_ekf_offline_says_what_is_wrong_with_its_inputs(tmp_path):
     config.write_text('frequency: 30\n')
     bag_path = str(tmp_path / 'in.bag')
     write_wheel_bag(bag_path, 0.5)
-    command = list(bag_replay.EKF_OFFLINE_COMMAND)
+    command = list(bag_replay.ekf_offline_command())
 
     def run(*arguments):
         return subprocess.run(command + list(arguments), stdout=subprocess.PIPE, stderr=subprocess.PIPE,

@@ -98,7 +98,8 @@ def test_gauss_markov_has_its_stationary_spread_and_correlation():
     process = error_models.GaussMarkov(2.0, 10.0, rng, size=2000)
     values = []
     for _ in range(200):
-        values.append(process.step(1.0).copy())
+        process.step(1.0)
+        values.append(process.value)
     values = np.array(values)
     assert values.std() == pytest.approx(2.0, rel=0.05)
     lag = np.mean(values[1:] * values[:-1]) / np.mean(values * values)

@@ -66,6 +66,31 @@ GainMatrix kalmanGain(const Innovation& innovation, const Eigen::LLT<Measurement
 // (computed from the same P).
 void josephCovarianceUpdate(StateMatrix& covariance, const GainMatrix& gain, const Innovation& innovation);
 
+// The same for a state of any size n (the 15-element one's above, the bias-augmented filter's): P is n x n,
+// the gain K and the cross-covariance C = P H^T are n x m, S is m x m.
+// (I - K H) P (I - K H)^T + K R K^T = P - K C^T - C K^T + K S K^T, exact for any K, which is the Joseph
+// form's point; written as P + [K S - C, -K] [K, C]^T it is 2m fixed-size rank-one updates, for these
+// sizes (m up to 15) faster than general products, whose packing costs more than their arithmetic.
+template <int N>
+void josephCovarianceUpdate(Eigen::Matrix<double, N, N>& covariance,
+                            const Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, kStateSize>& gain,
+                            const MeasurementMatrix& innovation_covariance,
+                            const Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, kStateSize>& cross)
+{
+  const int m = static_cast<int>(gain.cols());
+  Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, 2 * kStateSize> left(N, 2 * m);
+  Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, 2 * kStateSize> right(N, 2 * m);
+  left.leftCols(m).noalias() = gain.lazyProduct(innovation_covariance);
+  left.leftCols(m) -= cross;
+  left.rightCols(m) = -gain;
+  right.leftCols(m) = gain;
+  right.rightCols(m) = cross;
+  for (int k = 0; k < 2 * m; ++k)
+  {
+    covariance.noalias() += left.col(k) * right.col(k).transpose();
+  }
+}
+
 }  // namespace filter
 }  // namespace wheelchair_localization
 

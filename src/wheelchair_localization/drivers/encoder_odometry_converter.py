@@ -70,20 +70,24 @@ class EncoderOdometryConverter(object):
     def message(self, stamp):
         """The odometry now, as a WireMessage (wire_messages.py: its genpy form only where asked for)."""
         odometry = self.odometry
-        pose_covariance = [0.0] * 36
-        planar = (0, 1, 5)  # x, y, yaw in the 6x6 (x y z roll pitch yaw)
-        for row, i in enumerate(planar):
-            for column, j in enumerate(planar):
-                pose_covariance[6 * i + j] = odometry.covariance[row][column]
-        for i in (2, 3, 4):
-            pose_covariance[7 * i] = UNOBSERVED_VARIANCE
-        twist_covariance = [0.0] * 36
-        velocity = (0, 5)  # vx, vyaw
-        for row, i in enumerate(velocity):
-            for column, j in enumerate(velocity):
-                twist_covariance[6 * i + j] = odometry.velocity_covariance[row][column]
-        for i in (1, 2, 3, 4):
-            twist_covariance[7 * i] = CONSTRAINED_VARIANCE
+        # The 6x6 (x y z roll pitch yaw) pose covariance: the planar x, y, yaw block, and height, roll and
+        # pitch unobserved; the twist's: vx and vyaw, the rest constrained. Written out: per message.
+        (xx, xy, xh), (yx, yy, yh), (hx, hy, hh) = odometry.covariance
+        u = UNOBSERVED_VARIANCE
+        pose_covariance = (xx, xy, 0.0, 0.0, 0.0, xh,
+                           yx, yy, 0.0, 0.0, 0.0, yh,
+                           0.0, 0.0, u, 0.0, 0.0, 0.0,
+                           0.0, 0.0, 0.0, u, 0.0, 0.0,
+                           0.0, 0.0, 0.0, 0.0, u, 0.0,
+                           hx, hy, 0.0, 0.0, 0.0, hh)
+        (vv, vw), (wv, ww) = odometry.velocity_covariance
+        c = CONSTRAINED_VARIANCE
+        twist_covariance = (vv, 0.0, 0.0, 0.0, 0.0, vw,
+                            0.0, c, 0.0, 0.0, 0.0, 0.0,
+                            0.0, 0.0, c, 0.0, 0.0, 0.0,
+                            0.0, 0.0, 0.0, c, 0.0, 0.0,
+                            0.0, 0.0, 0.0, 0.0, c, 0.0,
+                            wv, 0.0, 0.0, 0.0, 0.0, ww)
         half_heading_rad = 0.5 * odometry.heading_rad
         self.converted += 1
         return self.layout.message(stamp, (

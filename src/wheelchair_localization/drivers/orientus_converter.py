@@ -3,6 +3,7 @@ without ROS I/O: what orientus_driver publishes, and what an in-process
 simulated run records (sim/offline_run.py). Messages are WireMessages (their
 bytes; the genpy form by to_message())."""
 import collections
+import functools
 import math
 
 from genpy import Duration
@@ -18,6 +19,18 @@ def _diagonal(variances):
     for i, variance in enumerate(variances):
         matrix[4 * i] = variance
     return matrix
+
+
+def _seconds_between(earlier, later):
+    """(later - earlier).to_sec() of two rospy/genpy times, without making the Duration (per sample)."""
+    whole_s, nanoseconds = divmod((later.secs - earlier.secs) * 1000000000 + later.nsecs - earlier.nsecs, 1000000000)
+    return float(whole_s) + float(nanoseconds) / 1e9
+
+
+@functools.lru_cache(maxsize=8)
+def _isotropic(variance):
+    """The 3x3 covariance variance * I, row-major: the same few (datasheet) variances at every sample."""
+    return tuple(_diagonal((variance,) * 3))
 
 
 class OrientusConverter(object):
@@ -73,10 +86,11 @@ class OrientusConverter(object):
             record = self.interpreter.interpret(packet)
             if record is None:
                 continue
-            if isinstance(record, anpp.DeviceInformation):
+            kind = type(record)
+            if kind is anpp.DeviceInformation:
                 self.device_information = record
                 continue
-            if isinstance(record, anpp.Acknowledge) and record.result != 0:
+            if kind is anpp.Acknowledge and record.result != 0:
                 self.on_refused(record.packet_id, record.result)
                 continue
             sample, magnetic = self.assembler.feed(record)
@@ -104,7 +118,7 @@ class OrientusConverter(object):
 
     def _learn_period(self, stamp, samples):
         if self._last_read_stamp is not None:
-            period_s = (stamp - self._last_read_stamp).to_sec() / samples
+            period_s = _seconds_between(self._last_read_stamp, stamp) / samples
             if 0.1 * self.sample_period_s < period_s < 10.0 * self.sample_period_s:  # not across a stall or a jump
                 self.sample_period_s += self.PERIOD_LEARNING_GAIN * (period_s - self.sample_period_s)
         self._last_read_stamp = stamp
@@ -121,11 +135,11 @@ class OrientusConverter(object):
         w, x, y, z = sample.orientation_enu_flu
         return self.imu_layout.message(stamp, (
             x, y, z, w, *_diagonal(sample.orientation_variance_rad2),
-            *sample.angular_velocity_flu_radps, *_diagonal((sample.angular_velocity_variance,) * 3),
-            *sample.linear_acceleration_flu_mps2, *_diagonal((sample.linear_acceleration_variance,) * 3)))
+            *sample.angular_velocity_flu_radps, *_isotropic(sample.angular_velocity_variance),
+            *sample.linear_acceleration_flu_mps2, *_isotropic(sample.linear_acceleration_variance)))
 
     def magnetic_message(self, magnetic, stamp):
         field = magnetic.field_flu_tesla
         if self.parameters.magnetic_calibration is not None:
             field = apply_to_sample(self.parameters.magnetic_calibration, field)
-        return self.magnetic_layout.message(stamp, (*field, *_diagonal((magnetic.variance_tesla2,) * 3)))
+        return self.magnetic_layout.message(stamp, (*field, *_isotropic(magnetic.variance_tesla2)))

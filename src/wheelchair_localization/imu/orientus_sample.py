@@ -39,6 +39,7 @@ class OrientusSampleAssembler(object):
         self.use_device_std_dev = use_device_std_dev
         self.orientation_rad = None  # (roll, pitch, heading), NED/FRD
         self.device_std_dev = None
+        self._orientation_std_dev = self.default_orientation_std_dev
         self.system_status = 0
         self.filter_status = 0
         self.samples = 0
@@ -49,28 +50,45 @@ class OrientusSampleAssembler(object):
         self.magnetic_dropped = 0
 
     def feed(self, record):
-        if isinstance(record, anpp.SystemState):
-            self.orientation_rad = (record.roll_rad, record.pitch_rad, record.heading_rad)
-            self._status(record.system_status, record.filter_status)
-        elif isinstance(record, anpp.Euler):
-            self.orientation_rad = (record.roll_rad, record.pitch_rad, record.heading_rad)
-        elif isinstance(record, anpp.Status):
-            self._status(record.system_status, record.filter_status)
-        elif isinstance(record, anpp.EulerStdDev):
-            self.device_std_dev = (record.roll_rad, record.pitch_rad, record.heading_rad)
-        elif isinstance(record, anpp.RawSensors):
-            return self._sample(record), self._magnetic(record)
+        # By the record's type, one dict lookup: at 100 samples of three packets a second a chain of
+        # isinstance tests was a tenth of the driver's conversion.
+        handler = self._handlers.get(type(record))
+        if handler is None:
+            return None, None
+        return handler(self, record)
+
+    def _system_state(self, record):
+        self.orientation_rad = (record.roll_rad, record.pitch_rad, record.heading_rad)
+        self._status(record.system_status, record.filter_status)
         return None, None
+
+    def _euler(self, record):
+        self.orientation_rad = (record.roll_rad, record.pitch_rad, record.heading_rad)
+        return None, None
+
+    def _status_record(self, record):
+        self._status(record.system_status, record.filter_status)
+        return None, None
+
+    def _euler_std_dev(self, record):
+        self.device_std_dev = (record.roll_rad, record.pitch_rad, record.heading_rad)
+        self._orientation_std_dev = self.device_std_dev if self.use_device_std_dev and all(
+            math.isfinite(s) and s > 0 for s in self.device_std_dev) else self.default_orientation_std_dev
+        return None, None
+
+    def _raw_sensors(self, record):
+        return self._sample(record), self._magnetic(record)
+
+    _handlers = {anpp.SystemState: _system_state, anpp.Euler: _euler, anpp.Status: _status_record,
+                 anpp.EulerStdDev: _euler_std_dev, anpp.RawSensors: _raw_sensors}
 
     def _status(self, system_status, filter_status):
         self.system_status = system_status
         self.filter_status = filter_status
 
     def orientation_std_dev(self):
-        if self.use_device_std_dev and self.device_std_dev is not None and all(
-                math.isfinite(s) and s > 0 for s in self.device_std_dev):
-            return self.device_std_dev
-        return self.default_orientation_std_dev
+        """The device's (when it sends them, they are usable and use_device_std_dev), else the datasheet's."""
+        return self._orientation_std_dev
 
     def _sample(self, raw):
         if self.system_status & _FAILURE:
@@ -84,8 +102,8 @@ class OrientusSampleAssembler(object):
         if orientation is None or not self.filter_status & anpp.FILTER_STATUS_ORIENTATION_INITIALISED:
             self.dropped_not_initialised += 1
             return None
-        values = tuple(raw.accelerometers_mps2) + tuple(raw.gyroscopes_radps) + orientation
-        if not all(math.isfinite(v) for v in values):
+        if not (all(map(math.isfinite, raw.accelerometers_mps2)) and all(map(math.isfinite, raw.gyroscopes_radps))
+                and all(map(math.isfinite, orientation))):
             self.dropped_not_finite += 1
             return None
         std_dev = self.orientation_std_dev()
@@ -101,7 +119,7 @@ class OrientusSampleAssembler(object):
 
     def _magnetic(self, raw):
         field = raw.magnetometers_mgauss
-        if self.system_status & _MAGNETOMETER_BAD or not all(math.isfinite(v) for v in field):
+        if self.system_status & _MAGNETOMETER_BAD or not all(map(math.isfinite, field)):
             self.magnetic_dropped += 1
             return None
         return MagneticSample(tuple(TESLA_PER_MILLIGAUSS * v for v in frd_to_flu(field)), self.magnetic_field_variance)

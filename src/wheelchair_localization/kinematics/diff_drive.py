@@ -40,7 +40,8 @@ def _pose_step_propagated(covariance, a, b):
 def _spread(columns, variances):
     """J diag(variances) J^T from J's two columns, one per independent source (the two wheels)."""
     (a, b), (va, vb) = columns, variances
-    return [[va * a[i] * a[j] + vb * b[i] * b[j] for j in range(len(a))] for i in range(len(a))]
+    weighted_a, weighted_b = [va * x for x in a], [vb * x for x in b]  # va * a[i] * a[j] is (va * a[i]) * a[j]
+    return [[wa * aj + wb * bj for aj, bj in zip(a, b)] for wa, wb in zip(weighted_a, weighted_b)]
 
 
 def _add(a, b):

@@ -109,11 +109,15 @@ def header_lrc(packet_id, length, crc):
     return (((packet_id + length + (crc & 0xFF) + (crc >> 8)) ^ 0xFF) + 1) & 0xFF
 
 
+_HEADER = struct.Struct('<BBBH')
+
+
 def encode_packet(packet_id, data):
-    if len(data) > MAX_DATA_SIZE:
-        raise ValueError('ANPP data is at most %d bytes, got %d' % (MAX_DATA_SIZE, len(data)))
+    length = len(data)
+    if length > MAX_DATA_SIZE:
+        raise ValueError('ANPP data is at most %d bytes, got %d' % (MAX_DATA_SIZE, length))
     crc = crc16_ccitt_false(data)
-    return struct.pack('<BBBH', header_lrc(packet_id, len(data), crc), packet_id, len(data), crc) + bytes(data)
+    return _HEADER.pack(header_lrc(packet_id, length, crc), packet_id, length, crc) + bytes(data)
 
 
 def encode_request(packet_ids):
@@ -168,13 +172,15 @@ class AnppDecoder(object):
     def feed(self, data):
         buffer = self._buffer
         buffer += data
+        stream = bytes(buffer)  # its slices are the packets' data, copied once
         packets = []
         position = 0
-        size = len(buffer)
+        size = len(stream)
         crc = crc16_ccitt_false
+        unpack_header = _HEADER.unpack_from
         while size - position >= HEADER_SIZE:
-            lrc, packet_id, length, crc_lo, crc_hi = buffer[position:position + HEADER_SIZE]
-            if header_lrc(packet_id, length, crc_lo | (crc_hi << 8)) != lrc:
+            lrc, packet_id, length, data_crc = unpack_header(stream, position)
+            if header_lrc(packet_id, length, data_crc) != lrc:
                 self.lrc_errors += 1
                 position += 1
                 self.bytes_skipped += 1
@@ -182,8 +188,8 @@ class AnppDecoder(object):
             end = position + HEADER_SIZE + length
             if end > size:
                 break  # wait for the rest
-            data_bytes = bytes(buffer[position + HEADER_SIZE:end])
-            if crc(data_bytes) != crc_lo | (crc_hi << 8):
+            data_bytes = stream[position + HEADER_SIZE:end]
+            if crc(data_bytes) != data_crc:
                 self.crc_errors += 1
                 position += 1
                 self.bytes_skipped += 1

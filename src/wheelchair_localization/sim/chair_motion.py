@@ -42,6 +42,7 @@ class ChairMotion(object):
         self.distance_travelled_m = 0.0
         self._ground = terrain.SlopeTransition()
         self._entered_index = -1
+        self._profiles = {}
         self._enter_segment()
         self.pose = self._on_ground(self.pose.x_m, self.pose.y_m, self.pose.yaw_rad, self.pose.z_m)
 
@@ -84,6 +85,14 @@ class ChairMotion(object):
             limit = min(cruise, math.sqrt(limit * limit + 2.0 * acceleration * abs(self.route.segments[later].amount)))
         return limit
 
+    def _profile_of(self, index):
+        """(cruise rate, acceleration, exit rate) of segment `index`: the route is fixed, so once per segment
+        (the exit rate looks along the whole chain of segments the chair rolls through)."""
+        profile = self._profiles.get(index)
+        if profile is None:
+            profile = self._profiles[index] = self._limits_of(self.route.segments[index]) + (self._exit_rate(index),)
+        return profile
+
     def _enter_segment(self):
         """A straight or an arc starts: the ground ahead is its plane, from the heading it starts with."""
         if self.finished or self._entered_index == self.segment_index:
@@ -120,8 +129,7 @@ class ChairMotion(object):
                 self.segment_index += 1
                 self._done_in_segment = 0.0
             return MotionSample(self.pose, 0.0, 0.0, 0.0, 0.0, 0.0, segment)
-        cruise, acceleration = self._limits_of(segment)
-        exit_rate = self._exit_rate(self.segment_index)
+        cruise, acceleration, exit_rate = self._profile_of(self.segment_index)
         total = abs(segment.amount)
         remaining = total - self._done_in_segment
         # Fastest rate from which the chair can still slow to the exit rate within what remains.

@@ -75,6 +75,7 @@ class ChairSimulator(object):
         gps_bytes = b''
         if self.gps is not None:
             self.gps.update(dt, obstructed)
+        if self.gps is not None and self.gps.epoch_due(self.t_s):  # once a second: the antenna only then
             yaw = sample.pose.yaw_rad
             velocity = (sample.linear_velocity_mps * math.cos(yaw), sample.linear_velocity_mps * math.sin(yaw))
             gps_bytes = self.gps.output(self.t_s, self.antenna_enu_m(sample.pose), velocity, obstructed)

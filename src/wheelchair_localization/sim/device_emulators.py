@@ -5,11 +5,13 @@ ROS-free; every emulator is driven by `output(t_s, ...)` -> bytes.
 """
 import math
 
+import numpy as np
+
 from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.protocols import anpp, anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors, SystemState
 from wheelchair_localization.sim import terrain
-from wheelchair_localization.sim.error_models import EventProcess, MagneticDisturbance
+from wheelchair_localization.sim.error_models import EventProcess, MagneticDisturbance, normal_draw, normal_draws
 
 GRAVITY_MPS2 = 9.80665
 
@@ -74,9 +76,10 @@ class OrientusEmulator(object):
         self.errors = errors
         self.rng = rng
         self.power_cycle()
-        self.gyro_bias_frd = rng.normal(0.0, errors.gyro_bias_std_radps, 3)
+        gyro_bias_frd = rng.normal(0.0, errors.gyro_bias_std_radps, 3)
         if errors.gyro_turn_on_bias_radps > 0.0:  # drawn only when set: the default stream stays as it was
-            self.gyro_bias_frd += errors.gyro_turn_on_bias_radps * rng.choice((-1.0, 1.0), 3)
+            gyro_bias_frd += errors.gyro_turn_on_bias_radps * rng.choice((-1.0, 1.0), 3)
+        self._gyro_bias_frd = gyro_bias_frd.tolist()  # plain floats: it walks at every step
         amplitude = errors.indoor_disturbance_amplitude_rad if indoor else errors.outdoor_disturbance_amplitude_rad
         self.disturbance = MagneticDisturbance(amplitude, errors.disturbance_wavelength_m, rng)
         self.heading_error_rad = None
@@ -99,6 +102,7 @@ class OrientusEmulator(object):
         self.decoder = anpp.AnppDecoder()
         self.timer_period_s = 1e-3
         self.periods = {anpp.ID_SYSTEM_STATE: 20}
+        self._scheduled_periods, self._scheduled = None, []
         self.next_send_tick = {}
         self.pending = b''
 
@@ -143,7 +147,9 @@ class OrientusEmulator(object):
         roll, pitch = getattr(pose, 'roll_rad', 0.0), getattr(pose, 'pitch_rad', 0.0)  # a flat pose has neither
         tilted = roll != 0.0 or pitch != 0.0
         self.t_s += dt_s
-        self.gyro_bias_frd += rng.normal(0.0, errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s), 3)
+        walk = normal_draws(rng, errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s), 3)
+        bias = self._gyro_bias_frd
+        self._gyro_bias_frd = [bias[0] + walk[0], bias[1] + walk[1], bias[2] + walk[2]]
         brick = surface == 'brick'
         over_range = self.dropout.step(dt_s, errors.dropout_rate_per_s if brick else 0.0) is not None
         over_range = over_range or self.t_s < self.over_range_until_s
@@ -167,13 +173,13 @@ class OrientusEmulator(object):
             predicted = self.ahrs_heading_rad + (gyro_frd[2] - true_gyro_frd[2] - angular_velocity_radps) * dt_s
             self.ahrs_heading_rad = wrap_angle_rad(predicted + pull * wrap_angle_rad(magnetic_heading - predicted))
             self.heading_error_rad = wrap_angle_rad(self.ahrs_heading_rad - true_heading)
-            heading = wrap_angle_rad(self.ahrs_heading_rad + rng.normal(0.0, errors.heading_noise_std_rad))
+            heading = wrap_angle_rad(self.ahrs_heading_rad + normal_draw(rng, errors.heading_noise_std_rad))
             field_heading = magnetic_heading  # the magnetometer sees the disturbed field now, not the AHRS' view
         else:
             if self.heading_error_rad is None:
                 self.heading_error_rad = target
             self.heading_error_rad += (target - self.heading_error_rad) * pull
-            noise_rad = rng.normal(0.0, errors.heading_noise_std_rad)
+            noise_rad = normal_draw(rng, errors.heading_noise_std_rad)
             heading = wrap_angle_rad(true_heading + self.heading_error_rad + noise_rad)
             field_heading = heading
         accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
@@ -184,7 +190,7 @@ class OrientusEmulator(object):
                           -linear_velocity_mps * angular_velocity_radps - gravity[1], -gravity[2])
         else:
             true_accel = (linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps, -GRAVITY_MPS2)
-        noise = rng.normal(0.0, accel_noise, 3).tolist()
+        noise = normal_draws(rng, accel_noise, 3)
         accel_frd = (true_accel[0] + noise[0], true_accel[1] + noise[1], true_accel[2] + noise[2])
         if not errors.ahrs_gyro_coupling:
             gyro_frd = self._gyro_frd(true_gyro_frd)
@@ -209,6 +215,11 @@ class OrientusEmulator(object):
             mag_frd = tuple(terrain.body_to_world(roll_frd, pitch_frd, 0.0).T.dot(mag_frd).tolist())
         self._sample = (system_status, heading, accel_frd, gyro_frd, mag_frd, roll_frd, pitch_frd)
 
+    @property
+    def gyro_bias_frd(self):
+        """The gyro's bias now, rad/s (FRD)."""
+        return np.array(self._gyro_bias_frd)
+
     def disturbed_field_ned(self, x_m, y_m):
         """The Earth's field plus the field steel adds at (x, y) (field_disturbance_vector), NED, mGauss."""
         earth = self.EARTH_FIELD_NED_MGAUSS
@@ -217,23 +228,30 @@ class OrientusEmulator(object):
 
     def _gyro_frd(self, true_rates_frd):
         """The gyro's sample: the true rates (FRD: about down, so a left turn is negative), bias and noise."""
-        bias = self.gyro_bias_frd.tolist()
-        noise = self.rng.normal(0.0, self.errors.gyro_noise_std_radps, 3).tolist()
-        return tuple(true_rates_frd[i] + bias[i] + noise[i] for i in range(3))
+        bias = self._gyro_bias_frd
+        noise = normal_draws(self.rng, self.errors.gyro_noise_std_radps, 3)
+        return (true_rates_frd[0] + bias[0] + noise[0], true_rates_frd[1] + bias[1] + noise[1],
+                true_rates_frd[2] + bias[2] + noise[2])
 
     def output(self, t_s):
         data, self.pending = self.pending, b''
         if self._sample is None:
             return data
         now_tick = int(t_s / self.timer_period_s + 1e-9)
-        for packet_id, period in sorted(self.periods.items()):
-            if packet_id not in self.SENT_IDS:
-                continue
+        for packet_id, period in self._schedule():
             due = self.next_send_tick.get(packet_id, now_tick)
             if now_tick >= due:
                 data += self._encode(packet_id, t_s)
                 self.next_send_tick[packet_id] = due + period * max(1, (now_tick - due) // period + 1)
         return data
+
+    def _schedule(self):
+        """(id, period) of the packets it sends, in id order: kept until the host configures other periods."""
+        key = tuple(self.periods.items())
+        if key != self._scheduled_periods:
+            self._scheduled_periods = key
+            self._scheduled = [(i, p) for i, p in sorted(self.periods.items()) if i in self.SENT_IDS]
+        return self._scheduled
 
     def _encode(self, packet_id, t_s=0.0):
         if packet_id == anpp.ID_DEVICE_INFORMATION:
@@ -242,15 +260,15 @@ class OrientusEmulator(object):
             stored = self.magnetic_calibration
             return anpp.encode_magnetic_calibration_values(stored.hard_iron_mgauss, stored.soft_iron, stored.permanent)
         system_status, heading, accel, gyro, mag, roll, pitch = self._sample
+        # The packets of every sample first: three of them at every step of a run.
+        if packet_id == anpp.ID_RAW_SENSORS:
+            return anpp_device.encode_raw_sensors(RawSensors(accel, gyro, mag, 31.0, 101325.0, 31.0))
         if packet_id == anpp.ID_STATUS:
             return anpp_device.encode_status(system_status, self.FILTER_STATUS)
         if packet_id == anpp.ID_EULER:
             return anpp_device.encode_euler(roll, pitch, heading)
         if packet_id == anpp.ID_EULER_STD_DEV:
             return anpp_device.encode_euler_std_dev(math.radians(0.4), math.radians(0.4), math.radians(0.9))
-        if packet_id == anpp.ID_RAW_SENSORS:
-            return anpp_device.encode_raw_sensors(RawSensors(tuple(accel), tuple(gyro), tuple(mag), 31.0, 101325.0,
-                                                             31.0))
         whole_s = int(t_s)
         return anpp_device.encode_system_state(SystemState(
             system_status, self.FILTER_STATUS, self.unix_time_start_s + whole_s, int((t_s - whole_s) * 1e6),

@@ -7,6 +7,19 @@ from collections import namedtuple
 
 import numpy as np
 
+
+def normal_draws(rng, std, count):
+    """rng.normal(0.0, std, count) as a list of floats: the same draws and values (numpy's normal is
+    0 + std * z), at half its cost, which at several calls per step of every run was a tenth of the
+    simulation's."""
+    return [std * z for z in rng.standard_normal(count).tolist()]
+
+
+def normal_draw(rng, std):
+    """rng.normal(0.0, std): the same draw and value, at half its cost."""
+    return std * rng.standard_normal()
+
+
 WheelErrors = namedtuple('WheelErrors', [
     'left_diameter_ratio',        # effective / nominal skate-wheel diameter, left (UMBmark type B); both
                                   # about 1% large: the tyres' rolling radius under load (odometry scale)
@@ -103,29 +116,36 @@ class WheelTravelModel(object):
         variance_per_m = self.errors.noise_variance_per_m
         if segment is not None and segment.surface == 'brick':
             variance_per_m *= self.errors.rough_ground_factor
-        noise = self.rng.normal(0.0, 1.0, 2)
-        left += noise[0] * math.sqrt(variance_per_m * abs(left))
-        right += noise[1] * math.sqrt(variance_per_m * abs(right))
+        noise_left, noise_right = self.rng.standard_normal(2).tolist()  # rng.normal(0, 1, 2)'s draws
+        left += noise_left * math.sqrt(variance_per_m * abs(left))
+        right += noise_right * math.sqrt(variance_per_m * abs(right))
         return left * self.counts_per_m[0], right * self.counts_per_m[1]
 
 
 class GaussMarkov(object):
-    """First-order Gauss-Markov process: stationary std dev `std`, correlation time `tau_s`."""
+    """First-order Gauss-Markov process: stationary std dev `std`, correlation time `tau_s`. `value` is a
+    numpy array of `size`; the process itself runs on plain floats, as it steps at every step of a run and
+    numpy's per-call cost on a few elements was most of its time (the same draws, the same IEEE
+    operations)."""
 
     def __init__(self, std, tau_s, rng, size=1):
-        self.std, self.tau_s, self.rng = std, tau_s, rng
-        self.value = rng.normal(0.0, std, size) if std > 0 else np.zeros(size)
+        self.std, self.tau_s, self.rng, self.size = std, tau_s, rng, size
+        self._values = rng.normal(0.0, std, size).tolist() if std > 0 else [0.0] * size
         self._step_s = self._phi = self._innovation_std = None
 
+    @property
+    def value(self):
+        return np.array(self._values)
+
     def step(self, dt_s):
-        if self.std <= 0:
-            return self.value
-        if dt_s != self._step_s:  # the same step every time: exp and sqrt once
-            self._step_s = dt_s
-            self._phi = math.exp(-dt_s / self.tau_s)
-            self._innovation_std = self.std * math.sqrt(1.0 - self._phi * self._phi)
-        self.value = self._phi * self.value + self.rng.normal(0.0, self._innovation_std, self.value.shape)
-        return self.value
+        if self.std > 0:
+            if dt_s != self._step_s:  # the same step every time: exp and sqrt once
+                self._step_s = dt_s
+                self._phi = math.exp(-dt_s / self.tau_s)
+                self._innovation_std = self.std * math.sqrt(1.0 - self._phi * self._phi)
+            phi = self._phi
+            self._values = [phi * v + w for v, w in zip(
+                self._values, normal_draws(self.rng, self._innovation_std, self.size))]
 
 
 class MagneticDisturbance(object):

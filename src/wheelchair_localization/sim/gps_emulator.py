@@ -79,6 +79,10 @@ class Bu353Emulator(object):
         self.outage.step(dt_s, self.errors.outage_rate_per_s if obstructed else 0.0)
         self.multipath.step(dt_s, self.errors.multipath_rate_per_s * (4.0 if obstructed else 1.0))
 
+    def epoch_due(self, t_s):
+        """Whether output(t_s, ...) prints an epoch (the next is due by route time t_s)."""
+        return t_s + 1e-9 >= self.next_epoch_s
+
     def output(self, t_s, antenna_enu_m, velocity_enu_mps, obstructed):
         data = ''
         while t_s + 1e-9 >= self.next_epoch_s:

@@ -19,7 +19,7 @@ import rospy
 from wheelchair_localization.bag_writer import BagWriter
 from wheelchair_localization.drivers import encoder_odometry_node, nmea_gps_node, orientus_node
 from wheelchair_localization.drivers.encoder_odometry_converter import EncoderOdometryConverter
-from wheelchair_localization.drivers.nmea_gps_converter import NmeaGpsConverter
+from wheelchair_localization.drivers.nmea_gps_converter import GpsMessages, NmeaGpsConverter
 from wheelchair_localization.drivers.orientus_converter import OrientusConverter
 from wheelchair_localization.drivers.wire_messages import odometry_layout
 from wheelchair_localization.parameters import ParameterReader
@@ -85,6 +85,8 @@ class _Line(object):
         return data
 
 
+NO_GPS_MESSAGES = GpsMessages((), (), ())
+
 # The live stack's /clock tick: its drivers stamp what they read at the next tick, so an offline run that
 # stamps on its steps stamps as they do with this step. It also resolves the fastest device, the Orientus at
 # its 100 Hz (a step never exceeds its sample period).
@@ -135,25 +137,29 @@ def simulate_to_bag(bag_path, route='corridor_loop', seed=1, world='fixed', with
         bag.write('/tf_static', frames, start.secs, start.nsecs)
         next_truth_s = 0.0
         truth_layout = odometry_layout(p.world_frame, 'base_link')
+        step_s, write_raw = p.step_s, bag.write_raw
+        (encoder_port, encoder_line), (imu_port, imu_line), (gps_port, gps_line) = (
+            (ports[name], lines[name]) for name in ('encoders', 'imu', 'gps'))
         while not simulator.finished:
             output = simulator.step()
             stamp = stamp_of(simulator.t_s)
-            ports['encoders'].send(output.encoders, p.step_s)
-            ports['imu'].send(output.imu, p.step_s)
-            encoder_bytes, imu_bytes = lines['encoders'].take(), lines['imu'].take()
+            encoder_port.send(output.encoders, step_s)
+            imu_port.send(output.imu, step_s)
+            encoder_bytes, imu_bytes = encoder_line.take(), imu_line.take()
             for message in encoders.feed(encoder_bytes, stamp) if encoder_bytes else ():
-                bag.write_raw('/wheel/odom', message.raw(), stamp.secs, stamp.nsecs)
+                write_raw('/wheel/odom', message.raw(), stamp.secs, stamp.nsecs)
                 messages += 1
             if imu_bytes:
                 imu_messages, magnetic_messages = orientus.feed(imu_bytes, stamp, magnetic_field)
                 for message in imu_messages:
-                    bag.write_raw('/imu/data', message.raw(), stamp.secs, stamp.nsecs)
+                    write_raw('/imu/data', message.raw(), stamp.secs, stamp.nsecs)
                 for message in magnetic_messages:
-                    bag.write_raw('/imu/mag', message.raw(), stamp.secs, stamp.nsecs)
+                    write_raw('/imu/mag', message.raw(), stamp.secs, stamp.nsecs)
                 messages += len(imu_messages) + len(magnetic_messages)
             if gps is not None:
-                ports['gps'].send(output.gps, p.step_s)
-                gps_messages = gps.feed(lines['gps'].take(), stamp)
+                gps_port.send(output.gps, step_s)
+                gps_bytes = gps_line.take()
+                gps_messages = gps.feed(gps_bytes, stamp) if gps_bytes else NO_GPS_MESSAGES
                 for message in gps_messages.fixes:
                     bag.write('/fix', message, stamp.secs, stamp.nsecs)
                 for message in gps_messages.velocities:
