@@ -152,13 +152,32 @@ UpdateResult Ekf::correctAugmented(const Measurement& measurement, const Measure
     const double difference = measurement.values(r) - jacobian.predicted(r);
     residual(r) = isAngleIndex(measurement.state_indices[r]) ? wrapAngle(difference) : difference;
   }
-  // Lazy (coefficient-wise) products: at 22 x m x 22 a general product's packing costs more than its
-  // arithmetic.
+  // C = P H^T and S = H P H^T + R from H's non-zero entries: a row measures a state element or two and
+  // a bias, so this is a few columns of P where the general product would be 22 x m x 22.
   using AugmentedColumns =
       Eigen::Matrix<double, kAugmentedStateSize, Eigen::Dynamic, 0, kAugmentedStateSize, kStateSize>;
-  const AugmentedColumns cross = augmented_covariance_.lazyProduct(h.transpose());
-  MeasurementMatrix innovation_covariance = h.lazyProduct(cross);
-  innovation_covariance += measurement.covariance;
+  AugmentedColumns cross = AugmentedColumns::Zero(kAugmentedStateSize, m);
+  MeasurementMatrix innovation_covariance = measurement.covariance;
+  for (int r = 0; r < m; ++r)
+  {
+    for (int j = 0; j < kAugmentedStateSize; ++j)
+    {
+      if (h(r, j) != 0.0)
+      {
+        cross.col(r) += h(r, j) * augmented_covariance_.col(j);
+      }
+    }
+  }
+  for (int r = 0; r < m; ++r)
+  {
+    for (int j = 0; j < kAugmentedStateSize; ++j)
+    {
+      if (h(r, j) != 0.0)
+      {
+        innovation_covariance.row(r) += h(r, j) * cross.row(j);
+      }
+    }
+  }
   const Eigen::LLT<MeasurementMatrix> s_llt(innovation_covariance);
   if (!passesInnovationChecks(residual, s_llt, measurement.mahalanobis_threshold, result))
   {

@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -349,7 +350,7 @@ int main(int argc, char** argv)
       writeSummaryJson(runner, summary_path);
     }
   }
-  catch (const rosbag::BagException& error)
+  catch (const std::runtime_error& error)  // rosbag::BagException (reading) is one, as is BagWriter's
   {
     std::cerr << "ekf_offline: " << error.what() << "\n";
     return 1;

@@ -296,8 +296,7 @@ void OfflineRunner::deliverFromBag(const rosbag::MessageInstance& message)
 OfflineSummary OfflineRunner::run(const std::string& input_bag, const std::string& output_bag)
 {
   rosbag::Bag input(input_bag, rosbag::bagmode::Read);
-  rosbag::Bag output(output_bag, rosbag::bagmode::Write);
-  output.setCompression(rosbag::compression::LZ4);
+  BagWriter output(output_bag);
   output_ = &output;
   rosbag::View view(input);
   bool has_clock = false;

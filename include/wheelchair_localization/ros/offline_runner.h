@@ -22,6 +22,7 @@
 #include <rosbag/message_instance.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "wheelchair_localization/ros/bag_writer.h"
 #include "wheelchair_localization/ros/cycle_schedule.h"
 #include "wheelchair_localization/ros/ekf_engine.h"
 #include "wheelchair_localization/ros/navsat_engine.h"
@@ -64,7 +65,7 @@ public:
   NavSatEngine& addNavSat(const OfflineNodeSetup& setup, const NavSatParameters& parameters);
 
   // Reads `input_bag`, writes every node's outputs to `output_bag`. Throws rosbag::BagException for a bag
-  // that cannot be read or written.
+  // that cannot be read, std::runtime_error for one that cannot be written.
   OfflineSummary run(const std::string& input_bag, const std::string& output_bag);
   // The filters added, with their setups, in order (for summaries).
   const std::vector<std::pair<OfflineNodeSetup, const EkfEngine*>>& filters() const { return filter_list_; }
@@ -95,7 +96,7 @@ private:
   Handlers<sensor_msgs::NavSatFix> fix_handlers_;
   Handlers<sensor_msgs::MagneticField> magnetic_field_handlers_;
   std::map<std::string, std::string> topic_types_;  // of what the nodes subscribe to, for the wrong-type count
-  rosbag::Bag* output_ = nullptr;
+  BagWriter* output_ = nullptr;
   OfflineSummary summary_;
 };
 
