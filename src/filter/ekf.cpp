@@ -102,7 +102,8 @@ void Ekf::predictAugmented(double dt_s)
   BiasVector bias_transition, bias_noise;
   biasTransition(options_.bias_states, dt_s, bias_transition, bias_noise);
   const Eigen::Matrix<double, kStateSize, kBiasStateSize> cross =
-      transition * augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>() * bias_transition.asDiagonal();
+      transition.lazyProduct(augmented_covariance_.topRightCorner<kStateSize, kBiasStateSize>()) *
+      bias_transition.asDiagonal();
   BiasMatrix bias_covariance = bias_transition.asDiagonal() *
                                augmented_covariance_.bottomRightCorner<kBiasStateSize, kBiasStateSize>() *
                                bias_transition.asDiagonal();

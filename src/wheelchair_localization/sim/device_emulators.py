@@ -11,7 +11,7 @@ from wheelchair_localization.kinematics.angles import wrap_angle_rad
 from wheelchair_localization.protocols import anpp, anpp_device, galileo
 from wheelchair_localization.protocols.anpp import RawSensors, SystemState
 from wheelchair_localization.sim import terrain
-from wheelchair_localization.sim.error_models import EventProcess, MagneticDisturbance, normal_draw, normal_draws
+from wheelchair_localization.sim.error_models import EventProcess, MagneticDisturbance
 
 GRAVITY_MPS2 = 9.80665
 
@@ -147,11 +147,19 @@ class OrientusEmulator(object):
         roll, pitch = getattr(pose, 'roll_rad', 0.0), getattr(pose, 'pitch_rad', 0.0)  # a flat pose has neither
         tilted = roll != 0.0 or pitch != 0.0
         self.t_s += dt_s
-        walk = normal_draws(rng, errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s), 3)
-        bias = self._gyro_bias_frd
-        self._gyro_bias_frd = [bias[0] + walk[0], bias[1] + walk[1], bias[2] + walk[2]]
         brick = surface == 'brick'
+        # The step's ten normal draws (bias walk, heading, accelerometer, gyro) in one call where nothing
+        # else draws between them, that is off the brick (there the dropout process draws after the walk):
+        # the same stream, and values, as a call per draw.
+        normals = rng.standard_normal(3 if brick else 10).tolist()
+        walk_std = errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s)
+        bias = self._gyro_bias_frd
+        self._gyro_bias_frd = [bias[0] + walk_std * normals[0], bias[1] + walk_std * normals[1],
+                               bias[2] + walk_std * normals[2]]
         over_range = self.dropout.step(dt_s, errors.dropout_rate_per_s if brick else 0.0) is not None
+        if brick:
+            normals += rng.standard_normal(7).tolist()
+        draws = iter(normals[3:])  # taken in the order the model uses them
         over_range = over_range or self.t_s < self.over_range_until_s
         true_heading = 0.5 * math.pi - pose.yaw_rad
         if self.field_disturbance is not None:
@@ -164,7 +172,7 @@ class OrientusEmulator(object):
         pull = min(1.0, dt_s / errors.ahrs_time_constant_s)
         if errors.ahrs_gyro_coupling:
             # Draws in this order only here: the uncoupled model's random stream stays as it was.
-            gyro_frd = self._gyro_frd(true_gyro_frd)
+            gyro_frd = self._gyro_frd(true_gyro_frd, draws)
             magnetic_heading = true_heading + target
             if self.ahrs_heading_rad is None:
                 self.ahrs_heading_rad = magnetic_heading
@@ -173,13 +181,13 @@ class OrientusEmulator(object):
             predicted = self.ahrs_heading_rad + (gyro_frd[2] - true_gyro_frd[2] - angular_velocity_radps) * dt_s
             self.ahrs_heading_rad = wrap_angle_rad(predicted + pull * wrap_angle_rad(magnetic_heading - predicted))
             self.heading_error_rad = wrap_angle_rad(self.ahrs_heading_rad - true_heading)
-            heading = wrap_angle_rad(self.ahrs_heading_rad + normal_draw(rng, errors.heading_noise_std_rad))
+            heading = wrap_angle_rad(self.ahrs_heading_rad + errors.heading_noise_std_rad * next(draws))
             field_heading = magnetic_heading  # the magnetometer sees the disturbed field now, not the AHRS' view
         else:
             if self.heading_error_rad is None:
                 self.heading_error_rad = target
             self.heading_error_rad += (target - self.heading_error_rad) * pull
-            noise_rad = normal_draw(rng, errors.heading_noise_std_rad)
+            noise_rad = errors.heading_noise_std_rad * next(draws)
             heading = wrap_angle_rad(true_heading + self.heading_error_rad + noise_rad)
             field_heading = heading
         accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
@@ -190,10 +198,10 @@ class OrientusEmulator(object):
                           -linear_velocity_mps * angular_velocity_radps - gravity[1], -gravity[2])
         else:
             true_accel = (linear_acceleration_mps2, -linear_velocity_mps * angular_velocity_radps, -GRAVITY_MPS2)
-        noise = normal_draws(rng, accel_noise, 3)
-        accel_frd = (true_accel[0] + noise[0], true_accel[1] + noise[1], true_accel[2] + noise[2])
+        accel_frd = (true_accel[0] + accel_noise * next(draws), true_accel[1] + accel_noise * next(draws),
+                     true_accel[2] + accel_noise * next(draws))
         if not errors.ahrs_gyro_coupling:
-            gyro_frd = self._gyro_frd(true_gyro_frd)
+            gyro_frd = self._gyro_frd(true_gyro_frd, draws)
         system_status = 0
         if over_range:
             system_status |= anpp.SYSTEM_STATUS_ACCELEROMETER_OVER_RANGE | anpp.SYSTEM_STATUS_GYROSCOPE_OVER_RANGE
@@ -226,12 +234,12 @@ class OrientusEmulator(object):
         horizontal = math.hypot(earth[0], earth[1])
         return tuple(e + horizontal * f.heading_error_rad(x_m, y_m) for e, f in zip(earth, self.field_disturbance))
 
-    def _gyro_frd(self, true_rates_frd):
-        """The gyro's sample: the true rates (FRD: about down, so a left turn is negative), bias and noise."""
-        bias = self._gyro_bias_frd
-        noise = normal_draws(self.rng, self.errors.gyro_noise_std_radps, 3)
-        return (true_rates_frd[0] + bias[0] + noise[0], true_rates_frd[1] + bias[1] + noise[1],
-                true_rates_frd[2] + bias[2] + noise[2])
+    def _gyro_frd(self, true_rates_frd, draws):
+        """The gyro's sample: the true rates (FRD: about down, so a left turn is negative), bias and noise
+        (from three standard normal `draws`)."""
+        bias, std = self._gyro_bias_frd, self.errors.gyro_noise_std_radps
+        return (true_rates_frd[0] + bias[0] + std * next(draws), true_rates_frd[1] + bias[1] + std * next(draws),
+                true_rates_frd[2] + bias[2] + std * next(draws))
 
     def output(self, t_s):
         data, self.pending = self.pending, b''

@@ -15,11 +15,6 @@ def normal_draws(rng, std, count):
     return [std * z for z in rng.standard_normal(count).tolist()]
 
 
-def normal_draw(rng, std):
-    """rng.normal(0.0, std): the same draw and value, at half its cost."""
-    return std * rng.standard_normal()
-
-
 WheelErrors = namedtuple('WheelErrors', [
     'left_diameter_ratio',        # effective / nominal skate-wheel diameter, left (UMBmark type B); both
                                   # about 1% large: the tyres' rolling radius under load (odometry scale)
