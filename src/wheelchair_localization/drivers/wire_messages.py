@@ -62,17 +62,10 @@ class WireMessage(object):
         return message_class._type, self._bytes(), message_class._md5sum, message_class
 
     def _bytes(self):
-        buff = _Buffer()
-        self.serialize(buff)
-        return b''.join(buff.parts)
-
-
-class _Buffer(object):
-    def __init__(self):
-        self.parts = []
-
-    def write(self, data):
-        self.parts.append(data)
+        """What serialize() writes, in one piece."""
+        stamp, layout = self.header.stamp, self._layout
+        return _STAMPED_HEADER.pack(self.header.seq, stamp.secs, stamp.nsecs) + layout.prefix + \
+            layout.values.pack(*self._values)
 
 
 class WireLayout(object):

@@ -44,8 +44,10 @@ def _spread(columns, variances):
     return [[wa * aj + wb * bj for aj, bj in zip(a, b)] for wa, wb in zip(weighted_a, weighted_b)]
 
 
-def _add(a, b):
-    return [[x + y for x, y in zip(row_a, row_b)] for row_a, row_b in zip(a, b)]
+def _spread_onto(base, columns, variances):
+    """base + J diag(variances) J^T in one pass (the same operations as adding _spread's result)."""
+    (a, b), (va, vb) = columns, variances
+    return [[p + (va * ai * aj + vb * bi * bj) for p, aj, bj in zip(row, a, b)] for row, ai, bi in zip(base, a, b)]
 
 
 def _diagonal(values):
@@ -149,8 +151,8 @@ class DiffDriveOdometry(object):
         # Each wheel's travel moves distance by 1/2 and heading by -+1/base: its column of the Jacobian.
         wheel_columns = [(cos_mid * 0.5 - 0.5 * ds * sin_mid * turn, sin_mid * 0.5 + 0.5 * ds * cos_mid * turn, turn)
                          for turn in (-1.0 / base_m, 1.0 / base_m)]
-        self.covariance = _add(_pose_step_propagated(self.covariance, -ds * sin_mid, ds * cos_mid),
-                               _spread(wheel_columns, wheel_variances))
+        self.covariance = _spread_onto(_pose_step_propagated(self.covariance, -ds * sin_mid, ds * cos_mid),
+                                       wheel_columns, wheel_variances)
         self.x_m += dx
         self.y_m += dy
         self.heading_rad = wrap_angle_rad(heading + dtheta)

@@ -249,13 +249,19 @@ class PacedPort(object):
     def send(self, data, dt_s):
         if not self.device.plugged:
             return
-        self.queue += data
+        queue = self.queue
+        queue += data
+        queued = len(queue)
         # A line idle for a while does not bank time: at most the queue (plus a little) may leave at once.
-        self.allowance = min(self.allowance + self.bytes_per_s * dt_s, max(len(self.queue), 1.0) + 64)
-        count = min(len(self.queue), int(self.allowance))
+        self.allowance = min(self.allowance + self.bytes_per_s * dt_s, max(queued, 1.0) + 64)
+        count = min(queued, int(self.allowance))
         if count:
-            self.device.write(bytes(self.queue[:count]))
-            del self.queue[:count]
+            if count == queued:  # the whole queue (most steps of a fast line): no slice
+                self.device.write(bytes(queue))
+                queue.clear()
+            else:
+                self.device.write(bytes(queue[:count]))
+                del queue[:count]
             self.allowance -= count
             self.bytes_sent += count
 
