@@ -9,7 +9,8 @@ Baselines measured in the same run, on the same seeds:
 - the same messages written by rosbag.Bag instead of bag_writer.BagWriter;
 - with --baseline-tree (or OFFLINE_RUN_BASELINE_TREE): another checkout's simulation (its
   `python3 -m wheelchair_localization.sim.offline_run`, as it prints its CPU time), taking turns with this
-  tree's own through the same command."""
+  tree's own through the same command; and, where that checkout is built (its catkin_ws), its ekf_offline on
+  this tree's bag and pipeline."""
 import argparse
 import os
 import re
@@ -86,7 +87,28 @@ def command_line_simulation_cpu_s(tree, seed, directory):
     return float(found.group(1))
 
 
-def measure(seed, directory):
+def tree_filters_cpu_s(tree, bag, pipeline_path, directory):
+    """The CPU seconds a checkout's own ekf_offline (built in its catkin_ws) takes on the bag's pipeline, with
+    that build's libraries (LD_LIBRARY_PATH would otherwise give it this tree's); None when it is not built."""
+    import resource
+    lib = os.path.join(tree, 'catkin_ws', 'devel', 'lib')
+    binary = os.path.join(lib, 'wheelchair_localization', 'ekf_offline')
+    if not os.access(binary, os.X_OK):
+        return None
+    environment = dict(os.environ, LD_LIBRARY_PATH=os.pathsep.join(
+        [lib] + [p for p in os.environ.get('LD_LIBRARY_PATH', '').split(os.pathsep) if p]))
+    output = os.path.join(directory, 'tree_filters.bag')
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    finished = subprocess.run([binary, '--pipeline', pipeline_path, '--summary', output + '.json', '--output', output,
+                               bag], env=environment, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              universal_newlines=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if finished.returncode != 0:
+        raise RuntimeError('%s: ekf_offline failed: %s' % (tree, finished.stdout.strip()[-500:]))
+    return (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+
+
+def measure(seed, directory, baseline_tree=None):
     document, _ = offline_experiments.pipeline('outdoor', True)
     chair_path = _pipeline_file(directory, 'chair', [n for n in document['nodes'] if n['namespace'] == '/chair'])
     both_path = _pipeline_file(directory, 'both', document['nodes'])
@@ -94,6 +116,7 @@ def measure(seed, directory):
     bag = os.path.join(directory, 'run.bag')
     run, simulation_s = _simulate(bag, seed, magnetic_field=magnetic)
     chair_s = replay_bag_offline(bag, None, pipeline_path=chair_path).cpu_s
+    baseline_chair_s = tree_filters_cpu_s(baseline_tree, bag, chair_path, directory) if baseline_tree else None
     both_s = replay_bag_offline(bag, None, pipeline_path=both_path).cpu_s
     earlier_bag = os.path.join(directory, 'earlier.bag')
     _, earlier_simulation_s = _simulate(earlier_bag, seed, step_s=EARLIER_STEP_S, magnetic_field=True)
@@ -104,7 +127,7 @@ def measure(seed, directory):
     return {'distance_m': run.distance_m, 'simulated_s': run.simulated_s, 'simulation': simulation_s,
             'chair filters': chair_s, 'both configurations': both_s, 'earlier simulation': earlier_simulation_s,
             'earlier chair filters': earlier_chair_s, 'rosbag.Bag writes': rosbag_s, 'BagWriter writes': writer_s,
-            'messages': len(messages)}
+            'messages': len(messages), 'baseline tree chair filters': baseline_chair_s}
 
 
 def main(argv=None):
@@ -119,12 +142,15 @@ def main(argv=None):
     try:
         rows = []
         for seed in held_out_seeds(args.runs):
-            row = measure(seed, directory)
+            row = measure(seed, directory, args.baseline_tree)
             if args.baseline_tree:
                 row['baseline tree simulation'] = command_line_simulation_cpu_s(args.baseline_tree, seed, directory)
                 row['own tree simulation'] = command_line_simulation_cpu_s(PACKAGE_DIR, seed, directory)
                 print('seed %d: offline_run command: %s %.2f CPU s, this tree %.2f' % (
                     seed, args.baseline_tree, row['baseline tree simulation'], row['own tree simulation']))
+                if row['baseline tree chair filters'] is not None:
+                    print('seed %d: chair filters: %s\'s ekf_offline %.2f CPU s, this tree\'s %.2f' % (
+                        seed, args.baseline_tree, row['baseline tree chair filters'], row['chair filters']))
             rows.append(row)
             print('seed %d: %.0f m in %.0f s simulated | simulation %.2f + chair filters %.2f = %.2f CPU s '
                   '(both configurations %.2f) | earlier settings: simulation %.2f + chair filters %.2f | writing '
@@ -150,6 +176,13 @@ def main(argv=None):
         print('offline_run command, medians: %s %.2f CPU s, this tree %.2f (%.2fx)' % (
             args.baseline_tree, median('baseline tree simulation'), median('own tree simulation'),
             median('own tree simulation') / median('baseline tree simulation')))
+        if all(r['baseline tree chair filters'] is not None for r in rows):
+            print('chair filters, medians: %s\'s ekf_offline %.2f CPU s, this tree\'s %.2f (%.2fx); the baseline tree '
+                  'together %.2f' % (args.baseline_tree, median('baseline tree chair filters'), median('chair filters'),
+                                     median('chair filters') / median('baseline tree chair filters'),
+                                     median('baseline tree simulation') + median('baseline tree chair filters')))
+        else:
+            print('chair filters: %s has no built ekf_offline (catkin_ws/devel): not compared' % args.baseline_tree)
     return 0
 
 

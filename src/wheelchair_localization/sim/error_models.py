@@ -8,13 +8,6 @@ from collections import namedtuple
 import numpy as np
 
 
-def normal_draws(rng, std, count):
-    """rng.normal(0.0, std, count) as a list of floats: the same draws and values (numpy's normal is
-    0 + std * z), at half its cost, which at several calls per step of every run was a tenth of the
-    simulation's."""
-    return [std * z for z in rng.standard_normal(count).tolist()]
-
-
 WheelErrors = namedtuple('WheelErrors', [
     'left_diameter_ratio',        # effective / nominal skate-wheel diameter, left (UMBmark type B); both
                                   # about 1% large: the tyres' rolling radius under load (odometry scale)
@@ -134,13 +127,26 @@ class GaussMarkov(object):
 
     def step(self, dt_s):
         if self.std > 0:
-            if dt_s != self._step_s:  # the same step every time: exp and sqrt once
-                self._step_s = dt_s
-                self._phi = math.exp(-dt_s / self.tau_s)
-                self._innovation_std = self.std * math.sqrt(1.0 - self._phi * self._phi)
-            phi = self._phi
-            self._values = [phi * v + w for v, w in zip(
-                self._values, normal_draws(self.rng, self._innovation_std, self.size))]
+            self._advance(dt_s, self.rng.standard_normal(self.size).tolist())
+
+    @staticmethod
+    def step_all(processes, dt_s, rng):
+        """Steps each process in turn as step() would, their draws from one call to the generator they share
+        (the same draws, in the same order: one call per process cost more than the processes' arithmetic)."""
+        active = [process for process in processes if process.std > 0]
+        normals = rng.standard_normal(sum(process.size for process in active)).tolist()
+        start = 0
+        for process in active:
+            process._advance(dt_s, normals[start:start + process.size])
+            start += process.size
+
+    def _advance(self, dt_s, standard_normals):
+        if dt_s != self._step_s:  # the same step every time: exp and sqrt once
+            self._step_s = dt_s
+            self._phi = math.exp(-dt_s / self.tau_s)
+            self._innovation_std = self.std * math.sqrt(1.0 - self._phi * self._phi)
+        phi, innovation_std = self._phi, self._innovation_std
+        self._values = [phi * v + innovation_std * z for v, z in zip(self._values, standard_normals)]
 
 
 class MagneticDisturbance(object):

@@ -74,8 +74,7 @@ class Bu353Emulator(object):
         self.no_fix_until_s = max(self.no_fix_until_s, until_s)
 
     def update(self, dt_s, obstructed):
-        self.correlated.step(dt_s)
-        self.hdop_wander.step(dt_s)
+        GaussMarkov.step_all((self.correlated, self.hdop_wander), dt_s, self.rng)
         self.outage.step(dt_s, self.errors.outage_rate_per_s if obstructed else 0.0)
         self.multipath.step(dt_s, self.errors.multipath_rate_per_s * (4.0 if obstructed else 1.0))
 
