@@ -166,11 +166,13 @@ def main(argv=None):
         return float(np.median([r[key] for r in rows]))
 
     total = median('simulation') + median('chair filters')
+    fastest = min(r['simulation'] + r['chair filters'] for r in rows)  # the least the host's load added
     earlier = median('earlier simulation') + median('earlier chair filters')
     print('medians over %d runs of %.0f m: simulation %.2f CPU s, chair filters %.2f, together %.2f (target %.1f: '
-          '%s); earlier settings together %.2f (now %.2fx); writing: BagWriter %.2fx rosbag.Bag\'s CPU' % (
+          '%s; the fastest run %.2f); earlier settings together %.2f (now %.2fx); writing: BagWriter %.2fx '
+          'rosbag.Bag\'s CPU' % (
               len(rows), median('distance_m'), median('simulation'), median('chair filters'), total, TARGET_CPU_S,
-              'met' if total <= TARGET_CPU_S else 'missed', earlier, total / earlier,
+              'met' if total <= TARGET_CPU_S else 'missed', fastest, earlier, total / earlier,
               median('BagWriter writes') / median('rosbag.Bag writes')))
     if args.baseline_tree:
         print('offline_run command, medians: %s %.2f CPU s, this tree %.2f (%.2fx)' % (
