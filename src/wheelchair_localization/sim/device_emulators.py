@@ -71,6 +71,7 @@ class OrientusEmulator(object):
     EARTH_FIELD_NED_MGAUSS = (280.0, 45.0, -480.0)  # southern hemisphere: field points up
     ACCELEROMETER_RANGE_MPS2 = 16 * GRAVITY_MPS2
     SENT_IDS = (anpp.ID_SYSTEM_STATE, anpp.ID_STATUS, anpp.ID_EULER, anpp.ID_EULER_STD_DEV, anpp.ID_RAW_SENSORS)
+    NORMALS_PER_SAMPLE = 10  # what update() draws: the bias walk's three, the heading's, the accelerometer's and gyro's
 
     def __init__(self, errors, rng, indoor=True, unix_time_start_s=1797235200):
         self.errors = errors
@@ -148,17 +149,17 @@ class OrientusEmulator(object):
         tilted = roll != 0.0 or pitch != 0.0
         self.t_s += dt_s
         brick = surface == 'brick'
-        # The step's ten normal draws (bias walk, heading, accelerometer, gyro) in one call where nothing
+        # The step's normal draws (bias walk 3, heading 1, accelerometer 3, gyro 3) in one call where nothing
         # else draws between them, that is off the brick (there the dropout process draws after the walk):
         # the same stream, and values, as a call per draw.
-        normals = rng.standard_normal(3 if brick else 10).tolist()
+        normals = rng.standard_normal(3 if brick else self.NORMALS_PER_SAMPLE).tolist()
         walk_std = errors.gyro_bias_walk_radps_per_sqrt_s * math.sqrt(dt_s)
         bias = self._gyro_bias_frd
         self._gyro_bias_frd = [bias[0] + walk_std * normals[0], bias[1] + walk_std * normals[1],
                                bias[2] + walk_std * normals[2]]
         over_range = self.dropout.step(dt_s, errors.dropout_rate_per_s if brick else 0.0) is not None
         if brick:
-            normals += rng.standard_normal(7).tolist()
+            normals += rng.standard_normal(self.NORMALS_PER_SAMPLE - 3).tolist()
         draws = iter(normals[3:])  # taken in the order the model uses them
         over_range = over_range or self.t_s < self.over_range_until_s
         true_heading = 0.5 * math.pi - pose.yaw_rad

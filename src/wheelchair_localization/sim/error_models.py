@@ -7,7 +7,6 @@ from collections import namedtuple
 
 import numpy as np
 
-
 WheelErrors = namedtuple('WheelErrors', [
     'left_diameter_ratio',        # effective / nominal skate-wheel diameter, left (UMBmark type B); both
                                   # about 1% large: the tyres' rolling radius under load (odometry scale)
