@@ -50,8 +50,8 @@ class OrientusSampleAssembler(object):
         self.magnetic_dropped = 0
 
     def feed(self, record):
-        # By the record's type, one dict lookup: at 100 samples of three packets a second a chain of
-        # isinstance tests was a tenth of the driver's conversion.
+        # By the record's type, one dict lookup where a chain of isinstance tests took up to five (three
+        # packets per sample, 100 samples a second).
         handler = self._handlers.get(type(record))
         if handler is None:
             return None, None
