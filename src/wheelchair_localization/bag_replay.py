@@ -239,12 +239,13 @@ def ekf_offline_command():
 
 
 def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), clock_hz=None,
-                       command=None, pipeline_path=None, topics=None):
+                       command=None, pipeline_path=None, topics=None, environment=None):
     """`bag_path` through ekf_offline (ekf_node's engine, no master: as fast as the CPU goes) with the
     parameters of `config_paths` (later ones win) and `parameters` ('name=value' overrides), or with the
     nodes of `pipeline_path` (then config_paths is None). The filtered outputs go to `output_path` (a
     temporary bag when None, removed afterwards). cpu_s is the runner's; output_messages and
-    final_odometry are of `topics`' first (default /odometry/filtered)."""
+    final_odometry are of `topics`' first (default /odometry/filtered). environment: the runner's (None:
+    this process's)."""
     import resource
     if isinstance(config_paths, str):
         config_paths = [config_paths]
@@ -272,7 +273,7 @@ def replay_bag_offline(bag_path, config_paths, output_path=None, parameters=(), 
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         wall_before = time.time()
         finished = subprocess.run(arguments, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                  universal_newlines=True)
+                                  universal_newlines=True, env=environment)
         wall_s = time.time() - wall_before
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         if finished.returncode != 0:

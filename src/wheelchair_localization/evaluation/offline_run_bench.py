@@ -87,25 +87,17 @@ def command_line_simulation_cpu_s(tree, seed, directory):
     return float(found.group(1))
 
 
-def tree_filters_cpu_s(tree, bag, pipeline_path, directory):
+def tree_filters_cpu_s(tree, bag, pipeline_path):
     """The CPU seconds a checkout's own ekf_offline (built in its catkin_ws) takes on the bag's pipeline, with
     that build's libraries (LD_LIBRARY_PATH would otherwise give it this tree's); None when it is not built."""
-    import resource
     lib = os.path.join(tree, 'catkin_ws', 'devel', 'lib')
     binary = os.path.join(lib, 'wheelchair_localization', 'ekf_offline')
     if not os.access(binary, os.X_OK):
         return None
     environment = dict(os.environ, LD_LIBRARY_PATH=os.pathsep.join(
         [lib] + [p for p in os.environ.get('LD_LIBRARY_PATH', '').split(os.pathsep) if p]))
-    output = os.path.join(directory, 'tree_filters.bag')
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    finished = subprocess.run([binary, '--pipeline', pipeline_path, '--summary', output + '.json', '--output', output,
-                               bag], env=environment, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              universal_newlines=True)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if finished.returncode != 0:
-        raise RuntimeError('%s: ekf_offline failed: %s' % (tree, finished.stdout.strip()[-500:]))
-    return (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    return replay_bag_offline(bag, None, pipeline_path=pipeline_path, command=(binary,),
+                              environment=environment).cpu_s
 
 
 def measure(seed, directory, baseline_tree=None):
@@ -116,7 +108,7 @@ def measure(seed, directory, baseline_tree=None):
     bag = os.path.join(directory, 'run.bag')
     run, simulation_s = _simulate(bag, seed, magnetic_field=magnetic)
     chair_s = replay_bag_offline(bag, None, pipeline_path=chair_path).cpu_s
-    baseline_chair_s = tree_filters_cpu_s(baseline_tree, bag, chair_path, directory) if baseline_tree else None
+    baseline_chair_s = tree_filters_cpu_s(baseline_tree, bag, chair_path) if baseline_tree else None
     both_s = replay_bag_offline(bag, None, pipeline_path=both_path).cpu_s
     earlier_bag = os.path.join(directory, 'earlier.bag')
     _, earlier_simulation_s = _simulate(earlier_bag, seed, step_s=EARLIER_STEP_S, magnetic_field=True)

@@ -37,16 +37,12 @@ def _pose_step_propagated(covariance, a, b):
             [q02, q12, p22]]
 
 
-def _spread(columns, variances):
-    """J diag(variances) J^T from J's two columns, one per independent source (the two wheels)."""
+def _spread(columns, variances, base=None):
+    """J diag(variances) J^T from J's two columns, one per independent source (the two wheels), added to
+    `base` where one is given (in one pass: the pose step's propagated covariance)."""
     (a, b), (va, vb) = columns, variances
-    weighted_a, weighted_b = [va * x for x in a], [vb * x for x in b]  # va * a[i] * a[j] is (va * a[i]) * a[j]
-    return [[wa * aj + wb * bj for aj, bj in zip(a, b)] for wa, wb in zip(weighted_a, weighted_b)]
-
-
-def _spread_onto(base, columns, variances):
-    """base + J diag(variances) J^T in one pass (the same operations as adding _spread's result)."""
-    (a, b), (va, vb) = columns, variances
+    if base is None:
+        return [[va * ai * aj + vb * bi * bj for aj, bj in zip(a, b)] for ai, bi in zip(a, b)]
     return [[p + (va * ai * aj + vb * bi * bj) for p, aj, bj in zip(row, a, b)] for row, ai, bi in zip(base, a, b)]
 
 
@@ -151,8 +147,8 @@ class DiffDriveOdometry(object):
         # Each wheel's travel moves distance by 1/2 and heading by -+1/base: its column of the Jacobian.
         wheel_columns = [(cos_mid * 0.5 - 0.5 * ds * sin_mid * turn, sin_mid * 0.5 + 0.5 * ds * cos_mid * turn, turn)
                          for turn in (-1.0 / base_m, 1.0 / base_m)]
-        self.covariance = _spread_onto(_pose_step_propagated(self.covariance, -ds * sin_mid, ds * cos_mid),
-                                       wheel_columns, wheel_variances)
+        self.covariance = _spread(wheel_columns, wheel_variances,
+                                  _pose_step_propagated(self.covariance, -ds * sin_mid, ds * cos_mid))
         self.x_m += dx
         self.y_m += dy
         self.heading_rad = wrap_angle_rad(heading + dtheta)

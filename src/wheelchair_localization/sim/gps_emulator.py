@@ -84,7 +84,7 @@ class Bu353Emulator(object):
 
     def output(self, t_s, antenna_enu_m, velocity_enu_mps, obstructed):
         data = ''
-        while t_s + 1e-9 >= self.next_epoch_s:
+        while self.epoch_due(t_s):
             data += self._epoch(self.next_epoch_s, antenna_enu_m, velocity_enu_mps, obstructed)
             self.next_epoch_s += 1.0
         return data.encode('ascii')
