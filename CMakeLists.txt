@@ -190,6 +190,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_chair_model.cpp
     test/gtest/test_chair_model_degrade.cpp
     test/gtest/test_chair_bias_states.cpp
+    test/gtest/test_chair_compass_offset.cpp
     test/gtest/test_compass_model.cpp
     test/gtest/test_gps_error_models.cpp
     test/gtest/test_magnetic_field_check.cpp

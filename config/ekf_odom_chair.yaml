@@ -51,6 +51,9 @@ compass_correlation_time: 5.0
 # The field's local deviations belong to places: objects a metre or two across (street furniture, cars,
 # manhole covers, rebar) a few metres away bend it over a couple of metres of travel.
 compass_correlation_length: 2.0
+# A constant offset of the compass (mounting aligned by eye, the declination model's error, the AHRS's
+# lag behind a gyro bias it has not learnt): a state of 1 deg, which driving never averages away.
+compass_offset_std: 0.0175
 disturbed_yaw_std: 0.0
 chair_odometry_sensor: odom0
 chair_imu_sensor: imu0

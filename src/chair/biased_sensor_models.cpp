@@ -39,6 +39,18 @@ void linearizeGyroRates(const filter::Ekf& predicted, const Measurement& measure
   }
 }
 
+void linearizeCompassYaw(const filter::Ekf& predicted, const Measurement& measurement, MeasurementJacobian& jacobian)
+{
+  for (int r = 0; r < measurement.size(); ++r)
+  {
+    if (measurement.state_indices[r] == filter::kYaw)
+    {
+      jacobian.predicted(r) += predicted.biasState()(filter::kCompassOffset);
+      jacobian.bias_jacobian(r, filter::kCompassOffset) = 1.0;
+    }
+  }
+}
+
 void linearizeWheelOdometry(const filter::Ekf& predicted, const Measurement& measurement, bool yaw_rate_scale,
                             MeasurementJacobian& jacobian)
 {

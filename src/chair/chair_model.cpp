@@ -227,6 +227,11 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.odometry_scale = 1.0 + filter_bias_(filter::kOdometryScale);
   status.odometry_scale_std = std::sqrt(filter_bias_variance_(filter::kOdometryScale));
   status.odometry_yaw_rate_scale = 1.0 + filter_bias_(filter::kOdometryYawRateScale);
+  if (options_.compass.compass_offset_std_rad > 0.0)
+  {
+    status.compass_offset_rad = filter_bias_(filter::kCompassOffset);
+    status.compass_offset_std_rad = std::sqrt(filter_bias_variance_(filter::kCompassOffset));
+  }
   status.ground_speeds_fused = ground_speed_.fused();
   status.doppler_std_mps = std::sqrt(ground_speed_.lastVariance());
   if (options_.gps.gps_bias_estimation)

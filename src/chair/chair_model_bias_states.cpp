@@ -40,6 +40,10 @@ filter::BiasStateOptions biasStateOptions(const ChairModelOptions& options)
     enableRandomWalk(states.models[filter::kOdometryYawRateScale], scale.odometry_yaw_rate_scale_initial_std,
                      scale.random_walk_per_sqrt_s);
   }
+  if (options.compass.compass_offset_std_rad > 0.0)
+  {
+    enableRandomWalk(states.models[filter::kCompassOffset], options.compass.compass_offset_std_rad, 0.0);
+  }
   if (options.gps.gps_bias_estimation)
   {
     for (int axis = 0; axis < 2; ++axis)
@@ -67,6 +71,10 @@ bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& meas
   if (measurement.sensor_id == options_.imu_sensor_id && options_.gyro_bias.gyro_bias_estimation)
   {
     linearizeGyroRates(predicted, measurement, jacobian);
+  }
+  if (measurement.sensor_id == options_.imu_sensor_id && options_.compass.compass_offset_std_rad > 0.0)
+  {
+    linearizeCompassYaw(predicted, measurement, jacobian);
   }
   else if (measurement.sensor_id == options_.odometry_sensor_id && options_.odometry_scale.odometry_scale_estimation &&
            !zero_velocity_applied_)

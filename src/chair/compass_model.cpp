@@ -61,6 +61,11 @@ double CompassModel::flooredVariance(double device_variance) const
   return std::max(device_variance, floor_variance);  // a larger diagonal keeps R positive semi-definite
 }
 
+namespace
+{
+constexpr double kUnknownHeadingVariance = 1.0;  // rad^2
+}  // namespace
+
 double CompassModel::placeVariance(double moved_m) const
 {
   if (options_.compass_correlation_length_m <= 0.0)
@@ -74,9 +79,14 @@ double CompassModel::placeVariance(double moved_m) const
 
 void CompassModel::initializing(Measurement& measurement, int row) const
 {
-  // As adjust fuses a first sample: one correlation length's deviation, or the floor.
-  measurement.covariance(row, row) =
+  // As adjust fuses a first sample: one correlation length's deviation, or the floor. With an offset state
+  // the heading starts unknown (a radian): the sample says heading + offset, and a heading started from
+  // it as a prior of its own would count the sample twice, once beside the offset's prior (the two then
+  // seem to be told apart); the samples that follow make the heading the compass less the offset.
+  const double variance =
       flooredVariance(measurement.covariance(row, row)) + placeVariance(options_.compass_correlation_length_m);
+  measurement.covariance(row, row) =
+      options_.compass_offset_std_rad > 0.0 ? std::max(variance, kUnknownHeadingVariance) : variance;
 }
 
 bool CompassModel::adjust(const filter::Ekf& predicted, Measurement& measurement, int row, double rate_bias_variance)
@@ -112,9 +122,18 @@ bool CompassModel::adjust(const filter::Ekf& predicted, Measurement& measurement
   {
     return true;
   }
+  // The compass as the filter predicts it: the heading plus its offset (a state where compass_offset_std).
+  const bool offset = options_.compass_offset_std_rad > 0.0;
+  const double predicted_yaw =
+      predicted.state()(filter::kYaw) + (offset ? predicted.biasState()(filter::kCompassOffset) : 0.0);
+  const double predicted_variance =
+      predicted.covariance()(filter::kYaw, filter::kYaw) +
+      (offset ? predicted.biasCovariance()(filter::kCompassOffset, filter::kCompassOffset) +
+                    2.0 * predicted.augmentedCovariance()(filter::kYaw, filter::kStateSize + filter::kCompassOffset)
+              : 0.0);
   bool accept = yaw_gate_.accept(measurement.time_s, measurement.values(row), compass_variance,
                                  options_.compass_yaw_noise_rad * options_.compass_yaw_noise_rad, rate_bias_variance,
-                                 predicted.state()(filter::kYaw), predicted.covariance()(filter::kYaw, filter::kYaw));
+                                 predicted_yaw, predicted_variance);
   // The field's own magnitude and dip catch what the gyro cannot see (a parked chair's disturbance).
   accept = accept && !(options_.magnetic_field_check && magnetic_field_.disturbed());
   if (accept)

@@ -89,6 +89,8 @@ void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
           << ", \"odometry_scale\": " << status.odometry_scale
           << ", \"odometry_scale_std\": " << status.odometry_scale_std << ", \"gps_bias_m\": [" << status.gps_bias_m[0]
           << ", " << status.gps_bias_m[1] << "]"
+          << ", \"compass_offset_rad\": " << status.compass_offset_rad
+          << ", \"compass_offset_std_rad\": " << status.compass_offset_std_rad
           << ", \"ground_speeds_fused\": " << status.ground_speeds_fused
           << ", \"doppler_std_mps\": " << status.doppler_std_mps
           << ", \"gps_bias_process_std_m\": " << status.gps_bias_process_std_m

@@ -76,6 +76,7 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   compass.compass_std_floor_rad = readDouble(source, "compass_std_floor", compass.compass_std_floor_rad, 0.0, 3.2);
   compass.compass_correlation_length_m =
       readDouble(source, "compass_correlation_length", compass.compass_correlation_length_m, 0.0, 1000.0);
+  compass.compass_offset_std_rad = readDouble(source, "compass_offset_std", compass.compass_offset_std_rad, 0.0, 1.0);
   chair::GpsFixOptions& gps_fix = o.gps;
   gps_fix.gps_bias_estimation = readBool(source, "gps_bias_estimation", gps_fix.gps_bias_estimation);
   gps_fix.gps_bias_time_constant_s =

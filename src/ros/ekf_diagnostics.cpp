@@ -114,6 +114,8 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("odometry scale", s.odometry_scale);
   status.add("odometry scale std", s.odometry_scale_std);
   status.add("odometry yaw-rate scale", s.odometry_yaw_rate_scale);
+  status.add("compass offset (rad)", s.compass_offset_rad);
+  status.add("compass offset std (rad)", s.compass_offset_std_rad);
   status.add("GPS ground speeds fused", s.ground_speeds_fused);
   status.add("GPS Doppler noise in use (m/s)", s.doppler_std_mps);
   status.add("GPS error wander sigma in use (m)", s.gps_bias_process_std_m);

@@ -68,6 +68,7 @@ TEST(ChairModelParameters, EachDefaultIsItsOptionsStruct)
   EXPECT_DEFAULT(compass.disturbed_yaw_std_rad);
   EXPECT_DEFAULT(compass.compass_correlation_time_s);
   EXPECT_DEFAULT(compass.compass_correlation_length_m);
+  EXPECT_DEFAULT(compass.compass_offset_std_rad);
   EXPECT_DEFAULT(compass.compass_std_floor_rad);
   EXPECT_DEFAULT(compass.magnetic_field.magnitude_tolerance);
   EXPECT_DEFAULT(compass.magnetic_field.dip_tolerance_rad);
@@ -104,7 +105,7 @@ TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
       "magnetic_field_dip_tolerance: 0.1\ngps_bias_estimation: true\ngps_bias_std: 3.0\nchair_gps_sensor: odom1\n"
       "odometry_scale_estimation: true\nodometry_scale_initial_std: 0.01\nchair_gps_velocity_sensor: twist0\n"
       "chair_gps_timeout: 5.0\nimu_latency_limit: 0.1\ngps_datum_at_first_fix: false\ngps_jump_gate: 5.0\n"
-      "gps_jump_max_hold: 0\n");
+      "gps_jump_max_hold: 0\ncompass_offset_std: 0.0175\n");
   EXPECT_TRUE(o.wheels.diff_drive_constraint);
   EXPECT_TRUE(o.wheels.zero_velocity_updates);
   EXPECT_EQ(o.wheels.zero_velocity_window_s, 1.0);
@@ -113,6 +114,7 @@ TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
   EXPECT_TRUE(o.compass.magnetic_disturbance_rejection);
   EXPECT_EQ(o.compass.compass_std_floor_rad, 0.15);
   EXPECT_EQ(o.compass.compass_correlation_length_m, 2.0);
+  EXPECT_EQ(o.compass.compass_offset_std_rad, 0.0175);
   EXPECT_TRUE(o.compass.magnetic_field_check);
   EXPECT_EQ(o.compass.magnetic_field.dip_tolerance_rad, 0.1);
   EXPECT_TRUE(o.gps.gps_bias_estimation);
@@ -147,6 +149,7 @@ TEST(ChairModelParameters, AValueOutOfRangeIsRefusedByName)
     { "compass_correlation_time", "601" },
     { "compass_std_floor", "4" },
     { "compass_correlation_length", "-1" },
+    { "compass_offset_std", "1.5" },
     { "gps_bias_time_constant", "0.5" },
     { "gps_bias_std", "-1" },
     { "gps_white_noise_std", "0" },

@@ -22,6 +22,10 @@ namespace chair
 void linearizeGyroRates(const filter::Ekf& predicted, const filter::Measurement& measurement,
                         filter::MeasurementJacobian& jacobian);
 
+// The compass' yaw: the heading plus the compass offset state.
+void linearizeCompassYaw(const filter::Ekf& predicted, const filter::Measurement& measurement,
+                         filter::MeasurementJacobian& jacobian);
+
 // `yaw_rate_scale`: whether the wheels' yaw rate carries the yaw-rate scale state too.
 void linearizeWheelOdometry(const filter::Ekf& predicted, const filter::Measurement& measurement, bool yaw_rate_scale,
                             filter::MeasurementJacobian& jacobian);

@@ -108,6 +108,8 @@ struct ChairModelStatus
   double odometry_scale = 1.0;
   double odometry_scale_std = 0.0;
   double odometry_yaw_rate_scale = 1.0;
+  double compass_offset_rad = 0.0;  // the compass offset state (compass_offset_std), and its std
+  double compass_offset_std_rad = 0.0;
   double gyro_bias_std_radps[3] = { 0.0, 0.0, 0.0 };
   double gps_bias_std_m[2] = { 0.0, 0.0 };
   double gps_bias_process_std_m = 0.0;    // the Gauss-Markov sigma in use (learnt)

@@ -59,6 +59,12 @@ struct CompassOptions
   // accuracy in a clean field, and a building's steel disturbs it by several degrees in ways a still
   // chair cannot reveal (compass and gyro agree while nothing moves). 0: the device's own.
   double compass_std_floor_rad = 0.0;
+  // A constant offset of the compass' yaw (rad, one sigma) as a state of the filter (kCompassOffset): the
+  // AHRS's mounting (a bracket under the seat, aligned by eye to a degree), the declination's model error
+  // (World Magnetic Model, about 0.4 deg) and the AHRS filter's lag behind a gyro bias it has not
+  // learnt (0.2 deg/s over a time constant of seconds). Nothing averages it away as the chair drives:
+  // without an absolute course (GPS) the heading is never known better than this. 0: no such state.
+  double compass_offset_std_rad = 0.0;
 };
 
 class CompassModel

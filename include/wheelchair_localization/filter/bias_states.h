@@ -25,6 +25,7 @@ enum BiasIndex : int
   kGyroBiasYaw,
   kOdometryScale,         // relative error of the wheels' speed: measured = (1 + s) true
   kOdometryYawRateScale,  // relative error of the wheels' yaw rate (wheelbase, tyre scrub)
+  kCompassOffset,         // rad added to the compass' yaw: constant over a run (mounting, declination)
   kGpsBiasX,              // m added to a GPS fix (world frame)
   kGpsBiasY,
   kBiasStateSize

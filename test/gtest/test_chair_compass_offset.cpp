@@ -1,0 +1,113 @@
+// The compass' constant offset as a filter state (compass_offset_std): a mounting, a declination or an
+// AHRS lag that no amount of driving averages away, which only an absolute course (GPS) can teach.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "chair_test_support.h"
+#include "wheelchair_localization/filter/angles.h"
+#include "wheelchair_localization/filter/fusion_scheduler.h"
+
+using namespace wheelchair_localization;
+using namespace wheelchair_localization::chair_test;
+using chair::ChairModel;
+using chair::ChairModelOptions;
+
+namespace
+{
+
+constexpr double kTrueOffsetRad = 0.02;  // the compass reads the heading plus this
+constexpr double kOffsetStdRad = 0.0175;
+
+struct Drive
+{
+  double heading_error_rad;
+  double heading_std_rad;
+  double offset_rad;
+  double offset_std_rad;
+};
+
+// Ten minutes east at 1.5 m/s: wheels at 50 Hz, gyro at 100 Hz, a compass at 10 Hz that reads the heading
+// plus kTrueOffsetRad (and 0.5 deg of noise), with a fix each second along the true track where with_gps.
+Drive driveEast(double offset_std_rad, bool with_gps)
+{
+  ChairModelOptions options = allOn();
+  options.compass.magnetic_disturbance_rejection = false;
+  options.compass.compass_offset_std_rad = offset_std_rad;
+  options.gps.gps_bias_estimation = with_gps;
+  filter::EkfOptions filter_options = filterFor(options);
+  filter_options.initial_covariance(filter::kVx, filter::kVx) = 4.0;
+  filter_options.process_noise.covariance_per_s(filter::kYaw, filter::kYaw) = 1e-8;  // the gyro carries it
+  filter::FusionScheduler scheduler(filter_options, filter::SchedulerOptions());
+  ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  std::mt19937 random(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double compass_std = 0.0087;
+  scheduler.enqueue(scalarMeasurement(filter::kYaw, kTrueOffsetRad, compass_std * compass_std, 0.0, kImu));
+  for (int i = 1; i <= 100 * 600; ++i)
+  {
+    const double t = i * 0.01;
+    scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.0035 * unit(random), 0.0035 * 0.0035, t, kImu));
+    if (i % 2 == 0)
+    {
+      scheduler.enqueue(twoRows(filter::kVx, 1.5, filter::kVyaw, 0.0, 1e-4, t, kOdometry));
+    }
+    if (i % 10 == 0)
+    {
+      scheduler.enqueue(scalarMeasurement(filter::kYaw, kTrueOffsetRad + compass_std * unit(random),
+                                          compass_std * compass_std, t, kImu));
+    }
+    if (with_gps && i % 100 == 0)
+    {
+      scheduler.enqueue(
+          twoRows(filter::kX, 1.5 * t + 0.5 * unit(random), filter::kY, 0.5 * unit(random), 1.0, t, kGps));
+    }
+    scheduler.integrateUpTo(t);
+  }
+  const filter::Ekf& ekf = scheduler.filter();
+  const int offset = filter::kStateSize + filter::kCompassOffset;
+  return { filter::wrapAngle(ekf.state()(filter::kYaw)), std::sqrt(ekf.covariance()(filter::kYaw, filter::kYaw)),
+           ekf.biasState()(filter::kCompassOffset), std::sqrt(ekf.augmentedCovariance()(offset, offset)) };
+}
+
+}  // namespace
+
+TEST(ChairCompassOffset, TheOptionMakesTheOffsetAConstantState)
+{
+  ChairModelOptions options = allOn();
+  EXPECT_FALSE(chair::biasStateOptions(options).models[filter::kCompassOffset].enabled);
+  options.compass.compass_offset_std_rad = kOffsetStdRad;
+  const filter::BiasStateModel model = chair::biasStateOptions(options).models[filter::kCompassOffset];
+  EXPECT_TRUE(model.enabled);
+  EXPECT_DOUBLE_EQ(model.initial_std, kOffsetStdRad);
+  EXPECT_EQ(model.random_walk, 0.0);
+  EXPECT_EQ(model.time_constant_s, 0.0);
+}
+
+TEST(ChairCompassOffset, WithoutAnAbsoluteCourseTheHeadingIsNeverSurerThanTheOffset)
+{
+  // The compass alone cannot tell its offset from the heading: after 900 m the filter still says the
+  // heading is as uncertain as the offset, and the 0.02 rad it is wrong by lies within that.
+  const Drive with_offset = driveEast(kOffsetStdRad, false);
+  EXPECT_GT(with_offset.heading_std_rad, 0.95 * kOffsetStdRad);
+  EXPECT_LT(std::abs(with_offset.heading_error_rad - kTrueOffsetRad), 2e-3);  // it follows the compass
+  EXPECT_LT(std::abs(with_offset.heading_error_rad), 3.0 * with_offset.heading_std_rad);
+  EXPECT_GT(with_offset.offset_std_rad, 0.95 * kOffsetStdRad);
+  // Without the state the same compass makes the heading far surer than it is right.
+  const Drive without = driveEast(0.0, false);
+  EXPECT_LT(without.heading_std_rad, 0.2 * kOffsetStdRad);
+  EXPECT_GT(std::abs(without.heading_error_rad), 5.0 * without.heading_std_rad);
+}
+
+TEST(ChairCompassOffset, AGpsTrackTeachesTheOffset)
+{
+  // Fixes along the true track: driving 'east' at the compass' heading would leave it by 0.02 rad times
+  // the distance, so the filter learns the offset and the heading from the course.
+  const Drive drive = driveEast(kOffsetStdRad, true);
+  EXPECT_NEAR(drive.offset_rad, kTrueOffsetRad, 3.0 * drive.offset_std_rad);
+  EXPECT_LT(drive.offset_std_rad, 0.25 * kOffsetStdRad);
+  EXPECT_LT(std::abs(drive.heading_error_rad), 3.0 * drive.heading_std_rad);
+  EXPECT_LT(std::abs(drive.heading_error_rad), 0.005);
+}
