@@ -61,11 +61,6 @@ double CompassModel::flooredVariance(double device_variance) const
   return std::max(device_variance, floor_variance);  // a larger diagonal keeps R positive semi-definite
 }
 
-namespace
-{
-constexpr double kUnknownHeadingVariance = 1.0;  // rad^2
-}  // namespace
-
 double CompassModel::placeVariance(double moved_m) const
 {
   if (options_.compass_correlation_length_m <= 0.0)
@@ -79,14 +74,13 @@ double CompassModel::placeVariance(double moved_m) const
 
 void CompassModel::initializing(Measurement& measurement, int row) const
 {
-  // As adjust fuses a first sample: one correlation length's deviation, or the floor. With an offset state
-  // the heading starts unknown (a radian): the sample says heading + offset, and a heading started from
-  // it as a prior of its own would count the sample twice, once beside the offset's prior (the two then
-  // seem to be told apart); the samples that follow make the heading the compass less the offset.
-  const double variance =
-      flooredVariance(measurement.covariance(row, row)) + placeVariance(options_.compass_correlation_length_m);
-  measurement.covariance(row, row) =
-      options_.compass_offset_std_rad > 0.0 ? std::max(variance, kUnknownHeadingVariance) : variance;
+  // As adjust fuses a first sample: one correlation length's deviation, or the floor; and the offset's
+  // variance (the heading is the sample less the offset). Started as a prior of its own beside the offset's,
+  // the heading then seems to be told apart from the offset by the ratio of the two (a heading floor of
+  // 0.95 sigma for a 3 deg deviation beside a 1 deg offset, where the exact start gives sigma).
+  const double offset_variance = options_.compass_offset_std_rad * options_.compass_offset_std_rad;
+  measurement.covariance(row, row) = flooredVariance(measurement.covariance(row, row)) +
+                                     placeVariance(options_.compass_correlation_length_m) + offset_variance;
 }
 
 bool CompassModel::adjust(const filter::Ekf& predicted, Measurement& measurement, int row, double rate_bias_variance)

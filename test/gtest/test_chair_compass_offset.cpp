@@ -17,7 +17,7 @@ using chair::ChairModelOptions;
 namespace
 {
 
-constexpr double kTrueOffsetRad = 0.02;  // the compass reads the heading plus this
+constexpr double kTrueOffsetRad = 0.03;  // the compass reads the heading plus this (1.7 sigma)
 constexpr double kOffsetStdRad = 0.0175;
 
 struct Drive
@@ -35,6 +35,7 @@ Drive driveEast(double offset_std_rad, bool with_gps)
   ChairModelOptions options = allOn();
   options.compass.magnetic_disturbance_rejection = false;
   options.compass.compass_offset_std_rad = offset_std_rad;
+  options.compass.compass_correlation_length_m = 2.0;  // as configured: 3 deg from place to place
   options.gps.gps_bias_estimation = with_gps;
   filter::EkfOptions filter_options = filterFor(options);
   filter_options.initial_covariance(filter::kVx, filter::kVx) = 4.0;
@@ -89,25 +90,25 @@ TEST(ChairCompassOffset, TheOptionMakesTheOffsetAConstantState)
 TEST(ChairCompassOffset, WithoutAnAbsoluteCourseTheHeadingIsNeverSurerThanTheOffset)
 {
   // The compass alone cannot tell its offset from the heading: after 900 m the filter still says the
-  // heading is as uncertain as the offset, and the 0.02 rad it is wrong by lies within that.
+  // heading is as uncertain as the offset, and the 0.03 rad it is wrong by lies within that.
   const Drive with_offset = driveEast(kOffsetStdRad, false);
-  EXPECT_GT(with_offset.heading_std_rad, 0.95 * kOffsetStdRad);
+  EXPECT_GT(with_offset.heading_std_rad, 0.9 * kOffsetStdRad);
   EXPECT_LT(std::abs(with_offset.heading_error_rad - kTrueOffsetRad), 2e-3);  // it follows the compass
   EXPECT_LT(std::abs(with_offset.heading_error_rad), 3.0 * with_offset.heading_std_rad);
-  EXPECT_GT(with_offset.offset_std_rad, 0.95 * kOffsetStdRad);
+  EXPECT_GT(with_offset.offset_std_rad, 0.9 * kOffsetStdRad);
   // Without the state the same compass makes the heading far surer than it is right.
   const Drive without = driveEast(0.0, false);
-  EXPECT_LT(without.heading_std_rad, 0.2 * kOffsetStdRad);
-  EXPECT_GT(std::abs(without.heading_error_rad), 5.0 * without.heading_std_rad);
+  EXPECT_LT(without.heading_std_rad, 0.4 * kOffsetStdRad);
+  EXPECT_GT(std::abs(without.heading_error_rad), 4.0 * without.heading_std_rad);
 }
 
 TEST(ChairCompassOffset, AGpsTrackTeachesTheOffset)
 {
-  // Fixes along the true track: driving 'east' at the compass' heading would leave it by 0.02 rad times
+  // Fixes along the true track: driving 'east' at the compass' heading would leave it by 0.03 rad times
   // the distance, so the filter learns the offset and the heading from the course.
   const Drive drive = driveEast(kOffsetStdRad, true);
   EXPECT_NEAR(drive.offset_rad, kTrueOffsetRad, 3.0 * drive.offset_std_rad);
-  EXPECT_LT(drive.offset_std_rad, 0.25 * kOffsetStdRad);
+  EXPECT_LT(drive.offset_std_rad, 0.3 * kOffsetStdRad);
   EXPECT_LT(std::abs(drive.heading_error_rad), 3.0 * drive.heading_std_rad);
   EXPECT_LT(std::abs(drive.heading_error_rad), 0.005);
 }
