@@ -116,8 +116,8 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   o.odometry_timeout_s = readDouble(source, "chair_odometry_timeout", o.odometry_timeout_s, 1e-3, 60.0);
   o.gps_timeout_s = readDouble(source, "chair_gps_timeout", o.gps_timeout_s, 0.1, 3600.0);
   const bool needs_odometry = wheels.any() || gyro.gyro_bias_estimation || scale.odometry_scale_estimation;
-  const bool needs_imu =
-      gyro.gyro_bias_estimation || compass.magnetic_disturbance_rejection || wheels.prefer_gyro_yaw_rate;
+  const bool needs_imu = gyro.gyro_bias_estimation || compass.magnetic_disturbance_rejection ||
+                         compass.compass_offset_std_rad > 0.0 || wheels.prefer_gyro_yaw_rate;
   o.odometry_sensor_id =
       sensorId(sensors, "chair_odometry_sensor", readString(source, "chair_odometry_sensor", "odom0"), needs_odometry);
   o.imu_sensor_id = sensorId(sensors, "chair_imu_sensor", readString(source, "chair_imu_sensor", "imu0"), needs_imu);

@@ -76,7 +76,7 @@ struct ChairModelOptions
   bool any() const
   {
     return wheels.any() || gyro_bias.gyro_bias_estimation || compass.magnetic_disturbance_rejection ||
-           gps.gps_bias_estimation || odometry_scale.odometry_scale_estimation;
+           compass.compass_offset_std_rad > 0.0 || gps.gps_bias_estimation || odometry_scale.odometry_scale_estimation;
   }
 };
 
@@ -157,7 +157,7 @@ private:
 
   ChairModelOptions options_;
   // Whether any bias is a state of the filter (gyro_bias_estimation, odometry_scale_estimation,
-  // gps_bias_estimation).
+  // compass_offset_std, gps_bias_estimation).
   bool bias_states_;
   WheelOdometryModel wheels_;
   CompassModel compass_;
