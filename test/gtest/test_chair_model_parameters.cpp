@@ -101,7 +101,7 @@ TEST(ChairModelParameters, ACompassOffsetAloneSwitchesTheModelOnWithTheImu)
   // The offset is a state the compass' yaw (the IMU's) is a measurement of: set alone it needs the model.
   const chair::ChairModelOptions o = load("compass_offset_std: 0.0175\n");
   EXPECT_TRUE(o.any());
-  EXPECT_GE(o.imu_sensor_id, 0);
+  EXPECT_EQ(refusedName("compass_offset_std: 0.0175\nchair_imu_sensor: imu7\n"), "chair_imu_sensor");
   EXPECT_TRUE(chair::biasStateOptions(o).models[wheelchair_localization::filter::kCompassOffset].enabled);
 }
 
