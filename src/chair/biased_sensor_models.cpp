@@ -112,6 +112,12 @@ void linearizeGroundSpeed(const filter::Ekf& predicted, const Measurement& measu
       jacobian.state_jacobian(r, filter::kVx) = vx / speed;
       jacobian.state_jacobian(r, filter::kVy) = vy / speed;
     }
+    else if (measurement.state_indices[r] == filter::kVy)
+    {
+      // The velocity across the heading the measurement was taken at: vx sin(yaw - yaw0) + vy cos(...),
+      // at yaw = yaw0 (the predicted heading) vy, and vx per radian of heading error.
+      jacobian.state_jacobian(r, filter::kYaw) = vx;
+    }
   }
 }
 

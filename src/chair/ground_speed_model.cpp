@@ -20,6 +20,8 @@ constexpr double kNever = -std::numeric_limits<double>::infinity();
 // below this. Only that is dropped; a threshold on the noisy speed itself would cut off its low tail and
 // read the chair fast (3% at 0.3 m/s of noise, a walking pace and a 0.5 m/s cut).
 constexpr double kStaticNavigationZeroMps = 0.01;
+// Speed and course together: 2 dof, 99.9%.
+constexpr double kCourseGateChiSquare = 13.82;
 }  // namespace
 
 GroundSpeedModel::GroundSpeedModel(const OdometryScaleOptions& options)
@@ -64,22 +66,31 @@ bool GroundSpeedModel::adjust(const filter::Ekf& predicted, Measurement& measure
   {
     return false;  // static navigation's zero while the wheels say the chair drives
   }
-  doppler_noise_.addCrossTrack(north * std::cos(yaw) - east * std::sin(yaw));
+  const double cross_mps = north * std::cos(yaw) - east * std::sin(yaw);
+  doppler_noise_.addCrossTrack(cross_mps);
   if (!doppler_noise_.learnt())
   {
     return false;  // its noise is not known yet
   }
   const double variance = doppler_noise_.variance(
       0.5 * (measurement.covariance(east_row, east_row) + measurement.covariance(north_row, north_row)));
+  const int rows = options_.doppler_course ? 2 : 1;
   Measurement ground_speed = measurement;
-  ground_speed.values.resize(1);
-  ground_speed.covariance.resize(1, 1);
+  ground_speed.values.resize(rows);
+  ground_speed.covariance = filter::MeasurementMatrix::Zero(rows, rows);
   ground_speed.state_indices[0] = filter::kVx;
   ground_speed.values(0) = along_mps;
   ground_speed.covariance(0, 0) = variance;
+  if (options_.doppler_course)
+  {
+    // The across-heading row: linearizeGroundSpeed makes it vy + vx (yaw - the yaw it was taken at).
+    ground_speed.state_indices[1] = filter::kVy;
+    ground_speed.values(1) = cross_mps;
+    ground_speed.covariance(1, 1) = variance;
+  }
   last_variance_ = variance;
-  ground_speed.mahalanobis_threshold =
-      std::min(measurement.mahalanobis_threshold, std::sqrt(options_.speed_gate_chi_square));
+  ground_speed.mahalanobis_threshold = std::min(
+      measurement.mahalanobis_threshold, std::sqrt(rows == 2 ? kCourseGateChiSquare : options_.speed_gate_chi_square));
   measurement = ground_speed;
   ++fused_;
   return true;

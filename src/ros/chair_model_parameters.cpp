@@ -100,6 +100,7 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
       readDouble(source, "odometry_scale_random_walk", scale.random_walk_per_sqrt_s, 0.0, 0.1);
   scale.odometry_yaw_rate_scale_initial_std =
       readDouble(source, "odometry_yaw_rate_scale_initial_std", scale.odometry_yaw_rate_scale_initial_std, 1e-6, 0.5);
+  scale.doppler_course = readBool(source, "doppler_course_measurement", scale.doppler_course);
   compass.magnetic_field_check = !readString(source, "chair_magnetic_field_topic", "").empty();
   MagneticFieldCheckOptions& field = compass.magnetic_field;
   field.magnitude_tolerance =

@@ -31,6 +31,11 @@ struct OdometryScaleOptions
   SteadyDrivingOptions steady;
   // A receiver reports each epoch's speed twice (RMC and VTG): speeds closer than this are one.
   double min_speed_interval_s = 0.5;
+  // The same velocity's component across the chair's heading as a measurement of the heading: a
+  // wheelchair does not slip sideways, so while it drives straight the receiver's velocity across the
+  // heading is speed x heading error plus the receiver's noise (sigma_v / speed in heading, and
+  // independent of the fixes' slow wander, unlike the course of their track).
+  bool doppler_course = false;
 };
 
 }  // namespace chair
