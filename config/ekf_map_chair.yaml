@@ -69,10 +69,6 @@ magnetic_disturbance_rejection: true
 magnetic_disturbance_window: 5.0
 magnetic_disturbance_recovery: 30.0
 compass_correlation_time: 5.0
-# The same compass' constant offset as the odom filter's (1 deg: mounting, declination, AHRS lag), learnt
-# here from the Doppler velocity's direction (doppler_course_measurement below), not from the fixes' track,
-# whose slow wander would teach it the receiver's error.
-compass_offset_std: 0.0175
 disturbed_yaw_std: 0.0
 chair_odometry_sensor: odom0
 chair_imu_sensor: imu0
@@ -90,9 +86,6 @@ gps_datum_at_first_fix: true
 chair_gps_sensor: odom1
 odometry_scale_estimation: true
 chair_gps_velocity_sensor: twist0
-# Its component across the chair's heading measures the heading (a chair does not slip sideways): speed x
-# heading error plus the receiver's noise, sigma_v / speed radians, independent of the fixes' wander.
-doppler_course_measurement: true
 # The biases are filter states, as in the odom filter: the GPS error a Gauss-Markov state whose wander
 # rate is learnt from the fixes against the dead reckoning (gps_bias_std and gps_bias_time_constant are
 # where it starts, and it never goes below them), the Doppler velocity's noise learnt from its spread

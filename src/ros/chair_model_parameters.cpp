@@ -135,6 +135,11 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   }
   o.gps_velocity_sensor_id =
       gps_velocity.empty() ? -1 : sensorId(sensors, "chair_gps_velocity_sensor", gps_velocity, true);
+  if (scale.doppler_course && gps_velocity.empty())
+  {
+    throw ParameterError("doppler_course_measurement",
+                         "needs chair_gps_velocity_sensor (the GPS velocity it is a component of)");
+  }
   if (o.any() && smooth_lagged_data)
   {
     throw ParameterError("smooth_lagged_data",

@@ -83,6 +83,7 @@ TEST(ChairModelParameters, EachDefaultIsItsOptionsStruct)
   EXPECT_DEFAULT(odometry_scale.initial_std);
   EXPECT_DEFAULT(odometry_scale.random_walk_per_sqrt_s);
   EXPECT_DEFAULT(odometry_scale.odometry_yaw_rate_scale_initial_std);
+  EXPECT_DEFAULT(odometry_scale.doppler_course);
   EXPECT_DEFAULT(gps_latency_limit_s);
   EXPECT_DEFAULT(odometry_latency_limit_s);
   EXPECT_DEFAULT(imu_latency_limit_s);
@@ -105,6 +106,16 @@ TEST(ChairModelParameters, ACompassOffsetAloneSwitchesTheModelOnWithTheImu)
   EXPECT_TRUE(chair::biasStateOptions(o).models[wheelchair_localization::filter::kCompassOffset].enabled);
 }
 
+TEST(ChairModelParameters, TheDopplerCourseNeedsTheGpsVelocityInput)
+{
+  // It is a second row of the Doppler ground speed: without that input it would silently do nothing.
+  EXPECT_EQ(refusedName("odometry_scale_estimation: true\ndoppler_course_measurement: true\n"),
+            "doppler_course_measurement");
+  EXPECT_TRUE(load("odometry_scale_estimation: true\nchair_gps_velocity_sensor: twist0\n"
+                   "doppler_course_measurement: true\n")
+                  .odometry_scale.doppler_course);
+}
+
 TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
 {
   const chair::ChairModelOptions o = load(
@@ -114,7 +125,7 @@ TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
       "magnetic_field_dip_tolerance: 0.1\ngps_bias_estimation: true\ngps_bias_std: 3.0\nchair_gps_sensor: odom1\n"
       "odometry_scale_estimation: true\nodometry_scale_initial_std: 0.01\nchair_gps_velocity_sensor: twist0\n"
       "chair_gps_timeout: 5.0\nimu_latency_limit: 0.1\ngps_datum_at_first_fix: false\ngps_jump_gate: 5.0\n"
-      "gps_jump_max_hold: 0\ncompass_offset_std: 0.0175\n");
+      "gps_jump_max_hold: 0\ncompass_offset_std: 0.0175\ndoppler_course_measurement: true\n");
   EXPECT_TRUE(o.wheels.diff_drive_constraint);
   EXPECT_TRUE(o.wheels.zero_velocity_updates);
   EXPECT_EQ(o.wheels.zero_velocity_window_s, 1.0);
@@ -135,6 +146,7 @@ TEST(ChairModelParameters, EveryValueReachesItsModelsOptions)
   EXPECT_TRUE(o.odometry_scale.odometry_scale_estimation);
   EXPECT_EQ(o.odometry_scale.initial_std, 0.01);
   EXPECT_EQ(o.gps_velocity_sensor_id, 3);
+  EXPECT_TRUE(o.odometry_scale.doppler_course);
   EXPECT_EQ(o.gps_timeout_s, 5.0);
   EXPECT_EQ(o.imu_latency_limit_s, 0.1);
 }

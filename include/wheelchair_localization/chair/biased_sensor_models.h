@@ -7,6 +7,8 @@
 //   GPS fix           h = p + b_gps                                (x, y; a Gauss-Markov bias)
 //   Doppler speed     h = |(vx, vy)|       (no scale: what the wheels are judged by; the receiver's
 //                                          velocity along the heading, see ChairModel::adjustGroundSpeed)
+//   Doppler course    h = vy + vx (yaw - yaw0)  (doppler_course: the velocity across the heading yaw0
+//                                          it was taken at; a chair does not slip sideways)
 // A sensor's update does not move its own bias (MeasurementJacobian::frozen says why). ROS-free.
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H

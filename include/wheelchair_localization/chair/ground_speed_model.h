@@ -27,7 +27,9 @@ public:
   // The wheels' forward speed (m/s) at time_s with the filter's heading then (the steadiness test).
   void addOdometry(double time_s, double forward_speed_mps, double yaw_rad);
   // A receiver's ENU velocity (kVx east, kVy north) becomes one kVx row: the speed along the chair's
-  // heading. Returns false when it is not to be fused (not steady, a repeated epoch, static navigation).
+  // heading; with doppler_course also a kVy row, the velocity across the heading taken at the predicted
+  // heading (linearizeGroundSpeed: a measurement of the heading). Returns false when it is not to be
+  // fused (not steady, a repeated epoch, static navigation).
   bool adjust(const filter::Ekf& predicted, filter::Measurement& measurement);
 
   std::uint64_t fused() const { return fused_; }
