@@ -237,3 +237,39 @@ def test_a_pause_keeps_the_chair_still_for_its_time():
     while not motion.finished:
         motion.step(0.01)
     assert motion.pose.x_m == pytest.approx(1.0)
+
+
+def test_a_compass_mounted_off_turns_the_heading_and_the_field_and_nothing_else():
+    from wheelchair_localization.sim.chair_motion import TruePose
+
+    def last_sample(mount_rad):
+        imu = OrientusEmulator(error_models.DEFAULT_IMU_ERRORS._replace(compass_mount_offset_rad=mount_rad),
+                               np.random.default_rng(4), indoor=False)
+        for packet in configuration_packets(100.0, 1000):
+            imu.receive(packet)
+        decoder, interpreter = anpp.AnppDecoder(), anpp.PacketInterpreter()
+        decoder.feed(imu.output(0.0))
+        assembler = OrientusSampleAssembler(0.01, 0.02, 0.003, 0.05, 5e-7)
+        sample = magnetic = None
+        for step in range(1, 101):
+            imu.update(0.01, TruePose(3.0, 4.0, math.radians(30.0)), 1.0, 0.0, 0.0, 'smooth')
+            for packet in decoder.feed(imu.output(step * 0.01)):
+                found, field = assembler.feed(interpreter.interpret(packet))
+                sample, magnetic = found or sample, field or magnetic
+        return sample, magnetic
+
+    straight, straight_field = last_sample(0.0)
+    turned, turned_field = last_sample(0.02)
+
+    def yaw(s):
+        w, x, y, z = s.orientation_enu_flu
+        return 2 * math.atan2(z, w)
+
+    # NED heading + 0.02 (clockwise seen from above) is ENU yaw - 0.02; the field, fixed in the world, turns
+    # the other way in the device's frame; the rates and accelerations are the same draws, unchanged.
+    assert yaw(turned) - yaw(straight) == pytest.approx(-0.02, abs=1e-5)
+    field_turn = math.atan2(turned_field.field_flu_tesla[1], turned_field.field_flu_tesla[0]) - math.atan2(
+        straight_field.field_flu_tesla[1], straight_field.field_flu_tesla[0])
+    assert field_turn == pytest.approx(0.02, abs=1e-3)
+    assert turned.angular_velocity_flu_radps == straight.angular_velocity_flu_radps
+    assert turned.linear_acceleration_flu_mps2 == straight.linear_acceleration_flu_mps2

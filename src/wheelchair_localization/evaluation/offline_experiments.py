@@ -51,14 +51,16 @@ MAP_CONFIGURATIONS = {'baseline': os.path.join(CONFIG_DIR, 'ekf_map.yaml'),
 DRIVER_TOPICS = {'wheel/odom': '/wheel/odom', 'imu/data': '/imu/data'}
 
 
-def pipeline(environment, with_gps, chair_params=None):
+def pipeline(environment, with_gps, chair_params=None, chair_map_params=None):
     """The nodes of launch/include/bench_filters.launch for both configurations (each in its namespace,
     reading the drivers' global topics), as ekf_offline's pipeline document; and label -> output topic.
-    chair_params: parameters set on the wheelchair configuration's filters after their files."""
+    chair_params: parameters set on the wheelchair configuration's filters after their files;
+    chair_map_params: on its map filter only (after chair_params)."""
     nodes, estimates = [], OrderedDict()
 
-    def params(label):
-        return dict({'publish_tf': False}, **((chair_params or {}) if label == 'chair' else {}))
+    def params(label, extra=None):
+        return dict({'publish_tf': False}, **((chair_params or {}) if label == 'chair' else {}),
+                    **((extra or {}) if label == 'chair' else {}))
     for label, configs in filter_configurations(environment).items():
         namespace = '/' + label
         nodes.append({'name': 'ekf_odom', 'type': 'ekf', 'namespace': namespace, 'config': configs,
@@ -69,7 +71,8 @@ def pipeline(environment, with_gps, chair_params=None):
             namespace = '/' + label
             remap = dict(DRIVER_TOPICS, **{'odometry/filtered': 'odometry/filtered_map', 'gps/vel': '/vel'})
             nodes.append({'name': 'ekf_map', 'type': 'ekf', 'namespace': namespace,
-                          'config': [MAP_CONFIGURATIONS[label]], 'params': params(label), 'remap': remap})
+                          'config': [MAP_CONFIGURATIONS[label]], 'params': params(label, chair_map_params),
+                          'remap': remap})
             nodes.append({'name': 'navsat_transform', 'type': 'navsat', 'namespace': namespace,
                           'config': [os.path.join(CONFIG_DIR, 'navsat_transform.yaml')],
                           'remap': {'gps/fix': '/fix', 'imu/data': '/imu/data',
@@ -135,16 +138,18 @@ def reads_magnetic_field(document):
     return False
 
 
-def run_one(family, route, seed, times_after_start_s, workdir, world='randomized', chair_params=None):
+def run_one(family, route, seed, times_after_start_s, workdir, world='randomized', chair_params=None,
+            chair_map_params=None, simulator_overrides=None):
     """One simulated run of `route` (seed, randomized world; with GPS outdoors) through both configurations'
-    filters, all in one ekf_offline pipeline."""
+    filters, all in one ekf_offline pipeline. simulator_overrides: the simulator's parameters (its error
+    models' mappings, e.g. {'imu_errors': {...}}) over the world's."""
     import yaml
     name = '%s_%d' % (family.replace(' ', '_'), seed)
     bag = os.path.join(workdir, name + '.bag')
     environment = route_for(route, seed).environment
-    document, estimates = pipeline(environment, environment == 'outdoor', chair_params)
+    document, estimates = pipeline(environment, environment == 'outdoor', chair_params, chair_map_params)
     run = simulate_to_bag(bag, route, seed, world, calibration_file=CALIBRATION,
-                          magnetic_field=reads_magnetic_field(document))
+                          magnetic_field=reads_magnetic_field(document), simulator_overrides=simulator_overrides)
     pipeline_path = os.path.join(workdir, name + '.pipeline.yaml')
     with open(pipeline_path, 'w') as pipeline_file:
         yaml.safe_dump(document, pipeline_file)
@@ -172,7 +177,8 @@ def run_one(family, route, seed, times_after_start_s, workdir, world='randomized
     return RunResult(family, seed, run.distance_m, run.simulated_s, dead_reckoning, filters)
 
 
-def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=3600.0, progress=None, chair_params=None):
+def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=3600.0, progress=None, chair_params=None,
+               chair_map_params=None, simulator_overrides=None):
     """Every seed's run of a family; NEES every spacing_s from skip_s on (up to horizon_s)."""
     route = FAMILIES[family]
     times = np.arange(skip_s, horizon_s, spacing_s)
@@ -180,7 +186,8 @@ def run_family(family, seeds, spacing_s=5.0, skip_s=10.0, horizon_s=3600.0, prog
     results = []
     try:
         for seed in seeds:
-            results.append(run_one(family, route, seed, times, workdir, chair_params=chair_params))
+            results.append(run_one(family, route, seed, times, workdir, chair_params=chair_params,
+                                   chair_map_params=chair_map_params, simulator_overrides=simulator_overrides))
             if progress:
                 progress(results[-1])
     finally:

@@ -24,6 +24,18 @@ def format_judgement(result):
         result.mean, 100.0 * result.share_within, result.times, result.low, result.high)
 
 
+def _assignments(parser, option, assignments):
+    """NAME=VALUE strings -> {NAME: the value as YAML reads it}."""
+    import yaml
+    values = {}
+    for assignment in assignments:
+        name, equals, value = assignment.partition('=')
+        if not equals or not name:
+            parser.error('%s takes NAME=VALUE, got %r' % (option, assignment))
+        values[name] = yaml.safe_load(value)
+    return values
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--runs', type=int, default=50, help='runs per route family (default 50)')
@@ -32,14 +44,20 @@ def main(argv=None):
     parser.add_argument('--development', action='store_true', help='development seeds instead of held-out ones')
     parser.add_argument('--chair-param', action='append', default=[], metavar='NAME=VALUE',
                         help='set a parameter of the wheelchair configuration\'s filters (tuning: development seeds)')
+    parser.add_argument('--chair-map-param', action='append', default=[], metavar='NAME=VALUE',
+                        help='the same for the wheelchair configuration\'s map filter only')
+    parser.add_argument('--world-error', action='append', default=[], metavar='MODEL.FIELD=VALUE',
+                        help='an error-model field over every world\'s draw, e.g. '
+                             'imu_errors.compass_mount_offset_rad=0.0175 (a scenario, not a randomized world)')
     args = parser.parse_args(argv)
-    chair_params = {}
-    for assignment in args.chair_param:
-        name, equals, value = assignment.partition('=')
-        if not equals or not name:
-            parser.error('--chair-param takes NAME=VALUE, got %r' % assignment)
-        import yaml
-        chair_params[name] = yaml.safe_load(value)
+    chair_params = _assignments(parser, '--chair-param', args.chair_param)
+    chair_map_params = _assignments(parser, '--chair-map-param', args.chair_map_param)
+    simulator_overrides = {}
+    for name, value in _assignments(parser, '--world-error', args.world_error).items():
+        model, dot, field = name.partition('.')
+        if not dot or model not in ('wheel_errors', 'imu_errors', 'gps_errors') or not field:
+            parser.error('--world-error takes {wheel,imu,gps}_errors.FIELD=VALUE, got %r' % name)
+        simulator_overrides.setdefault(model, {})[field] = value
     if args.runs < 2:
         parser.error('--runs must be at least 2 (a Monte-Carlo average needs runs)')
     seeds = development_seeds(args.runs) if args.development else held_out_seeds(args.runs)
@@ -49,7 +67,9 @@ def main(argv=None):
     missed = []
     for family in args.family or list(offline_experiments.FAMILIES):
         started = time.time()
-        results = offline_experiments.run_family(family, seeds, chair_params=chair_params)
+        results = offline_experiments.run_family(family, seeds, chair_params=chair_params,
+                                                 chair_map_params=chair_map_params,
+                                                 simulator_overrides=simulator_overrides)
         print('\n%s (%s): %d runs, %.0f-%.0f m, %.0f s' % (
             family, offline_experiments.FAMILIES[family], len(results), min(r.distance_m for r in results),
             max(r.distance_m for r in results), time.time() - started))

@@ -191,6 +191,9 @@ class OrientusEmulator(object):
             noise_rad = errors.heading_noise_std_rad * next(draws)
             heading = wrap_angle_rad(true_heading + self.heading_error_rad + noise_rad)
             field_heading = heading
+        mount = errors.compass_mount_offset_rad
+        if mount:
+            heading = wrap_angle_rad(heading + mount)
         accel_noise = errors.accel_noise_std_mps2 + (errors.vibration_std_mps2 if brick else 0.0)
         # Specific force in FRD: forward acceleration, centripetal (to the left, FRD -y), and -g along down.
         if tilted:  # gravity's reaction turned into the tilted body
@@ -214,6 +217,8 @@ class OrientusEmulator(object):
             field_heading, field = true_heading, field_ned
         else:  # the Earth's field turned by the heading error
             field = self.EARTH_FIELD_NED_MGAUSS
+        if mount:
+            field_heading += mount
         c, s = math.cos(field_heading), math.sin(field_heading)
         mag_frd = (c * field[0] + s * field[1], -s * field[0] + c * field[1], field[2])
         # FRD: roll as in FLU, pitch of the opposite sign (about the right axis, nose up positive).

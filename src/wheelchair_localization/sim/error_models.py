@@ -41,7 +41,10 @@ ImuErrors = namedtuple('ImuErrors', [
     # follows from it, and where it is large the field's magnitude and dip change too, as near a real
     # beam; 0: the disturbance turns the field's heading only.
     'field_disturbance_vector',
-])
+    # The device turned about its vertical against the chair (mounted by eye): its heading and the field it
+    # sees are turned by this everywhere. 0 in every world the randomized ones draw; a scenario sets it.
+    'compass_mount_offset_rad',
+], defaults=(0.0,))
 DEFAULT_IMU_ERRORS = ImuErrors(0.0035, 0.002, 2e-6, 0.05, 1.5, math.radians(0.2), math.radians(6.0),
                                math.radians(1.0), 9.0, 1.0, 0.0, (0.5, 2.5), 0.0, 0, 0)
 
