@@ -20,8 +20,6 @@ constexpr double kNever = -std::numeric_limits<double>::infinity();
 // below this. Only that is dropped; a threshold on the noisy speed itself would cut off its low tail and
 // read the chair fast (3% at 0.3 m/s of noise, a walking pace and a 0.5 m/s cut).
 constexpr double kStaticNavigationZeroMps = 0.01;
-// Speed and course together: 2 dof, 99.9%.
-constexpr double kCourseGateChiSquare = 13.82;
 }  // namespace
 
 GroundSpeedModel::GroundSpeedModel(const OdometryScaleOptions& options)
@@ -89,8 +87,9 @@ bool GroundSpeedModel::adjust(const filter::Ekf& predicted, Measurement& measure
     ground_speed.covariance(1, 1) = variance;
   }
   last_variance_ = variance;
-  ground_speed.mahalanobis_threshold = std::min(
-      measurement.mahalanobis_threshold, std::sqrt(rows == 2 ? kCourseGateChiSquare : options_.speed_gate_chi_square));
+  ground_speed.mahalanobis_threshold =
+      std::min(measurement.mahalanobis_threshold,
+               std::sqrt(rows == 2 ? options_.course_gate_chi_square : options_.speed_gate_chi_square));
   measurement = ground_speed;
   ++fused_;
   return true;

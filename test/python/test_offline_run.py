@@ -176,3 +176,12 @@ def test_the_benchmark_records_the_magnetometer_only_for_a_filter_that_reads_it(
     assert not offline_experiments.reads_magnetic_field(document)
     document['nodes'][1]['params']['chair_magnetic_field_topic'] = '/imu/mag'
     assert offline_experiments.reads_magnetic_field(document)
+
+
+def test_a_map_only_parameter_reaches_the_chairs_map_filter_alone_and_wins_over_a_shared_one():
+    document, _ = offline_experiments.pipeline('outdoor', True, {'compass_offset_std': 0.01, 'gps_bias_std': 3.0},
+                                               {'compass_offset_std': 0.02})
+    params = {(n['namespace'], n['name']): n.get('params') for n in document['nodes']}
+    assert params[('/chair', 'ekf_map')] == {'publish_tf': False, 'compass_offset_std': 0.02, 'gps_bias_std': 3.0}
+    assert params[('/chair', 'ekf_odom')] == {'publish_tf': False, 'compass_offset_std': 0.01, 'gps_bias_std': 3.0}
+    assert params[('/baseline', 'ekf_map')] == {'publish_tf': False}

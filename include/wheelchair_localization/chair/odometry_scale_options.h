@@ -26,7 +26,8 @@ struct OdometryScaleOptions
   // the effective wheelbase is uncertain by a few percent. Learnt only where the wheels' yaw rate is
   // fused.
   double odometry_yaw_rate_scale_initial_std = 0.03;
-  double speed_gate_chi_square = 10.83;  // ground speeds: 1 dof, 99.9%
+  double speed_gate_chi_square = 10.83;   // ground speeds: 1 dof, 99.9%
+  double course_gate_chi_square = 13.82;  // speed and course together (doppler_course): 2 dof, 99.9%
   // Ground speeds are fused while the chair drives steadily straight (SteadyDrivingDetector).
   SteadyDrivingOptions steady;
   // A receiver reports each epoch's speed twice (RMC and VTG): speeds closer than this are one.

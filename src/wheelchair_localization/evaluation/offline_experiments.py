@@ -58,9 +58,12 @@ def pipeline(environment, with_gps, chair_params=None, chair_map_params=None):
     chair_map_params: on its map filter only (after chair_params)."""
     nodes, estimates = [], OrderedDict()
 
-    def params(label, extra=None):
-        return dict({'publish_tf': False}, **((chair_params or {}) if label == 'chair' else {}),
-                    **((extra or {}) if label == 'chair' else {}))
+    def params(label, map_only=None):
+        values = {'publish_tf': False}
+        if label == 'chair':  # later ones win: the map filter's own over the configuration's
+            values.update(chair_params or {})
+            values.update(map_only or {})
+        return values
     for label, configs in filter_configurations(environment).items():
         namespace = '/' + label
         nodes.append({'name': 'ekf_odom', 'type': 'ekf', 'namespace': namespace, 'config': configs,
