@@ -41,6 +41,7 @@ NOT_CHECKED = ('/rosout', '/rosout_agg', '/clock', '/diagnostics', '/fault_test/
 RECORDER = '/fault_recorder'
 PATHS_NAMESPACE = '/paths/'  # not recorded (see above): their latched last messages are checked
 RECONNECT_LIMIT_S = 2.0
+CLOCK_LAG_LIMIT_S = 0.1  # a driver's /clock lags the simulator by at most its clock period
 ATE_RATIO_LIMIT = 2.0
 # The live stack's ATE on one route and seed varies from run to run with the streams' timing against the
 # simulated clock: four runs of this test's route without faults (outdoor_quad, seed 3, rate 3; 2026-12-17,
@@ -189,20 +190,32 @@ class SimulatedFaults(unittest.TestCase):
                              '%s died or was restarted (respawned)' % name)
 
     def test_each_driver_reconnected_within_2_s_of_its_devices_return(self):
-        unplugs = [(stamp, values['device']) for stamp, values in self.fault_events()
-                   if values['kind'] == 'unplug' and values['phase'] == 'end']
-        self.assertEqual(sorted(device for _, device in unplugs), ['encoders', 'gps', 'imu'])
-        for returned_s, device in unplugs:
-            name = DRIVER_STATUS[device]
+        # The connection count is taken before the cable is pulled, not just before it returns: a driver that
+        # reopens the device at once reports so (diagnostics forced on reconnect) at its latest /clock, which
+        # can be the very stamp of the return, and that report must count as the reconnection.
+        events = self.fault_events()
+        unplugs = [(values['device'], stamp) for stamp, values in events
+                   if values['kind'] == 'unplug' and values['phase'] == 'start']
+        returns = {values['device']: stamp for stamp, values in events
+                   if values['kind'] == 'unplug' and values['phase'] == 'end'}
+        self.assertEqual(sorted(device for device, _ in unplugs), ['encoders', 'gps', 'imu'])
+        self.assertEqual(sorted(returns), ['encoders', 'gps', 'imu'])
+        for device, pulled_s in unplugs:
+            name, returned_s = DRIVER_STATUS[device], returns[device]
             reports = [(array.header.stamp.to_sec(), {e.key: e.value for e in status.values})
                        for array in self.diagnostics for status in array.status if status.name == name]
-            before = [int(values['connects']) for stamp, values in reports if stamp <= returned_s]
-            self.assertTrue(before, 'no diagnostics from %s before its device returned' % name)
-            back = [stamp for stamp, values in reports if stamp >= returned_s and values['connected'] == 'True'
+            before = [int(values['connects']) for stamp, values in reports if stamp < pulled_s]
+            self.assertTrue(before, 'no diagnostics from %s before its device was unplugged' % name)
+            back = [stamp for stamp, values in reports if stamp >= pulled_s and values['connected'] == 'True'
                     and int(values['connects']) > before[-1]]
             self.assertTrue(back, '%s never reported its device reconnected' % name)
             self.assertLessEqual(back[0] - returned_s, RECONNECT_LIMIT_S,
                                  '%s reconnected %.1f s after its device returned' % (name, back[0] - returned_s))
+            # Nothing to connect to while the cable is out: a reconnection reported before the return (by more
+            # than the clock's lag, a simulated step) would be a count gone wrong.
+            self.assertGreaterEqual(back[0], returned_s - CLOCK_LAG_LIMIT_S,
+                                    '%s reported a reconnection %.2f s before its device returned' %
+                                    (name, returned_s - back[0]))
 
     def test_nothing_nan_or_inf_is_ever_published(self):
         self.assertEqual(self.non_finite, [])
