@@ -91,6 +91,13 @@ chair_gps_velocity_sensor: twist0
 # where it starts, and it never goes below them), the Doppler velocity's noise learnt from its spread
 # across the chair's heading.
 compass_correlation_length: 2.0
+# The compass' constant offset as a state, as in the odom filter (1 deg: mounting aligned by eye, the
+# declination model's error, the AHRS's lag behind a gyro bias it has not learnt). Beside the GPS it is
+# learnt, from the Doppler velocity across the chair's heading (a chair does not slip sideways) rather than
+# from the fixes' slow wander; without it the map filter takes the compass for truer than any is mounted and
+# is several times overconfident (docs/results.md, 2026-12-18: worlds whose AHRS is up to 2 deg off).
+compass_offset_std: 0.0175
+doppler_course_measurement: true
 
 # A chair moves by its velocities: little noise on the pose itself, so the gyro and the wheels
 # carry it between absolute fixes (robot_localization's default lets yaw wander 14 deg/sqrt(s)).

@@ -43,6 +43,7 @@ def spread(values):
     ('imu_errors', 'indoor_disturbance_amplitude_rad', 0.0, math.radians(15.0)),
     ('imu_errors', 'outdoor_disturbance_amplitude_rad', 0.0, math.radians(5.0)),
     ('imu_errors', 'disturbance_wavelength_m', 2.0, 20.0),
+    ('imu_errors', 'compass_mount_offset_rad', -math.radians(2.0), math.radians(2.0)),
     ('gps_errors', 'correlated_std_m', 0.5, 5.0),
     ('gps_errors', 'correlated_time_constant_s', 30.0, 900.0),
     ('gps_errors', 'velocity_noise_std_mps', 0.05, 0.3),
@@ -67,6 +68,20 @@ def test_the_ranges_are_wider_than_the_defaults_the_filter_was_tuned_beside():
                 continue
             lowest, highest = spread([getattr(getattr(world, group), field) for world in WORLDS])
             assert lowest < getattr(defaults, field) < highest, field
+
+
+def test_the_compass_mount_offset_takes_either_sign_and_leaves_the_other_draws_as_they_were():
+    offsets = [w.imu_errors.compass_mount_offset_rad for w in WORLDS]
+    assert sum(o < 0 for o in offsets) > 150 and sum(o > 0 for o in offsets) > 150
+    # Draws of 917f94b, before the offset was drawn (from its own stream): the same worlds otherwise.
+    for seed, base_ratio, turn_on_bias, gps_std, start_x in (
+            (3, 0.9992424523604737, 0.000997219950253733, 2.6324165773232773, -16.762238543756496),
+            (1000000, 1.027779139145223, 0.003942643153403195, 4.598713184491254, -2.100343146191385)):
+        world = randomized_world.draw_world(seed)
+        assert world.wheel_errors.wheel_base_ratio == base_ratio
+        assert world.imu_errors.gyro_turn_on_bias_radps == turn_on_bias
+        assert world.gps_errors.correlated_std_m == gps_std
+        assert world.start.x_m == start_x and world.starts_still
 
 
 def test_scale_and_left_right_difference_make_the_two_wheel_diameters():

@@ -225,6 +225,21 @@ def test_error_model_overrides_name_unknown_fields():
     assert merged.dropout_duration_s == (1, 2)
 
 
+def test_the_mount_offset_may_turn_either_way_and_magnitudes_may_not_be_negative():
+    from wheelchair_localization.parameters import ParameterError
+    from wheelchair_localization.sim import simulator_node
+
+    def load(overrides):
+        return simulator_node._error_model('imu_errors', error_models.DEFAULT_IMU_ERRORS,
+                                           lambda name, default=None: overrides)
+
+    assert load({'compass_mount_offset_rad': -0.02}).compass_mount_offset_rad == -0.02
+    with pytest.raises(ParameterError, match=r'~imu_errors/gyro_noise_std_radps must be a non-negative number'):
+        load({'gyro_noise_std_radps': -0.001})
+    with pytest.raises(ParameterError, match=r'~imu_errors/compass_mount_offset_rad must be a number'):
+        load({'compass_mount_offset_rad': float('nan')})
+
+
 def test_a_pause_keeps_the_chair_still_for_its_time():
     pausing = parse_route({'segments': [{'pause_s': 2.0}, {'forward_m': 1.0}]})
     motion = ChairMotion(pausing)

@@ -48,7 +48,7 @@ def main(argv=None):
                         help='the same for the wheelchair configuration\'s map filter only')
     parser.add_argument('--world-error', action='append', default=[], metavar='MODEL.FIELD=VALUE',
                         help='an error-model field over every world\'s draw, e.g. '
-                             'imu_errors.compass_mount_offset_rad=0.0175 (a scenario, not a randomized world)')
+                             'imu_errors.compass_mount_offset_rad=0.0175 (one value in place of each world\'s draw)')
     args = parser.parse_args(argv)
     chair_params = _assignments(parser, '--chair-param', args.chair_param)
     chair_map_params = _assignments(parser, '--chair-map-param', args.chair_map_param)

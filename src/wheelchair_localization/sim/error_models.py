@@ -42,7 +42,7 @@ ImuErrors = namedtuple('ImuErrors', [
     # beam; 0: the disturbance turns the field's heading only.
     'field_disturbance_vector',
     # The device turned about its vertical against the chair (mounted by eye): its heading and the field it
-    # sees are turned by this everywhere. 0 in every world the randomized ones draw; a scenario sets it.
+    # sees are turned by this everywhere. 0 in the fixed world; randomized worlds draw it (randomized_world.py).
     'compass_mount_offset_rad',
 ], defaults=(0.0,))
 DEFAULT_IMU_ERRORS = ImuErrors(0.0035, 0.002, 2e-6, 0.05, 1.5, math.radians(0.2), math.radians(6.0),

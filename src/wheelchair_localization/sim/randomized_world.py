@@ -120,6 +120,15 @@ GPS_RANGES = (
 START_SPAN_M = 30.0
 STANDSTILL_PROBABILITY = 0.5
 
+# The AHRS turned against the chair's driving direction about the vertical, the same everywhere: bolted on by
+# eye (a 0.1 m housing squared to a frame edge within about 2 mm is 1 deg), the frame against the wheels'
+# rolling direction, and the declination the device applies against the site's true one (a field model is
+# good to a few tenths of a degree at mid latitudes). Up to 2 deg either way, wider than the 1 deg the chair's
+# odom filter allows it (compass_offset_std). Drawn from a stream of its own (MOUNT_STREAM), so that every
+# other parameter of a world is the draw it was before the offset was drawn.
+COMPASS_MOUNT_OFFSET_MAX_RAD = math.radians(2.0)
+MOUNT_STREAM = 1
+
 World = namedtuple('World', 'seed held_out wheel_errors imu_errors gps_errors start starts_still')
 
 
@@ -137,6 +146,9 @@ def draw_world(seed):
     wheel['left_diameter_ratio'] = scale * (1.0 + 0.5 * difference)
     wheel['right_diameter_ratio'] = scale * (1.0 - 0.5 * difference)
     imu = _draw(IMU_RANGES, rng)
+    mount_rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(WORLD_STREAM, MOUNT_STREAM)))
+    imu['compass_mount_offset_rad'] = float(mount_rng.uniform(-COMPASS_MOUNT_OFFSET_MAX_RAD,
+                                                              COMPASS_MOUNT_OFFSET_MAX_RAD))
     gps = _draw(GPS_RANGES, rng)
     start = StartPose(float(rng.uniform(-START_SPAN_M, START_SPAN_M)), float(rng.uniform(-START_SPAN_M, START_SPAN_M)),
                       float(rng.uniform(-math.pi, math.pi)))

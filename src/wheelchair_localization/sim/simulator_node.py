@@ -92,6 +92,10 @@ def antenna_offset_from_urdf(urdf_xml, link):
     return None
 
 
+# Error-model fields that are angles either way (every other field is a magnitude, a rate or a time).
+SIGNED_ERROR_FIELDS = ('compass_mount_offset_rad',)
+
+
 def _error_model(name, defaults, get_param):
     overrides = get_param('~' + name, {})
     if not isinstance(overrides, dict):
@@ -102,10 +106,11 @@ def _error_model(name, defaults, get_param):
         raise ParameterError(str(error))
     for field, value in zip(errors._fields, errors):
         values = value if isinstance(value, tuple) else (value,)
-        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
+        signed = field in SIGNED_ERROR_FIELDS
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and (signed or v >= 0)
                    for v in values):
-            raise ParameterError('parameter ~%s/%s must be a non-negative number (or a [min, max] pair), got %r'
-                                 % (name, field, value))
+            raise ParameterError('parameter ~%s/%s must be a %snumber (or a [min, max] pair), got %r'
+                                 % (name, field, '' if signed else 'non-negative ', value))
     return errors
 
 
