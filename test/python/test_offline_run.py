@@ -85,6 +85,28 @@ def test_nees_outside_the_estimate_is_not_a_number():
     assert heading[1] == pytest.approx(0.0)
 
 
+def test_the_unaligned_error_is_the_error_in_the_estimates_own_frame():
+    """A path turned about its start by a constant heading error: ATE after rigid alignment is nil, the
+    error where the estimate put the chair is not; estimates outside the truth's span do not count."""
+    from wheelchair_localization.evaluation import metrics
+    t = np.linspace(0.0, 20.0, 201)
+    start = (3.0, -2.0)
+    truth = trajectory.Trajectory(t, start[0] + t, start[1] + np.zeros_like(t), np.zeros_like(t))
+    turned = 0.05  # rad
+    x, y = t * np.cos(turned), t * np.sin(turned)
+    estimate = trajectory.Trajectory(t, x, y, np.full_like(t, turned))
+    states = np.column_stack((t, x, y, np.full_like(t, turned), np.ones((len(t), 4))))
+    assert metrics.score(estimate, truth).ate_rms_m == pytest.approx(0.0, abs=1e-6)
+    # |(x, y) - (t, 0)| = 2 t sin(turned / 2); its mean square over t uniform on [0, 20] is 4 sin^2 * 400 / 3.
+    expected = np.sqrt(4.0 * np.sin(turned / 2.0) ** 2 * 20.0 ** 2 / 3.0)
+    assert offline_experiments.position_error_rms_m(states, truth, start) == pytest.approx(expected, rel=0.01)
+    late = states.copy()
+    late[:, 0] += 30.0  # after the truth ends
+    assert np.isnan(offline_experiments.position_error_rms_m(late, truth, start))
+    beyond = np.vstack((states, [[25.0, 100.0, 100.0, 0.0, 1.0, 1.0, 1.0, 1.0]]))
+    assert offline_experiments.position_error_rms_m(beyond, truth, start) == pytest.approx(expected, rel=0.01)
+
+
 OUTDOOR_SQUARE = SQUARE.replace('environment: indoor', 'environment: outdoor').replace('4.0}', '12.0}')
 
 
@@ -146,7 +168,7 @@ def test_each_sensors_nis_and_its_degrees_of_freedom_are_counted(square_run, tmp
 
 def test_pooled_nis_is_the_summed_nis_over_the_summed_degrees_of_freedom():
     def run(nis):
-        return offline_experiments.FilterRun(0.0, 0.0, None, None, 0.0, None, nis)
+        return offline_experiments.FilterRun(0.0, 0.0, None, None, 0.0, None, nis, 0.0)
     pooled = offline_experiments.pooled_nis([run({'odom0': (6.0, 3), 'imu0': (0.0, 0)}),
                                              run({'odom0': (3.0, 6)})])
     assert pooled == {'odom0': 1.0}  # 9 over 9; a sensor with no degrees of freedom is left out

@@ -87,7 +87,9 @@ def pipeline(environment, with_gps, chair_params=None, chair_map_params=None):
 # Per filter and run: ATE, loop closure, and the NEES at the family's common times (NaN past the run's end).
 # compass_flags: the disturbances the wheelchair model flagged (None for a filter without it).
 # nis: sensor name -> (summed NIS, summed degrees of freedom) of the measurements fused or gated.
-FilterRun = namedtuple('FilterRun', 'ate_m closure_m position_nees heading_nees cpu_s compass_flags nis')
+# unaligned_rms_m: the position error in the estimate's own frame, without alignment (position_error_rms_m).
+FilterRun = namedtuple('FilterRun', 'ate_m closure_m position_nees heading_nees cpu_s compass_flags nis '
+                                    'unaligned_rms_m')
 RunResult = namedtuple('RunResult', 'family seed distance_m simulated_s dead_reckoning_ate_m filters')
 
 
@@ -104,9 +106,28 @@ def read_states(bag_path, topic=FILTERED):
     return np.array(rows) if rows else np.zeros((0, 8))
 
 
+def _true_position_in_estimate_frame(times_s, truth, start_xy_m):
+    """The true x, y at the times, in the estimate's frame: the truth's, moved to the start (its yaw is the
+    world's, see the simulator)."""
+    return (np.interp(times_s, truth.t_s, truth.x_m) - start_xy_m[0],
+            np.interp(times_s, truth.t_s, truth.y_m) - start_xy_m[1])
+
+
+def position_error_rms_m(states, truth, start_xy_m):
+    """The RMS position error of the estimates within the truth's span, in the estimate's own frame: the
+    error a user of the estimate meets at each moment. ATE forgives whatever one rigid motion of the whole
+    path removes (a heading off by a constant, say), and so a filter that corrects such an error as it goes
+    scores worse than one that never does; this does not. NaN without an estimate in the span."""
+    rows = states[(states[:, 0] >= truth.t_s[0]) & (states[:, 0] <= truth.t_s[-1])]
+    if len(rows) == 0:
+        return float('nan')
+    true_x, true_y = _true_position_in_estimate_frame(rows[:, 0], truth, start_xy_m)
+    return float(np.sqrt(np.mean((rows[:, 1] - true_x) ** 2 + (rows[:, 2] - true_y) ** 2)))
+
+
 def nees_at(states, truth, start_xy_m, times_s):
-    """Position (2 dof) and heading (1 dof) NEES at absolute times; NaN outside the estimate's span. The
-    estimate's frame is the truth's, moved to the start (its yaw is the world's, see the simulator)."""
+    """Position (2 dof) and heading (1 dof) NEES at absolute times, against the truth in the estimate's frame
+    (_true_position_in_estimate_frame); NaN outside the estimate's span."""
     position = np.full(len(times_s), np.nan)
     heading = np.full(len(times_s), np.nan)
     if len(states) < 2:
@@ -116,8 +137,7 @@ def nees_at(states, truth, start_xy_m, times_s):
     index = np.searchsorted(states[:, 0], times).clip(0, len(states) - 1)
     rows = states[index]
     # The estimate at the state's own stamp, the truth there too: the nearest later state is at most a cycle on.
-    true_x = np.interp(rows[:, 0], truth.t_s, truth.x_m) - start_xy_m[0]
-    true_y = np.interp(rows[:, 0], truth.t_s, truth.y_m) - start_xy_m[1]
+    true_x, true_y = _true_position_in_estimate_frame(rows[:, 0], truth, start_xy_m)
     true_yaw = np.interp(rows[:, 0], truth.t_s, np.unwrap(truth.yaw_rad))
     ex, ey = rows[:, 1] - true_x, rows[:, 2] - true_y
     determinant = rows[:, 4] * rows[:, 6] - rows[:, 5] ** 2
@@ -170,10 +190,12 @@ def run_one(family, route, seed, times_after_start_s, workdir, world='randomized
     filters = OrderedDict()
     for label, topic in estimates.items():
         score = metrics.score(estimated[topic], truth)
-        position, heading = nees_at(read_states(output, topic), truth, run.start_xy_m, times)
+        states = read_states(output, topic)
+        position, heading = nees_at(states, truth, run.start_xy_m, times)
         node = (topic.rsplit('/odometry/', 1)[0], 'ekf_map' if topic.endswith('_map') else 'ekf_odom')
         filters[label] = FilterRun(score.ate_rms_m, score.loop_closure_m, position, heading, result.cpu_s,
-                                   flags.get(node), nis.get(node, {}))
+                                   flags.get(node), nis.get(node, {}),
+                                   position_error_rms_m(states, truth, run.start_xy_m))
     dead_reckoning = metrics.score(recorded[WHEELS], truth).ate_rms_m
     for path in (bag, output, pipeline_path):
         os.remove(path)

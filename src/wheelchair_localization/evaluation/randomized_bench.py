@@ -1,10 +1,11 @@
 """`make bench-accuracy`: the wheelchair model against the robot_localization-configured baseline over
 randomized worlds (outdoors with GPS: the map filters too), held-out seeds unless --development, every run
 written in-process (sim/offline_run.py) and filtered by ekf_offline, both configurations on the same runs.
-Prints per route family the median and 90th-percentile ATE and loop closure, the compass flags, GPS against
-no GPS, the position (2 dof) and heading (1 dof) NEES averaged over the runs at each common time against the
-two-sided 95% chi-square bounds of that average, and the targets (evaluation/accuracy_targets.py); exits
-non-zero when one is missed."""
+Prints per route family the median and 90th-percentile ATE and loop closure, the median error without
+alignment (offline_experiments.position_error_rms_m), the compass flags, GPS against no GPS, the position
+(2 dof) and heading (1 dof) NEES averaged over the runs at each common time against the two-sided 95%
+chi-square bounds of that average, and the targets (evaluation/accuracy_targets.py); exits non-zero when one
+is missed."""
 import argparse
 import sys
 import time
@@ -77,10 +78,12 @@ def main(argv=None):
         summaries = offline_experiments.summarize(results)
         for summary in summaries:
             closures = [r.filters[summary.filter].closure_m for r in results]
-            print('  %-14s ATE median %.3f m, p90 %.3f m, loop closure median %.3f m | position NEES %s | '
-                  'heading NEES %s' % (summary.filter, summary.median_ate_m, summary.p90_ate_m,
-                                       float(np.median(closures)), format_judgement(summary.position),
-                                       format_judgement(summary.heading)))
+            unaligned = [r.filters[summary.filter].unaligned_rms_m for r in results]
+            print('  %-14s ATE median %.3f m, p90 %.3f m, loop closure median %.3f m, unaligned error median %.3f m '
+                  '| position NEES %s | heading NEES %s' % (
+                      summary.filter, summary.median_ate_m, summary.p90_ate_m, float(np.median(closures)),
+                      float(np.nanmedian(unaligned)), format_judgement(summary.position),
+                      format_judgement(summary.heading)))
             nis = offline_experiments.pooled_nis([r.filters[summary.filter] for r in results])
             if nis:
                 print('  %-14s NIS per degree of freedom (1 when consistent): %s' % (
@@ -106,6 +109,12 @@ def main(argv=None):
                 '%d: %.2f %.2f' % (result.seed, run['chair + GPS'] / run['chair'],
                                    run['chair + GPS'] / run['baseline + GPS'])
                 for result, run in zip(results, runs)))
+            # Not a target: the same comparison on the error a user meets at each moment (no alignment).
+            within = [r.filters['chair + GPS'].unaligned_rms_m <=
+                      accuracy_targets.GPS_RUN_RATIO_LIMIT * r.filters['chair'].unaligned_rms_m for r in results]
+            print('  unaligned error (the position as it was estimated at each moment, no alignment): chair + GPS '
+                  '<= %.2f x chair on %.0f%% of the runs' % (accuracy_targets.GPS_RUN_RATIO_LIMIT,
+                                                             100.0 * np.mean(within)))
             checks += accuracy_targets.chair_against_baseline(family, runs, 'chair + GPS', 'baseline + GPS')
             checks += accuracy_targets.gps_against_no_gps(family, runs, family in LONG_FAMILIES)
         for check in checks:
