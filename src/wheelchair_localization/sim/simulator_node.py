@@ -16,6 +16,7 @@ the GPS, flags the IMU over range and jumps the clock back, on the route's time;
 each fault's start and end is published on `sim/fault_events`
 (diagnostic_msgs/DiagnosticArray, stamped).
 """
+import functools
 import math
 import os
 import sys
@@ -114,19 +115,23 @@ def _error_model(name, defaults, get_param):
     return errors
 
 
+@functools.lru_cache(maxsize=None)
+def _config_directory():
+    """The package's config/: where rospkg finds the package on ROS_PACKAGE_PATH, else the source tree's.
+    Looked up once per process: a rospkg crawl costs tens of milliseconds, and a benchmark simulates hundreds
+    of runs."""
+    try:
+        import rospkg
+        return os.path.join(rospkg.RosPack().get_path('wheelchair_localization'), 'config')
+    except Exception:
+        return os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'config')
+
+
 def config_path(directory, name_or_path):
     """A file of config/<directory>/ by name (without .yaml), or a path."""
     if os.path.isfile(name_or_path):
         return name_or_path
-    here = os.path.dirname(os.path.abspath(__file__))
-    candidate = os.path.join(here, '..', '..', '..', 'config', directory, name_or_path + '.yaml')
-    try:
-        import rospkg
-        candidate = os.path.join(rospkg.RosPack().get_path('wheelchair_localization'), 'config', directory,
-                                 name_or_path + '.yaml')
-    except Exception:  # rospkg finds the package when it is on ROS_PACKAGE_PATH; else the source tree
-        pass
-    return candidate
+    return os.path.join(_config_directory(), directory, name_or_path + '.yaml')
 
 
 # ~route: generated:FAMILY draws a closed route of that family from ~seed (indoor, outdoor, outdoor_long).
