@@ -1,5 +1,6 @@
 """The randomized-world accuracy targets, judged from per-run ATE: medians, 90th percentiles, the
 worst single run, and GPS against no GPS."""
+import numpy as np
 import pytest
 
 from wheelchair_localization.evaluation import accuracy_targets as targets
@@ -45,6 +46,13 @@ def test_gps_must_not_make_the_chair_worse_on_95_percent_of_runs():
     share, = targets.gps_against_no_gps('quad', runs(without, without, with_gps), long_routes=False)
     assert not share.met
     assert '>=' in targets.format_check(share) and 'NOT MET' in targets.format_check(share)
+
+
+def test_the_share_counts_a_run_without_a_figure_as_worse_and_skips_runs_without_both():
+    nan = float('nan')
+    runs_ = [{'chair': 1.0, 'chair + GPS': 1.04}, {'chair': 1.0, 'chair + GPS': nan}, {'chair': 1.0}]
+    assert targets.share_within_gps_limit(runs_) == pytest.approx(0.5)
+    assert np.isnan(targets.share_within_gps_limit([{'chair': 1.0}]))
 
 
 def test_on_long_routes_the_median_with_gps_must_halve():

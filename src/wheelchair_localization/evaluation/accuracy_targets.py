@@ -53,12 +53,19 @@ def chair_against_baseline(family, runs, chair='chair', baseline='baseline'):
     return checks
 
 
+def share_within_gps_limit(runs, with_gps='chair + GPS', without_gps='chair'):
+    """The share of the runs that have both where with_gps is at most 1.05 x without_gps (NaN counts as
+    worse); NaN without such runs."""
+    within = [run[with_gps] <= GPS_RUN_RATIO_LIMIT * run[without_gps] for run in runs
+              if with_gps in run and without_gps in run]
+    return float(np.mean(within)) if within else float('nan')
+
+
 def gps_against_no_gps(family, runs, long_routes, with_gps='chair + GPS', without_gps='chair'):
     """Outdoors: the share of runs where GPS does not make the chair worse than 1.05 x; on long routes
     also the median ratio."""
     paired = [run for run in runs if with_gps in run and without_gps in run]
-    within = [run[with_gps] <= GPS_RUN_RATIO_LIMIT * run[without_gps] for run in paired]
-    share = float(np.mean(within)) if within else float('nan')
+    share = share_within_gps_limit(paired, with_gps, without_gps)
     checks = [Check(family, 'runs where %s <= %.2f x %s (share)' % (with_gps, GPS_RUN_RATIO_LIMIT, without_gps),
                     share, GPS_RUN_SHARE, bool(paired) and share >= GPS_RUN_SHARE)]
     if long_routes:

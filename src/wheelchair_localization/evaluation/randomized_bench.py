@@ -110,11 +110,11 @@ def main(argv=None):
                                    run['chair + GPS'] / run['baseline + GPS'])
                 for result, run in zip(results, runs)))
             # Not a target: the same comparison on the error a user meets at each moment (no alignment).
-            within = [r.filters['chair + GPS'].unaligned_rms_m <=
-                      accuracy_targets.GPS_RUN_RATIO_LIMIT * r.filters['chair'].unaligned_rms_m for r in results]
+            unaligned_runs = [{label: run.filters[label].unaligned_rms_m for label in run.filters} for run in results]
             print('  unaligned error (the position as it was estimated at each moment, no alignment): chair + GPS '
-                  '<= %.2f x chair on %.0f%% of the runs' % (accuracy_targets.GPS_RUN_RATIO_LIMIT,
-                                                             100.0 * np.mean(within)))
+                  '<= %.2f x chair on %.0f%% of the runs' % (
+                      accuracy_targets.GPS_RUN_RATIO_LIMIT,
+                      100.0 * accuracy_targets.share_within_gps_limit(unaligned_runs)))
             checks += accuracy_targets.chair_against_baseline(family, runs, 'chair + GPS', 'baseline + GPS')
             checks += accuracy_targets.gps_against_no_gps(family, runs, family in LONG_FAMILIES)
         for check in checks:
