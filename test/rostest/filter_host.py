@@ -48,12 +48,17 @@ class WheelOdometry(object):
         self._thread.join(2.0)
 
 
-def run_host(name, parameters, run_for_s=3.0):
-    """A filter_host named `name` with these parameters (absolute names); its exit code and output."""
+def run_host(name, parameters, run_for_s=3.0, until=None, until_timeout_s=30.0):
+    """A filter_host named `name` with these parameters (absolute names); its exit code and output. With
+    `until`, it runs until until() holds or it exits (at most until_timeout_s), not for run_for_s: what a test
+    waits to see then arrives however long a loaded machine takes to start the host."""
     for key, value in parameters.items():
         rospy.set_param(key, value)
     process = subprocess.Popen(['rosrun', 'wheelchair_localization', 'filter_host', '__name:=' + name],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+    if until is not None:
+        wait_for(lambda: process.poll() is not None or until(), until_timeout_s)
+        run_for_s = 0.0
     try:
         output, _ = process.communicate(timeout=run_for_s)
     except subprocess.TimeoutExpired:
@@ -157,7 +162,8 @@ class FilterHost(unittest.TestCase):
             '/on_roscpp/event_loop': 'roscpp',
             '/on_roscpp/nodes': [{'type': 'ekf_node', 'name': 'loop_a', 'remap': ['odometry/filtered:=loop/a']}],
             '/loop_a/odom0': 'loop/wheels', '/loop_a/odom0_config': ODOM_CONFIG,
-            '/loop_a/event_loop': 'network_thread'})
+            '/loop_a/event_loop': 'network_thread'},
+            until=lambda: 'event loop' in self.diagnostics.values_of('loop_a: filter'))
         self.assertIn('/loop_a/event_loop (network_thread) ignored', output)
         self.assertEqual(self.diagnostics.values_of('loop_a: filter').get('event loop'), 'roscpp')
         code, output = run_host('bad_loop', {
