@@ -79,6 +79,7 @@ add_library(${PROJECT_NAME}_chair
   src/chair/measurement_rows.cpp
   src/chair/multipath_step_detector.cpp
   src/chair/steady_driving_detector.cpp
+  src/chair/still_gyro_average.cpp
   src/chair/wheel_odometry_model.cpp
   src/chair/yaw_consistency_gate.cpp
   src/chair/zero_velocity_detector.cpp
@@ -195,6 +196,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest/test_gps_error_models.cpp
     test/gtest/test_magnetic_field_check.cpp
     test/gtest/test_multipath_step_detector.cpp
+    test/gtest/test_still_gyro_average.cpp
     test/gtest/test_wheel_odometry_model.cpp
     test/gtest/test_yaw_consistency_gate.cpp
     test/gtest/test_zero_velocity_detector.cpp

@@ -39,6 +39,12 @@ void linearizeGyroRates(const filter::Ekf& predicted, const Measurement& measure
   }
 }
 
+void linearizeStillGyroAverage(const filter::Ekf& predicted, int row, MeasurementJacobian& jacobian)
+{
+  jacobian.predicted(row) += predicted.biasState()(filter::kGyroBiasYaw);
+  jacobian.bias_jacobian(row, filter::kGyroBiasYaw) = 1.0;
+}
+
 void linearizeCompassYaw(const filter::Ekf& predicted, const Measurement& measurement, MeasurementJacobian& jacobian)
 {
   for (int r = 0; r < measurement.size(); ++r)

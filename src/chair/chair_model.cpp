@@ -19,6 +19,8 @@ constexpr double kNever = -std::numeric_limits<double>::infinity();
 // (of the noise and the bias' own uncertainty) from the bias is motion, not bias.
 constexpr double kStillRateGateSigma = 5.0;
 constexpr int kGyro = 0, kWheels = 1, kGps = 2;
+// How long after the wheels last said the chair is still its gyro rates are held (s): five 50 Hz frames.
+constexpr double kStillGyroHoldS = 0.1;
 }  // namespace
 
 ChairModel::ChairModel(const ChairModelOptions& options)
@@ -45,6 +47,7 @@ void ChairModel::restartClock()
   compass_.restartClock();
   gps_.restartClock();
   ground_speed_.restartClock();
+  still_gyro_.endStop();
   first_measurement_time_s_ = kNever;
   last_stamp_s_.fill(kNever);
   last_arrival_s_.fill(kNever);
@@ -129,6 +132,11 @@ bool ChairModel::adjust(const filter::Ekf& predicted, Measurement& measurement)
     {
       const double bias = options_.gyro_bias.gyro_bias_estimation ? predicted.biasState()(filter::kGyroBiasYaw) : 0.0;
       compass_.addRate(time_s, measurement.values(rate_row) - bias);
+      if (holdsStillGyro(predicted, time_s, measurement.values(rate_row), measurement.covariance(rate_row, rate_row)))
+      {
+        still_gyro_.add(measurement.values(rate_row), measurement.covariance(rate_row, rate_row));
+        removeRow(measurement, rate_row);
+      }
     }
     const int yaw_row = findRow(measurement, filter::kYaw);
     if (yaw_row >= 0)
@@ -172,6 +180,44 @@ void ChairModel::adjustOdometry(const filter::Ekf& predicted, Measurement& measu
       options_.gyro_bias.gyro_bias_estimation ? kStillRateGateSigma : std::numeric_limits<double>::infinity();
   const bool gyro_heard = heardWithin(heardAt(kGyro), measurement.time_s, options_.imu_timeout_s);
   zero_velocity_applied_ = wheels_.adjust(measurement, gyro_heard, still_gate_sigma);
+  still_gyro_row_ = -1;
+  if (!wheels_.stationary())
+  {
+    still_gyro_.endStop();
+    gyro_saw_motion_ = false;
+  }
+  else if (zero_velocity_applied_ && still_gyro_.ready())
+  {
+    // The held rates measure rate + bias, the rate pinned to zero by the rows above.
+    still_gyro_row_ = appendRow(measurement, filter::kVyaw, still_gyro_.mean(), still_gyro_.meanVariance());
+    still_gyro_.take();
+  }
+}
+
+bool ChairModel::holdsStillGyro(const filter::Ekf& predicted, double time_s, double rate_radps,
+                                double reported_variance)
+{
+  // Held only while the wheels' last word is recent: a chair that starts to turn on the spot after it
+  // is unseen until they speak again, and its heading meanwhile follows the held rate of zero. Within
+  // kStillGyroHoldS that is at most 1/2 * 1 rad/s^2 * (0.1 s)^2 = 0.005 rad at the chair's largest yaw
+  // acceleration.
+  if (!(options_.gyro_bias.gyro_bias_estimation && options_.gyro_bias.still_gyro_averaging &&
+        wheels_.options().zero_velocity_updates && wheels_.stationary() &&
+        heardWithin(last_stamp_s_[kWheels], time_s, kStillGyroHoldS)))
+  {
+    return false;
+  }
+  // Nor once the gyro has seen a turn the wheels have not yet reported (a slow encoder board): from then
+  // to the wheels' first word of motion its rates are fused, the turn followed.
+  const double noise_variance = std::max(reported_variance, still_gyro_.sampleVariance());
+  const double bias_variance = predicted.biasCovariance()(filter::kGyroBiasYaw, filter::kGyroBiasYaw);
+  const double deviation = rate_radps - predicted.biasState()(filter::kGyroBiasYaw);
+  if (deviation * deviation > kStillRateGateSigma * kStillRateGateSigma * (noise_variance + bias_variance))
+  {
+    gyro_saw_motion_ = true;
+    still_gyro_.endStop();
+  }
+  return !gyro_saw_motion_;
 }
 
 void ChairModel::initializing(Measurement& measurement)
@@ -201,6 +247,9 @@ ChairModelStatus ChairModel::status(double now_s) const
   status.wheel_yaw_rates_fused_for_silent_imu = wheels_.wheelYawRatesForSilentGyro();
   status.stationary = wheels_.stationary() && !status.odometry_silent;
   status.zero_velocity_updates = wheels_.zeroVelocityUpdates();
+  status.still_gyro_samples_averaged = still_gyro_.samplesAveraged();
+  status.still_gyro_samples_dropped = still_gyro_.samplesDropped();
+  status.still_gyro_noise_std_radps = std::sqrt(still_gyro_.sampleVariance());
   for (int axis = 0; axis < 3; ++axis)
   {
     status.gyro_bias_radps[axis] = filter_bias_(filter::kGyroBiasRoll + axis);

@@ -90,7 +90,22 @@ bool ChairModel::linearize(const filter::Ekf& predicted, const Measurement& meas
     jacobian.freezeBias(filter::kOdometryScale);
     jacobian.freezeBias(filter::kOdometryYawRateScale);
   }
-  else if (measurement.sensor_id == options_.gps_sensor_id && options_.gps.gps_bias_estimation)
+  if (measurement.sensor_id == options_.odometry_sensor_id && zero_velocity_applied_ &&
+      options_.gyro_bias.gyro_bias_estimation && options_.gyro_bias.still_gyro_averaging)
+  {
+    // The bias is learnt from the averages alone. Without one, the zero rate would teach it the last
+    // gyro sample fused before the stop (through the rate's cross-covariance with the bias), at the
+    // noise the driver reports.
+    if (still_gyro_row_ >= 0)
+    {
+      linearizeStillGyroAverage(predicted, still_gyro_row_, jacobian);
+    }
+    else
+    {
+      jacobian.freezeBias(filter::kGyroBiasYaw);
+    }
+  }
+  if (measurement.sensor_id == options_.gps_sensor_id && options_.gps.gps_bias_estimation)
   {
     linearizeGpsFix(predicted, measurement, jacobian);
   }

@@ -19,20 +19,37 @@ int findRow(const Measurement& measurement, int state_index)
   return -1;
 }
 
-void setRow(Measurement& measurement, int state_index, double value, double variance)
+namespace
 {
-  int row = findRow(measurement, state_index);
-  if (row < 0)
-  {
-    row = measurement.size();
-    measurement.values.conservativeResize(row + 1);
-    measurement.covariance.conservativeResize(row + 1, row + 1);
-    measurement.state_indices[row] = state_index;
-  }
+void writeRow(Measurement& measurement, int row, double value, double variance)
+{
   measurement.values(row) = value;
   measurement.covariance.row(row).setZero();
   measurement.covariance.col(row).setZero();
   measurement.covariance(row, row) = variance;
+}
+
+int addRow(Measurement& measurement, int state_index)
+{
+  const int row = measurement.size();
+  measurement.values.conservativeResize(row + 1);
+  measurement.covariance.conservativeResize(row + 1, row + 1);
+  measurement.state_indices[row] = state_index;
+  return row;
+}
+}  // namespace
+
+void setRow(Measurement& measurement, int state_index, double value, double variance)
+{
+  int row = findRow(measurement, state_index);
+  writeRow(measurement, row >= 0 ? row : addRow(measurement, state_index), value, variance);
+}
+
+int appendRow(Measurement& measurement, int state_index, double value, double variance)
+{
+  const int row = addRow(measurement, state_index);
+  writeRow(measurement, row, value, variance);
+  return row;
 }
 
 void removeRow(Measurement& measurement, int row)

@@ -82,6 +82,8 @@ void writeSummaryJson(const wl::OfflineRunner& runner, const std::string& path)
       out << ", \"chair\": {\"compass_disturbances\": " << status.compass_disturbances
           << ", \"yaw_samples_skipped\": " << status.yaw_samples_skipped
           << ", \"zero_velocity_updates\": " << status.zero_velocity_updates
+          << ", \"still_gyro_samples_averaged\": " << status.still_gyro_samples_averaged
+          << ", \"still_gyro_noise_std_radps\": " << status.still_gyro_noise_std_radps
           << ", \"gps_fixes_gated\": " << status.gps_fixes_gated
           << ", \"gps_fixes_held_as_jumps\": " << status.gps_fixes_held_as_jumps
           << ", \"gyro_bias_z_radps\": " << status.gyro_bias_radps[2]

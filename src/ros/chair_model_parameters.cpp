@@ -57,6 +57,7 @@ chair::ChairModelOptions loadChairModelOptions(const ParameterSource& source,
   gyro.gyro_bias_initial_std_radps =
       readDouble(source, "gyro_bias_initial_std", gyro.gyro_bias_initial_std_radps, 1e-9, 10.0);
   gyro.gyro_bias_random_walk = readDouble(source, "gyro_bias_random_walk", gyro.gyro_bias_random_walk, 0.0, 1.0);
+  gyro.still_gyro_averaging = readBool(source, "still_gyro_averaging", gyro.still_gyro_averaging);
   chair::CompassOptions& compass = o.compass;
   compass.magnetic_disturbance_rejection =
       readBool(source, "magnetic_disturbance_rejection", compass.magnetic_disturbance_rejection);

@@ -90,6 +90,9 @@ void EkfDiagnostics::chairModelStatus(diagnostic_updater::DiagnosticStatusWrappe
   status.add("GPS silent", s.gps_silent);
   status.add("wheel yaw rates fused while the gyro was silent", s.wheel_yaw_rates_fused_for_silent_imu);
   status.add("zero-velocity updates", s.zero_velocity_updates);
+  status.add("still gyro rates averaged", s.still_gyro_samples_averaged);
+  status.add("still gyro rates dropped (the chair moved off)", s.still_gyro_samples_dropped);
+  status.add("still gyro noise std (rad/s)", s.still_gyro_noise_std_radps);
   status.add("gyro bias x (rad/s)", s.gyro_bias_radps[0]);
   status.add("gyro bias y (rad/s)", s.gyro_bias_radps[1]);
   status.add("gyro bias z (rad/s)", s.gyro_bias_radps[2]);

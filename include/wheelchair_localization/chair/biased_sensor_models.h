@@ -2,6 +2,8 @@
 // each function turns the selection jacobian of one sensor's measurement into that sensor's model,
 // linearised at the predicted state. Rows the model does not concern keep the selection.
 //   gyro rates        h = omega + b_gyro                          (per axis)
+//   still gyro        h = omega_z + b_gyro_z   (a still chair's averaged yaw rates, StillGyroAverage;
+//                                          the one rate row that moves its bias: the rate is known)
 //   wheel speed       h = (1 + s) vx                               (s: the odometry's common scale error)
 //   wheel yaw rate    h = (1 + s + w) omega_z                      (w: the wheelbase's and scrub's share)
 //   GPS fix           h = p + b_gps                                (x, y; a Gauss-Markov bias)
@@ -9,7 +11,7 @@
 //                                          velocity along the heading, see ChairModel::adjustGroundSpeed)
 //   Doppler course    h = vy + vx (yaw - yaw0)  (doppler_course: the velocity across the heading yaw0
 //                                          it was taken at; a chair does not slip sideways)
-// A sensor's update does not move its own bias (MeasurementJacobian::frozen says why). ROS-free.
+// Otherwise a sensor's update does not move its own bias (MeasurementJacobian::frozen says why). ROS-free.
 #ifndef WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H
 #define WHEELCHAIR_LOCALIZATION_CHAIR_BIASED_SENSOR_MODELS_H
 
@@ -23,6 +25,9 @@ namespace chair
 
 void linearizeGyroRates(const filter::Ekf& predicted, const filter::Measurement& measurement,
                         filter::MeasurementJacobian& jacobian);
+
+// Row `row` of a zero-velocity update: the still gyro's averaged yaw rate.
+void linearizeStillGyroAverage(const filter::Ekf& predicted, int row, filter::MeasurementJacobian& jacobian);
 
 // The compass' yaw: the heading plus the compass offset state.
 void linearizeCompassYaw(const filter::Ekf& predicted, const filter::Measurement& measurement,

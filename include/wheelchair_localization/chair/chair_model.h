@@ -1,6 +1,7 @@
 // What ekf_node knows about a wheelchair beyond robot_localization's omnidirectional body (all opt-in;
 // none changes the default behaviour). ChairModel hands each measurement to its model: the wheels'
-// twist to WheelOdometryModel (no sideways motion, stillness, the gyro's yaw rate preferred), the
+// twist to WheelOdometryModel (no sideways motion, stillness, the gyro's yaw rate preferred; a still
+// chair's gyro rates averaged into its zero-velocity updates by StillGyroAverage), the
 // compass to CompassModel (floor, correlation, disturbance), the fixes to GpsFixModel (Gauss-Markov
 // bias, wander, gate), the Doppler velocity to GroundSpeedModel; the gyro bias, the odometry's scale
 // and the GPS bias are states of the filter (bias_states.h, biasStateOptions below), the sensors
@@ -19,6 +20,7 @@
 #include "wheelchair_localization/chair/gyro_bias_options.h"
 #include "wheelchair_localization/chair/measurement_rows.h"
 #include "wheelchair_localization/chair/odometry_scale_options.h"
+#include "wheelchair_localization/chair/still_gyro_average.h"
 #include "wheelchair_localization/chair/wheel_odometry_model.h"
 #include "wheelchair_localization/filter/measurement_adjuster.h"
 
@@ -89,6 +91,11 @@ struct ChairModelStatus
   std::uint64_t wheel_yaw_rates_fused_for_silent_imu = 0;
   bool stationary = false;
   std::uint64_t zero_velocity_updates = 0;
+  // still_gyro_averaging: yaw rates averaged into zero-velocity updates, those dropped as the chair moved
+  // off, and a still gyro's noise as used (the larger of the reported and the scatter within stops).
+  std::uint64_t still_gyro_samples_averaged = 0;
+  std::uint64_t still_gyro_samples_dropped = 0;
+  double still_gyro_noise_std_radps = 0.0;
   double gyro_bias_radps[3] = { 0.0, 0.0, 0.0 };
   bool compass_disturbed = false;
   std::uint64_t compass_disturbances = 0;
@@ -145,6 +152,8 @@ public:
 
 private:
   void adjustOdometry(const filter::Ekf& predicted, filter::Measurement& measurement);
+  // Whether a gyro yaw rate at time_s is held for the still chair's average (still_gyro_averaging).
+  bool holdsStillGyro(const filter::Ekf& predicted, double time_s, double rate_radps, double reported_variance);
   bool bringOdometryForward(const filter::Measurement& measurement, double state_time_s);
   bool bringImuForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s);
   // Whether the sensor last spoke within `timeout_s` of now_s (false if it never spoke).
@@ -166,6 +175,9 @@ private:
   std::uint64_t odometry_restated_ = 0;
   std::uint64_t imu_restated_ = 0;
   bool zero_velocity_applied_ = false;  // to the measurement being adjusted
+  StillGyroAverage still_gyro_;
+  int still_gyro_row_ = -1;       // the zero-velocity update's row of the averaged gyro rate (-1: none)
+  bool gyro_saw_motion_ = false;  // in this stop, as the wheels still call it
   // The filter's biases and their variances as last seen, for the status.
   filter::BiasVector filter_bias_ = filter::BiasVector::Zero();
   filter::BiasVector filter_bias_variance_ = filter::BiasVector::Zero();

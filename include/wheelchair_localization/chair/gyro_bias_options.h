@@ -15,6 +15,9 @@ struct GyroBiasOptions
   // 20 deg/h (1e-4 rad/s), which this walk reaches after 40 min.
   double gyro_bias_initial_std_radps = 0.01;
   double gyro_bias_random_walk = 2e-6;  // rad/s per sqrt(s)
+  // While the wheels say the chair is still, the gyro's yaw rates are averaged into each zero-velocity
+  // update (StillGyroAverage) instead of being fused one by one.
+  bool still_gyro_averaging = true;
 };
 
 }  // namespace chair

@@ -14,6 +14,8 @@ namespace chair
 int findRow(const filter::Measurement& measurement, int state_index);
 // Sets (adding if absent) a row measuring state_index, uncorrelated with the others.
 void setRow(filter::Measurement& measurement, int state_index, double value, double variance);
+// Adds a row measuring state_index even where one already does (a second sensor's view of it); returns it.
+int appendRow(filter::Measurement& measurement, int state_index, double value, double variance);
 void removeRow(filter::Measurement& measurement, int row);
 
 }  // namespace chair
