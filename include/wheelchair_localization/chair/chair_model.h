@@ -152,7 +152,8 @@ public:
 
 private:
   void adjustOdometry(const filter::Ekf& predicted, filter::Measurement& measurement);
-  // Whether a gyro yaw rate at time_s is held for the still chair's average (still_gyro_averaging).
+  // Whether a gyro yaw rate at time_s is held for the still chair's average (still_gyro_averaging). A rate
+  // that shows a turn ends the holding until the wheels next say the chair moved (gyro_saw_motion_).
   bool holdsStillGyro(const filter::Ekf& predicted, double time_s, double rate_radps, double reported_variance);
   bool bringOdometryForward(const filter::Measurement& measurement, double state_time_s);
   bool bringImuForward(const filter::Ekf& filter, filter::Measurement& measurement, double state_time_s);
