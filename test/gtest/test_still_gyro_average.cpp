@@ -181,3 +181,28 @@ TEST(StillGyroAveraging, RatesAreHeldOnlyWhileTheWheelsHaveJustSaidTheChairIsSti
   EXPECT_NEAR(scheduler.filter().state()(filter::kYaw), 0.5, 0.06);
   EXPECT_LE(model.status(3.0).still_gyro_samples_averaged, averaged);
 }
+
+TEST(StillGyroAveraging, SilentWheelsStopTheHoldingEvenForATurnTooSlowForTheGyrosOwnTest)
+{
+  // Parked for 2 s, then the wheels fall silent and the chair turns at 0.01 rad/s for 1 s: within five
+  // sigma of the bias (0.0035 rad/s reported), so only the wheels' silence, 0.1 s on, ends the holding;
+  // held on, the heading would stay where it was.
+  chair::ChairModelOptions options = allOn();
+  options.compass.magnetic_disturbance_rejection = false;
+  options.gps.gps_bias_estimation = false;
+  filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
+  chair::ChairModel model(options);
+  scheduler.setAdjuster(&model);
+  parkWithBiasedGyro(scheduler, 0.0, 2.0);
+  const double yaw_parked = scheduler.filter().state()(filter::kYaw);
+  const std::uint64_t averaged = model.status(2.0).still_gyro_samples_averaged;
+  for (int i = 1; i <= 100; ++i)
+  {
+    const double t = 2.0 + i * 0.01;
+    scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.01, 0.0035 * 0.0035, t, kImu));
+    scheduler.integrateUpTo(t);
+  }
+  // 0.01 rad turned, less the tenth of a second held (0.001 rad).
+  EXPECT_NEAR(scheduler.filter().state()(filter::kYaw) - yaw_parked, 0.009, 0.002);
+  EXPECT_EQ(model.status(3.0).still_gyro_samples_averaged, averaged);
+}

@@ -2,7 +2,7 @@
 // the chair is still are held back from the filter and averaged instead, one average per zero-velocity
 // update, fused there as a measurement of the bias (rate 0 plus bias). Fused one by one, each would set
 // the yaw-rate state, which the next zero-velocity update pins to zero again, so that only the last
-// sample before each update taught the bias (a quarter of a 200 Hz gyro's samples beside 50 Hz wheels),
+// sample before each update taught the bias (half of a 100 Hz gyro's samples beside 50 Hz wheels),
 // at the noise the driver reports. A chair's gyro is often noisier than that (vibration mounts, a
 // different unit): the scatter the samples show within stops is a measurement of the noise itself, and
 // the average's variance takes the larger of the two (the scatter's upper bound). ROS-free.
