@@ -159,50 +159,63 @@ TEST(StillGyroAveraging, AGyroAsQuietAsItsReportGivesAnHonestBiasEitherWay)
   EXPECT_LT(std::abs(still.yaw_rad), 0.005);  // the bias learnt, the parked heading stays put
 }
 
+namespace
+{
+
+// A chair parked for 2 s (parkWithBiasedGyro, a bias of zero), then its wheels silent while the gyro reads
+// `rate_radps` for 1 s at 100 Hz.
+struct ParkedThenSilentWheels
+{
+  explicit ParkedThenSilentWheels(double rate_radps)
+    : options(withoutCompassOrGps())
+    , scheduler(filterFor(options), filter::SchedulerOptions())
+    , model(options)
+  {
+    scheduler.setAdjuster(&model);
+    parkWithBiasedGyro(scheduler, 0.0, 2.0);
+    yaw_parked_rad = scheduler.filter().state()(filter::kYaw);
+    averaged_parked = model.status(2.0).still_gyro_samples_averaged;
+    for (int i = 1; i <= 100; ++i)
+    {
+      const double t = 2.0 + i * 0.01;
+      scheduler.enqueue(scalarMeasurement(filter::kVyaw, rate_radps, 0.0035 * 0.0035, t, kImu));
+      scheduler.integrateUpTo(t);
+    }
+  }
+  static chair::ChairModelOptions withoutCompassOrGps()
+  {
+    chair::ChairModelOptions o = allOn();
+    o.compass.magnetic_disturbance_rejection = false;
+    o.gps.gps_bias_estimation = false;
+    return o;
+  }
+  double turnedRad() const { return scheduler.filter().state()(filter::kYaw) - yaw_parked_rad; }
+
+  chair::ChairModelOptions options;
+  filter::FusionScheduler scheduler;
+  chair::ChairModel model;
+  double yaw_parked_rad = 0.0;
+  std::uint64_t averaged_parked = 0;
+};
+
+}  // namespace
+
 TEST(StillGyroAveraging, RatesAreHeldOnlyWhileTheWheelsHaveJustSaidTheChairIsStill)
 {
-  // Parked for 2 s, then the wheels fall silent and the gyro reads a turn on the spot at 0.5 rad/s
-  // for 1 s: within a tenth of a second its rates are fused again and the heading follows the turn.
-  chair::ChairModelOptions options = allOn();
-  options.compass.magnetic_disturbance_rejection = false;
-  options.gps.gps_bias_estimation = false;
-  filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
-  chair::ChairModel model(options);
-  scheduler.setAdjuster(&model);
-  parkWithBiasedGyro(scheduler, 0.0, 2.0);
-  const std::uint64_t averaged = model.status(2.0).still_gyro_samples_averaged;
-  EXPECT_GT(averaged, 140u);  // 1.5 s still at 100 Hz, less what is held when it ends
-  for (int i = 1; i <= 100; ++i)
-  {
-    const double t = 2.0 + i * 0.01;
-    scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.5, 0.0035 * 0.0035, t, kImu));
-    scheduler.integrateUpTo(t);
-  }
-  EXPECT_NEAR(scheduler.filter().state()(filter::kYaw), 0.5, 0.06);
-  EXPECT_LE(model.status(3.0).still_gyro_samples_averaged, averaged);
+  // The gyro reads a turn on the spot at 0.5 rad/s: within a tenth of a second its rates are fused again
+  // and the heading follows the turn.
+  const ParkedThenSilentWheels chair(0.5);
+  EXPECT_GT(chair.averaged_parked, 140u);  // 1.5 s still at 100 Hz, less what is held when it ends
+  EXPECT_NEAR(chair.scheduler.filter().state()(filter::kYaw), 0.5, 0.06);
+  EXPECT_LE(chair.model.status(3.0).still_gyro_samples_averaged, chair.averaged_parked);
 }
 
 TEST(StillGyroAveraging, SilentWheelsStopTheHoldingEvenForATurnTooSlowForTheGyrosOwnTest)
 {
-  // Parked for 2 s, then the wheels fall silent and the chair turns at 0.01 rad/s for 1 s: within five
-  // sigma of the bias (0.0035 rad/s reported), so only the wheels' silence, 0.1 s on, ends the holding;
-  // held on, the heading would stay where it was.
-  chair::ChairModelOptions options = allOn();
-  options.compass.magnetic_disturbance_rejection = false;
-  options.gps.gps_bias_estimation = false;
-  filter::FusionScheduler scheduler(filterFor(options), filter::SchedulerOptions());
-  chair::ChairModel model(options);
-  scheduler.setAdjuster(&model);
-  parkWithBiasedGyro(scheduler, 0.0, 2.0);
-  const double yaw_parked = scheduler.filter().state()(filter::kYaw);
-  const std::uint64_t averaged = model.status(2.0).still_gyro_samples_averaged;
-  for (int i = 1; i <= 100; ++i)
-  {
-    const double t = 2.0 + i * 0.01;
-    scheduler.enqueue(scalarMeasurement(filter::kVyaw, 0.01, 0.0035 * 0.0035, t, kImu));
-    scheduler.integrateUpTo(t);
-  }
+  // A turn at 0.01 rad/s: within five sigma of the bias (0.0035 rad/s reported), so only the wheels'
+  // silence, 0.1 s on, ends the holding; held on, the heading would stay where it was.
+  const ParkedThenSilentWheels chair(0.01);
   // 0.01 rad turned, less the tenth of a second held (0.001 rad).
-  EXPECT_NEAR(scheduler.filter().state()(filter::kYaw) - yaw_parked, 0.009, 0.002);
-  EXPECT_EQ(model.status(3.0).still_gyro_samples_averaged, averaged);
+  EXPECT_NEAR(chair.turnedRad(), 0.009, 0.002);
+  EXPECT_EQ(chair.model.status(3.0).still_gyro_samples_averaged, chair.averaged_parked);
 }
